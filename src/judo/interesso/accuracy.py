@@ -12,6 +12,22 @@ cause, so that e_ki is that drift relative to the state's scale (1 + its largest
 A state that leaves its bounds between the nodes (where the NLP does not hold them) raises
 e_ki to that overshoot on the same scale, if it is larger.
 
+The dynamics residual is blind to errors that the NLP makes elsewhere, so three more kinds of
+error are measured on the same points, each per interval, named in the summary and in
+``plot_accuracy``:
+
+- ``integral``: every integral of the problem (objective terms and integral constraints),
+  re-evaluated on the finer rule on the solution's own polynomials, against the NLP's
+  quadrature of it. Interval k's error is ``|I_k(fine) - I_k(NLP)| / (w_k max(1, |I|))``, with
+  w_k the interval's share of the phase, so that the error of the whole integral, relative to
+  ``max(1, |I|)``, is at most the largest interval error. (Controls that oscillate between
+  the nodes, unseen by the dynamics of ``x' = u``, are seen here: the quadrature of the
+  curve's length under-measures it.)
+- ``bounds``: how far a control leaves its bounds between the nodes, relative to
+  ``1 + max |u|``.
+- ``path``: how far a path constraint is violated between the nodes, relative to
+  ``max(1, |bound|)``.
+
 >>> from judo.interface.sets import EqualTo
 >>> from judo.interface.problem import Problem
 >>> from judo.interesso.mesh import Mesh
@@ -28,10 +44,12 @@ True
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, field
 
 import numpy as np
 
+from judo.interesso.grid import Assessment
 from judo.interesso.transcription.collocation import PhaseMap
 from judo.interface.problem import Problem
 
@@ -40,38 +58,72 @@ __all__ = ["PhaseAccuracy", "assess_phase"]
 
 @dataclass(frozen=True)
 class PhaseAccuracy:
-    """The assessed error of one phase, per interval and state.
+    """The assessed error of one phase, per interval: of each state's dynamics, and of each
+    other measured quantity (an integral, a control's bounds, a path constraint).
 
     >>> accuracy = PhaseAccuracy("t", ("x",), np.array([0.0, 1.0, 2.0]), np.array([[1e-9], [3e-7]]))
     >>> accuracy.max_error, accuracy.worst()
     (3e-07, ('x', 1, (1.0, 2.0)))
+    >>> more = PhaseAccuracy("t", ("x",), np.array([0.0, 1.0]), np.array([[1e-9]]),
+    ...                      others=("integral(u ** 2)",), other_errors=np.array([[2e-5]]),
+    ...                      kinds=("integral",))
+    >>> more.names, more.max_error, more.by_kind()
+    (('x', 'integral(u ** 2)'), 2e-05, {'dynamics': 1e-09, 'integral': 2e-05})
     """
 
     phase: str
     states: tuple[str, ...]
     edges: np.ndarray  # interval boundaries in time
-    errors: np.ndarray  # (intervals, states)
+    errors: np.ndarray  # (intervals, states): the dynamics residual (and state bounds)
     scale: np.ndarray | None = None  # 1 + max |x_i| of each state
+    others: tuple[str, ...] = ()  # the other measured quantities, by name
+    other_errors: np.ndarray | None = None  # (intervals, others)
+    kinds: tuple[str, ...] = ()  # each other quantity's kind: "integral", "bounds", "path"
+    integrals: dict = field(default_factory=dict)  # id(Integral) -> (fine, NLP) values
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """The names of every column of :attr:`table`: the states, then the others."""
+        return self.states + self.others
+
+    @property
+    def table(self) -> np.ndarray:
+        """Every error of the phase, intervals x (states, then the other quantities)."""
+        if self.other_errors is None or self.other_errors.size == 0:
+            return self.errors
+        return np.hstack([self.errors, self.other_errors])
 
     @property
     def interval_errors(self) -> np.ndarray:
-        """The largest error of each interval over its states."""
-        if self.errors.size == 0:
+        """The largest error of each interval over everything measured."""
+        table = self.table
+        if table.size == 0:
             return np.zeros(len(self.edges) - 1)
-        return self.errors.max(axis=1)
+        return table.max(axis=1)
 
     @property
     def max_error(self) -> float:
-        """The largest error over intervals and states."""
-        return float(self.errors.max()) if self.errors.size else 0.0
+        """The largest error over intervals and everything measured."""
+        table = self.table
+        return float(table.max()) if table.size else 0.0
+
+    def by_kind(self) -> dict[str, float]:
+        """The largest error of each kind: ``dynamics`` and the kinds of the others."""
+        found = {"dynamics": float(self.errors.max()) if self.errors.size else 0.0}
+        if self.other_errors is not None:
+            for column, kind in enumerate(self.kinds):
+                value = float(self.other_errors[:, column].max()) if self.other_errors.size else 0.0
+                found[kind] = max(found.get(kind, 0.0), value)
+        return found
 
     def worst(self) -> tuple[str, int, tuple[float, float]] | None:
-        """The state, interval index and time span of the largest error (None if no states)."""
-        if self.errors.size == 0:
+        """The quantity, interval index and time span of the largest error (None if none)."""
+        table = self.table
+        if table.size == 0:
             return None
-        interval, state = np.unravel_index(np.argmax(self.errors), self.errors.shape)
+        interval, column = np.unravel_index(np.argmax(table), table.shape)
         span = (float(self.edges[interval]), float(self.edges[interval + 1]))
-        return self.states[state], int(interval), span
+        return self.names[column], int(interval), span
 
 
 def assess_phase(
@@ -80,51 +132,148 @@ def assess_phase(
     z: np.ndarray,
     statics: np.ndarray,
     points: Callable[[int], int] | None = None,
+    quadrature: Callable[[int], int] | None = None,
 ) -> PhaseAccuracy:
-    """Assess the residual error of one phase of the NLP point ``z``.
+    """Assess the errors of one phase of the NLP point ``z``.
 
     ``points(n)`` is the number of Gauss points in an interval of degree n (2n + 3 by default);
-    it must exceed those of any rule used to solve.
+    it must exceed those of any rule used to solve. ``quadrature(n)`` is the number of Gauss
+    points of the NLP's own quadrature of the integrals (None: the collocation nodes).
     """
     grid = phase_map.grid
     t0, tf = phase_map.times(z)
     duration = tf - t0
     edges = t0 + duration * np.asarray(grid.mesh.boundaries)
     names = tuple(problem.variables[i].name for i in phase_map.states)
-    phase_name = problem.phases[problem.variables[phase_map.states[0]].phase].name if names else ""
-    if not names or phase_map.functions is None:
+    phase_name = _phase_name(problem, phase_map)
+    if phase_map.functions is None:
         return PhaseAccuracy(phase_name, names, edges, np.zeros((grid.mesh.intervals, 0)))
     rule = grid.assessment() if points is None else grid.gauss_rule(points)
     states = phase_map.state_values(z)
     controls = phase_map.control_values(z)
-    x = (rule.state @ states.T).T
-    slope = (rule.derivative @ states.T).T / duration
+    x = (rule.state @ states.T).T if states.size else np.zeros((0, rule.tau.size))
     u = (rule.control @ controls.T).T if controls.size else np.zeros((0, rule.tau.size))
     times = t0 + duration * rule.tau
-    mapped = phase_map.functions.function.map(rule.tau.size, "serial")
-    parameters = np.tile(np.asarray(statics, dtype=float).reshape(-1, 1), (1, rule.tau.size))
-    dynamics = np.asarray(mapped(x, u, times.reshape(1, -1), parameters)[0])
-    residual = slope - dynamics
-    squared = np.zeros((grid.mesh.intervals, len(names)))
-    np.add.at(squared, rule.interval, (residual**2 * (duration * rule.weights)).T)
-    lengths = duration * grid.mesh.widths()
-    scale = 1.0 + np.max(np.abs(states), axis=1)
-    with np.errstate(invalid="ignore"):
-        errors = np.sqrt(lengths[:, None] * squared) / scale[None, :]
-    errors = np.where(np.isfinite(errors), errors, np.inf)
-    errors = np.maximum(errors, _bound_violations(problem, phase_map, x, rule, scale))
-    return PhaseAccuracy(phase_name, names, edges, errors, scale)
+    dynamics, path, integrands = _evaluate(phase_map, x, u, times, statics)
+    errors = np.zeros((grid.mesh.intervals, len(names)))
+    scale = None
+    if names:
+        slope = (rule.derivative @ states.T).T / duration
+        residual = slope - dynamics
+        squared = np.zeros((grid.mesh.intervals, len(names)))
+        np.add.at(squared, rule.interval, (residual**2 * (duration * rule.weights)).T)
+        lengths = duration * grid.mesh.widths()
+        scale = 1.0 + np.max(np.abs(states), axis=1)
+        with np.errstate(invalid="ignore"):
+            errors = np.sqrt(lengths[:, None] * squared) / scale[None, :]
+        errors = np.where(np.isfinite(errors), errors, np.inf)
+        errors = np.maximum(errors, _bound_violations(problem, phase_map.states, x, rule, scale,
+                                                      grid.mesh.intervals))  # fmt: skip
+    others, kinds, columns = [], [], []
+    fine, nlp = _integral_errors(phase_map, states, controls, integrands, rule, t0, duration,
+                                 statics,
+                                 quadrature)  # fmt: skip
+    integral_values = {}
+    for k, node in enumerate(phase_map.functions.integrals):
+        total = abs(float(fine[:, k].sum()))
+        share = np.maximum(grid.mesh.widths(), 1e-300)
+        columns.append(np.abs(fine[:, k] - nlp[:, k]) / (share * max(1.0, total)))
+        others.append(f"integral({node.argument})")
+        kinds.append("integral")
+        integral_values[id(node)] = (float(fine[:, k].sum()), float(nlp[:, k].sum()))
+    if controls.size:
+        control_scale = 1.0 + np.max(np.abs(controls), axis=1)
+        overshoot = _bound_violations(problem, phase_map.controls, u, rule, control_scale,
+                                      grid.mesh.intervals)  # fmt: skip
+        for row, index in enumerate(phase_map.controls):
+            variable = problem.variables[index]
+            if math.isfinite(variable.lower) or math.isfinite(variable.upper):
+                columns.append(overshoot[:, row])
+                others.append(f"bounds of {variable.name}")
+                kinds.append("bounds")
+    for row, position in enumerate(phase_map.functions.path):
+        constraint = problem.constraints[position]
+        columns.append(_path_violation(constraint.set.bounds(), path[row], rule,
+                                       grid.mesh.intervals))  # fmt: skip
+        others.append(f"constraint {constraint.name} between nodes")
+        kinds.append("path")
+    other_errors = (
+        np.column_stack(columns) if columns else np.zeros((grid.mesh.intervals, 0))
+    )
+    other_errors = np.where(np.isnan(other_errors), np.inf, other_errors)
+    return PhaseAccuracy(phase_name, names, edges, errors, scale, tuple(others), other_errors,
+                         tuple(kinds), integral_values)  # fmt: skip
 
 
-def _bound_violations(problem: Problem, phase_map: PhaseMap, x: np.ndarray, rule,  # noqa: ANN001
-                      scale: np.ndarray) -> np.ndarray:  # fmt: skip
-    """How far each state leaves its bounds between the nodes (intervals x states), relative
-    to ``scale``: the NLP holds the bounds at the nodes only, and a state polynomial that
+def _phase_name(problem: Problem, phase_map: PhaseMap) -> str:
+    for index in (*phase_map.states, *phase_map.controls):
+        return problem.phases[problem.variables[index].phase].name
+    return ""
+
+
+def _evaluate(phase_map: PhaseMap, x: np.ndarray, u: np.ndarray, times: np.ndarray,
+              statics: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
+    """The phase's dynamics, path functions and integrands at the given points."""
+    count = times.size
+    mapped = phase_map.functions.function.map(count, "serial")  # type: ignore[union-attr]
+    parameters = np.tile(np.asarray(statics, dtype=float).reshape(-1, 1), (1, count))
+    outputs = mapped(x, u, times.reshape(1, -1), parameters)
+    return tuple(np.asarray(value).reshape(-1, count) for value in outputs)  # type: ignore[return-value]
+
+
+def _integral_errors(phase_map: PhaseMap, states: np.ndarray, controls: np.ndarray,
+                     integrands: np.ndarray, rule: Assessment, t0: float, duration: float,
+                     statics: np.ndarray, quadrature: Callable[[int], int] | None,
+                     ) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    """Each integral per interval (intervals x integrals): on the fine rule, and by the NLP's
+    own quadrature (at the collocation nodes, or ``quadrature(n)`` Gauss points)."""
+    grid = phase_map.grid
+    count = len(phase_map.functions.integrals)  # type: ignore[union-attr]
+    fine = np.zeros((grid.mesh.intervals, count))
+    nlp = np.zeros((grid.mesh.intervals, count))
+    if not count:
+        return fine, nlp
+    np.add.at(fine, rule.interval, (integrands * (duration * rule.weights)).T)
+    if quadrature is not None:
+        coarse = grid.gauss_rule(quadrature)
+        x = (coarse.state @ states.T).T if states.size else np.zeros((0, coarse.tau.size))
+        u = (coarse.control @ controls.T).T if controls.size else np.zeros((0, coarse.tau.size))
+        values = _evaluate(phase_map, x, u, t0 + duration * coarse.tau, statics)[2]
+        np.add.at(nlp, coarse.interval, (values * (duration * coarse.weights)).T)
+        return fine, nlp
+    x = states[:, grid.collocation_index] if states.size else np.zeros((0, grid.collocation_count))
+    values = _evaluate(phase_map, x, controls, t0 + duration * grid.collocation_tau, statics)[2]
+    widths = grid.mesh.widths()
+    for k, part in enumerate(grid.intervals):
+        columns = slice(*grid.collocation_slices[k])
+        nlp[k] = values[:, columns] @ (part.weights * widths[k] / 2.0) * duration
+    return fine, nlp
+
+
+def _bound_violations(problem: Problem, indices: list[int], values: np.ndarray,
+                      rule: Assessment, scale: np.ndarray,
+                      intervals: int) -> np.ndarray:  # fmt: skip
+    """How far each variable leaves its bounds between the nodes (intervals x variables),
+    relative to ``scale``: the NLP holds the bounds at the nodes only, and a polynomial that
     overshoots between them is as inaccurate as its residual says it is not."""
-    lower = np.array([problem.variables[i].lower for i in phase_map.states])[:, None]
-    upper = np.array([problem.variables[i].upper for i in phase_map.states])[:, None]
+    lower = np.array([problem.variables[i].lower for i in indices])[:, None]
+    upper = np.array([problem.variables[i].upper for i in indices])[:, None]
     with np.errstate(invalid="ignore"):
-        excess = np.maximum(np.maximum(x - upper, lower - x), 0.0) / scale[:, None]
-    violations = np.zeros((phase_map.grid.mesh.intervals, len(phase_map.states)))
+        excess = np.maximum(np.maximum(values - upper, lower - values), 0.0) / scale[:, None]
+    violations = np.zeros((intervals, len(indices)))
     np.maximum.at(violations, rule.interval, np.nan_to_num(excess, nan=np.inf).T)
+    return violations
+
+
+def _path_violation(bounds: tuple[float, float], values: np.ndarray, rule: Assessment,
+                    intervals: int) -> np.ndarray:  # fmt: skip
+    """How far a path constraint ``lower <= c <= upper`` is violated in each interval, relative
+    to ``max(1, |bound|)`` of the bound it crosses."""
+    lower, upper = bounds
+    with np.errstate(invalid="ignore"):
+        above = (values - upper) / max(1.0, abs(upper)) if math.isfinite(upper) else 0 * values
+        below = (lower - values) / max(1.0, abs(lower)) if math.isfinite(lower) else 0 * values
+        excess = np.maximum(np.maximum(above, below), 0.0)
+    violations = np.zeros(intervals)
+    np.maximum.at(violations, rule.interval, np.nan_to_num(excess, nan=np.inf))
     return violations

@@ -10,6 +10,7 @@ from __future__ import annotations
 import copy
 import dataclasses
 import logging
+import math
 import time
 from collections.abc import Mapping
 from typing import Any
@@ -21,7 +22,7 @@ from judo.interesso.diagnose import non_finite, worst_violations
 from judo.interesso.mesh import Mesh
 from judo.interesso.methods import Collocation, IntegratedResiduals, Method
 from judo.interesso.nlp import NLPResult, check_solver_options, solve_nlp
-from judo.interesso.points import Points, Radau
+from judo.interesso.points import Gauss, Points, Radau
 from judo.interesso.refinement import PHRefinement, Refinement
 from judo.interesso.solution import PiecewisePolynomial
 from judo.interesso.transcription.collocation import (
@@ -186,6 +187,7 @@ class Optimizer(AbstractOptimizer):
     def optimize(self, problem: Problem) -> Solution:
         """Transcribe, solve and read back ``problem``, refining the mesh to the tolerance."""
         meshes = [self.mesh_for(k, phase.name) for k, phase in enumerate(problem.phases)]
+        self._family: type[Points] = type(self.points)  # a rescue may change it for this solve
         previous: list[Mesh | None] = [None] * len(meshes)
         start_problem = problem
         steps: list[RefinementStep] = []
@@ -193,31 +195,46 @@ class Optimizer(AbstractOptimizer):
         totals = {"build": 0.0, "solve": 0.0, "iterations": 0}
         notes: list[str] = []
         refinements = 0 if self.tolerance is None else self.max_refinements
+        last_objective: float | None = None
         for iteration in range(refinements + 1):
             solution, phases, size, *_ = self._solve_mesh(start_problem, meshes, totals,
                                                           warm=iteration > 0)  # fmt: skip
-            error = max((p.max_error for p in phases), default=0.0)
+            if iteration == 0 and not _usable(solution.termination_status):
+                rescued = self._rescue(problem, meshes, totals, solution, notes)
+                if rescued is not None:
+                    solution, phases, size, *_ = rescued
+            status = solution.termination_status
+            if _usable(status):
+                solution.accuracy = _with_change(solution, last_objective)
+            error = solution.accuracy.max_error
             steps.append(_step(iteration, meshes, error, solution, totals, size))
             step = steps[-1]
             LOG.info("refinement %d: %d intervals, error %.2e, objective %.10g, %.3f s, %s",
                      step.iteration, step.intervals, step.max_error, step.objective, step.time,
                      step.status)  # fmt: skip
-            if not solution.termination_status.is_success:
+            if not _usable(status):
                 break
-            if best is None or error <= best[0]:
+            last_objective = solution.objective_value
+            if best is None or _better(error, solution, best):
                 best = (error, solution)
-            if self.tolerance is None or error <= self.tolerance:
+            met = self.tolerance is None or error <= self.tolerance
+            if met and status.is_success:
+                break
+            if self.tolerance is None:
                 break
             if _stalled(steps):
                 notes.append("mesh refinement stalled: the error did not fall in two refinements")
                 break
-            meshes, previous = (
-                [
-                    self.refinement.refine(mesh, phase.interval_errors, self.tolerance, before)
+            if met:
+                # An ALMOST solve that meets the tolerance: solved again from itself on the
+                # same mesh, for a point that satisfies IPOPT's own tolerances.
+                refined = meshes
+            else:
+                refined = [
+                    self._refine(mesh, phase.interval_errors, before)
                     for mesh, phase, before in zip(meshes, phases, previous)
-                ],
-                meshes,
-            )
+                ]
+            meshes, previous = refined, meshes
             start_problem = _warm_started(problem, solution)
         final = solution if best is None else best[1]
         if final is not solution:
@@ -227,6 +244,63 @@ class Optimizer(AbstractOptimizer):
             )
         final.summary.notes.extend(notes)
         return self._finish(problem, final, steps, totals)
+
+    def _refine(self, mesh: Mesh, errors: np.ndarray, before: Mesh | None) -> Mesh:
+        """The next mesh of a phase. Where every interval meets the tolerance but the solve
+        does not (the objective still moved since the previous mesh), the intervals above a
+        tenth of it are refined; if none is, every interval's degree is raised by one."""
+        tolerance = float(self.tolerance)  # type: ignore[arg-type]
+        if errors.size and float(np.max(errors)) > tolerance:
+            return self.refinement.refine(mesh, errors, tolerance, before)
+        refined = self.refinement.refine(mesh, errors, 0.1 * tolerance, before)
+        if refined != mesh:
+            return refined
+        return self.refinement.refine(mesh, np.full(mesh.intervals, np.inf), tolerance)
+
+    def _rescue(self, problem: Problem, meshes: list[Mesh], totals: dict, failed: Solution,
+                notes: list[str]):  # noqa: ANN202  # fmt: skip
+        """What an expert tries when the first solve fails from the user's guess: another
+        point family, IPOPT's adaptive barrier, a coarser mesh first; the first that works
+        starts the solve on the user's mesh and family again. Returns that solve, or None."""
+        status = failed.termination_status
+        if status in (TerminationStatus.INTERRUPTED, TerminationStatus.TIME_LIMIT,
+                      TerminationStatus.INVALID_MODEL, TerminationStatus.INVALID_OPTION,
+                      TerminationStatus.NORM_LIMIT):  # fmt: skip
+            return None
+        family = type(self.points)
+        other = Gauss if family is not Gauss else Radau
+        coarse = [Mesh.uniform(max(2, m.intervals // 2), max(m.degrees)) for m in meshes]
+        attempts = [
+            (f"collocation on {other.__name__} points", meshes, other, {}),
+            ("IPOPT's adaptive barrier (mu_strategy adaptive)", meshes, family,
+             {"mu_strategy": "adaptive"}),
+            ("a coarser first mesh", coarse, family, {}),
+        ]  # fmt: skip
+        tried = []
+        for label, attempt_meshes, attempt_family, options in attempts:
+            first = self._solve_once(problem, attempt_meshes, totals, Collocation(), None,
+                                     family=attempt_family, extra_options=options)  # fmt: skip
+            first_status = first[0].termination_status
+            tried.append(f"{label}: {first_status}")
+            if not _usable(first_status):
+                continue
+            again = self._solve_mesh(_warm_started(problem, first[0]), meshes, totals, warm=True)
+            tried[-1] += f", then the given mesh from it: {again[0].termination_status}"
+            if _usable(again[0].termination_status) and not (
+                attempt_meshes is meshes and _max_error(first[1]) < _max_error(again[1])
+            ):
+                notes.append(f"the first solve ended {status}; rescued by " + "; ".join(tried))
+                return again
+            if attempt_meshes is meshes:
+                # The other family solves the given mesh, and its own family does not (or
+                # less accurately, as where controls oscillate between Radau or Lobatto nodes
+                # unseen by their quadrature): the refinement goes on in this family.
+                self._family = attempt_family
+                notes.append(f"the first solve ended {status}; rescued by " + "; ".join(tried)
+                             + f"; the solve continues on {attempt_family.__name__} points")
+                return first
+        notes.append(f"the first solve ended {status}; also tried " + "; ".join(tried))
+        return None
 
     def _solve_mesh(self, problem: Problem, meshes: list[Mesh], totals: dict,
                     warm: bool = False):  # noqa: ANN202  # fmt: skip
@@ -313,13 +387,15 @@ class Optimizer(AbstractOptimizer):
     def _solve_once(self, problem: Problem, meshes: list[Mesh], totals: dict, method: Method,
                     bounds: list[np.ndarray] | None,
                     objective_bound: float | None = None,
-                    warm: bool = False):  # noqa: ANN202  # fmt: skip
+                    warm: bool = False, family: type[Points] | None = None,
+                    extra_options: Mapping[str, Any] | None = None):  # noqa: ANN202  # fmt: skip
         started = time.perf_counter()
+        family = getattr(self, "_family", type(self.points)) if family is None else family
         nlp, transcription = transcribe(
-            problem, meshes, self.scaling, method, bounds, type(self.points), objective_bound
+            problem, meshes, self.scaling, method, bounds, family, objective_bound
         )
         transcribed = time.perf_counter()
-        options = self._nlp_options()
+        options = {**self._nlp_options(), **(extra_options or {})}
         if warm and self.solver == "ipopt":
             # A start that is already (nearly) optimal: a small initial barrier keeps IPOPT near
             # it instead of pushing it to the centre of the feasible set.
@@ -332,19 +408,23 @@ class Optimizer(AbstractOptimizer):
         solution.costates = _costates(transcription, result, method)
         solution.duals = _duals(problem, transcription, result, method)
         statics = np.array(list(transcription.static_values(result.z).values()))
-        points = method.assessment_points
-        phases = [assess_phase(problem, p, result.z, statics, points) for p in transcription.phases]
+        points, quadrature = method.assessment_points, _quadrature(method, transcription)
+        phases = [assess_phase(problem, p, result.z, statics, points, quadrature)
+                  for p in transcription.phases]  # fmt: skip
         solution.summary.mesh = {
             data.name: mesh.describe() for data, mesh in zip(problem.phases, meshes)
         }
         solution.summary.variables, solution.summary.constraints = nlp.z.numel(), nlp.g.numel()
         if not result.status.is_success or result.status is TerminationStatus.ALMOST_LOCALLY_SOLVED:
             _diagnose(solution, nlp, transcription, result)
-        solution.accuracy = _accuracy(phases, self.tolerance)
         solution.summary.interval_errors = {
-            accuracy.phase: (accuracy.edges, accuracy.states, accuracy.errors)
+            accuracy.phase: (accuracy.edges, accuracy.names, accuracy.table)
             for accuracy in phases
         }
+        estimate = transcription.objective_with(
+            result.z, {k: v[0] for p in phases for k, v in p.integrals.items()}
+        )
+        solution.accuracy = _accuracy(phases, self.tolerance, estimate)
         return solution, phases, (nlp.z.numel(), nlp.g.numel()), transcription, result.z
 
     def _nlp_options(self) -> dict[str, Any]:
@@ -370,17 +450,17 @@ class Optimizer(AbstractOptimizer):
         if self.tolerance is not None:
             summary.refinement = steps
         accuracy = solution.accuracy
-        if (
-            accuracy is not None
-            and accuracy.met is False
-            and solution.termination_status.is_success
-        ):
-            solution.termination_status = TerminationStatus.ITERATION_LIMIT
-            summary.status = TerminationStatus.ITERATION_LIMIT
+        status = solution.termination_status
+        if accuracy is not None and accuracy.met is False and _usable(status):
+            # The NLP was solved, but the discretisation is not as accurate as asked: an
+            # answer that must not look like a success.
+            solution.termination_status = TerminationStatus.OTHER_LIMIT
+            summary.status = TerminationStatus.OTHER_LIMIT
+            over = ", ".join(f"{name} {value:.1e}" for name, value in accuracy.over.items())
             summary.notes.append(
-                f"mesh refinement stopped after {len(steps) - 1} refinements without meeting the "
-                f"tolerance {self.tolerance:g} (error {accuracy.max_error:.1e}); increase "
-                "max_refinements or max_degree, or loosen the tolerance"
+                f"the assessed accuracy {accuracy.max_error:.1e} does not meet the tolerance "
+                f"{self.tolerance:g} after {len(steps) - 1} refinements (over: {over}; largest "
+                f"for {accuracy.worst}); {_advice(accuracy)}"
             )
         return solution
 
@@ -502,15 +582,78 @@ def _duals(problem: Problem, transcription: Transcription, result: NLPResult,
     return duals
 
 
-def _accuracy(phases: list[PhaseAccuracy], tolerance: float | None) -> Accuracy:
+def _accuracy(phases: list[PhaseAccuracy], tolerance: float | None,
+              estimate: float | None = None) -> Accuracy:  # fmt: skip
+    """The solve's accuracy: its largest error of every kind over the phases, and where."""
     worst_phase = max(phases, key=lambda p: p.max_error, default=None)
     where = ""
     if worst_phase is not None and worst_phase.worst() is not None:
-        state, interval, (start, end) = worst_phase.worst()  # type: ignore[misc]
+        item, interval, (start, end) = worst_phase.worst()  # type: ignore[misc]
         prefix = f"phase {worst_phase.phase}, " if len(phases) > 1 else ""
-        where = f"{prefix}state {state}, interval {interval} [{start:.6g}, {end:.6g}]"
+        where = f"{prefix}{item}, interval {interval} [{start:.6g}, {end:.6g}]"
     error = worst_phase.max_error if worst_phase is not None else 0.0
-    return Accuracy(max_error=error, tolerance=tolerance, worst=where)
+    errors: dict[str, float] = {}
+    for phase in phases:
+        for kind, value in phase.by_kind().items():
+            errors[kind] = max(errors.get(kind, 0.0), value)
+    return Accuracy(max_error=error, tolerance=tolerance, worst=where, errors=errors,
+                    objective_estimate=estimate)  # fmt: skip
+
+
+def _with_change(solution: Solution, previous: float | None) -> Accuracy:
+    """The solution's accuracy with the objective's relative change since the previous mesh
+    (an estimate of the objective's own error, part of what must meet the tolerance)."""
+    accuracy = solution.accuracy
+    assert accuracy is not None
+    objective = solution.objective_value
+    if previous is None or not (math.isfinite(previous) and math.isfinite(objective)):
+        return accuracy
+    change = abs(objective - previous) / max(1.0, abs(objective))
+    errors = {**accuracy.errors, "objective": change}
+    worst = accuracy.worst
+    if change > accuracy.max_error:
+        worst = "the objective's change since the previous mesh"
+    return dataclasses.replace(accuracy, max_error=max(accuracy.max_error, change), worst=worst,
+                               errors=errors, objective_change=change)  # fmt: skip
+
+
+def _advice(accuracy: Accuracy) -> str:
+    """What to do about the errors that are over the tolerance."""
+    over = accuracy.over
+    if set(over) <= {"bounds", "path"}:
+        return ("a control or path constraint leaves its bounds between the nodes, as where a "
+                "control switches inside an interval: raise max_refinements, or start from a "
+                "finer mesh")  # fmt: skip
+    if "integral" in over:
+        return ("the NLP's quadrature of an integral disagrees with a finer rule (controls that "
+                "oscillate between the nodes): try points=Gauss(n), a finer first mesh, or "
+                "raise max_refinements")  # fmt: skip
+    return "raise max_refinements or the refinement's max_degree, or loosen the tolerance"
+
+
+def _max_error(phases: list[PhaseAccuracy]) -> float:
+    return max((phase.max_error for phase in phases), default=0.0)
+
+
+def _usable(status: TerminationStatus) -> bool:
+    """Whether a solve's point can be assessed and refined from: a local optimum, or one to
+    IPOPT's relaxed ('acceptable') tolerances."""
+    return status.is_success or status is TerminationStatus.ALMOST_LOCALLY_SOLVED
+
+
+def _better(error: float, solution: Solution, best: tuple[float, Solution]) -> bool:
+    """Whether a solve is a better result than the best so far: a LOCALLY_SOLVED point before an
+    ALMOST one, then the smaller error."""
+    rank = solution.termination_status.is_success
+    best_rank = best[1].termination_status.is_success
+    if rank != best_rank:
+        return rank
+    return error <= best[0]
+
+
+def _quadrature(method: Method, transcription: Transcription):  # noqa: ANN202
+    """The method's own quadrature of the integrals, as points per degree (None: the nodes)."""
+    return method.quadrature_points if method.quadrature_points(3) is not None else None
 
 
 def _step(iteration: int, meshes: list[Mesh], error: float, solution: Solution, totals: dict,

@@ -88,26 +88,61 @@ class Trajectory(ABC):
 class Accuracy:
     """The accuracy a solver measured for its solution, and whether it met the tolerance.
 
-    ``max_error`` is the solver's own measure (for Interesso: the integrated dynamics residual
-    per interval and state, relative to the state's scale); ``worst`` says where it is largest.
+    ``max_error`` is the largest of the solver's measures; ``errors`` gives each by name (for
+    Interesso: ``dynamics``, the integrated residual relative to each state's scale;
+    ``integral``, the integrals on a finer rule against the NLP's quadrature; ``bounds`` and
+    ``path``, bounds and path constraints between the nodes; ``objective``, the objective's
+    change since the previous mesh); ``worst`` says where the largest is.
+    ``objective_estimate`` is the objective with its integrals on the finer rule and
+    ``objective_change`` its relative change since the previous mesh (None when unknown).
+    "Met" means every error is within the tolerance.
 
     >>> print(Accuracy(max_error=3e-7, tolerance=1e-6, worst="x on [0, 0.1]"))
     3.0e-07 (tolerance 1e-06: met), largest for x on [0, 0.1]
+    >>> print(Accuracy(2e-3, 1e-6, "integral(u ** 2), interval 3", {"dynamics": 1e-9,
+    ...                                                            "integral": 2e-3}))
+    2.0e-03 (tolerance 1e-06: NOT met: integral 2.0e-03), largest for integral(u ** 2), interval 3
     """
 
     max_error: float
     tolerance: float | None = None
     worst: str = ""
+    errors: dict[str, float] = field(default_factory=dict)
+    objective_estimate: float | None = None
+    objective_change: float | None = None
 
     @property
     def met(self) -> bool | None:
         """Whether the tolerance holds (None when no tolerance was asked for)."""
         return None if self.tolerance is None else bool(self.max_error <= self.tolerance)
 
+    @property
+    def over(self) -> dict[str, float]:
+        """The errors above the tolerance, by name (empty when met or with no tolerance).
+
+        >>> Accuracy(2e-3, 1e-6, errors={"dynamics": 1e-9, "integral": 2e-3}).over
+        {'integral': 0.002}
+        """
+        if self.tolerance is None:
+            return {}
+        return {name: value for name, value in self.errors.items() if not value <= self.tolerance}
+
+    def describe_errors(self) -> str:
+        """Each error by name, as one line.
+
+        >>> Accuracy(2e-3, 1e-6, errors={"dynamics": 1e-9, "integral": 2e-3}).describe_errors()
+        'dynamics 1.0e-09, integral 2.0e-03'
+        """
+        return ", ".join(f"{name} {value:.1e}" for name, value in self.errors.items())
+
     def __str__(self) -> str:
         text = f"{self.max_error:.1e}"
         if self.tolerance is not None:
-            text += f" (tolerance {self.tolerance:g}: {'met' if self.met else 'NOT met'})"
+            verdict = "met" if self.met else "NOT met"
+            over = self.over
+            if over:
+                verdict += ": " + ", ".join(f"{name} {value:.1e}" for name, value in over.items())
+            text += f" (tolerance {self.tolerance:g}: {verdict})"
         return text + (f", largest for {self.worst}" if self.worst else "")
 
 
@@ -178,7 +213,7 @@ class SolveSummary:
         if self.primal_status is not ResultStatus.NO_SOLUTION:
             rows.append(("result", str(self.primal_status)))
         if not math.isnan(self.objective):
-            rows.append(("objective", f"{self.objective:.10g}"))
+            rows.append(("objective", self._objective_text()))
         for name, (t0, tf) in self.phase_times.items():
             rows.append((f"phase {name}", f"[{t0:.10g}, {tf:.10g}]"))
         for name, mesh in self.mesh.items():
@@ -187,6 +222,8 @@ class SolveSummary:
             rows.append(("NLP size", f"{self.variables} variables, {self.constraints} constraints"))
         if self.accuracy is not None:
             rows.append(("accuracy", str(self.accuracy)))
+            if len(self.accuracy.errors) > 1:
+                rows.append(("errors", self.accuracy.describe_errors()))
         if self.iterations:
             rows.append(("iterations", str(self.iterations)))
         if self.build_time or self.solve_time:
@@ -194,6 +231,19 @@ class SolveSummary:
         rows.extend(("violated", str(violation)) for violation in self.violations)
         rows.extend(("note", note) for note in self.notes)
         return rows
+
+    def _objective_text(self) -> str:
+        """The objective, and beside it the assessment's estimate of its own error."""
+        text = f"{self.objective:.10g}"
+        accuracy = self.accuracy
+        if accuracy is None:
+            return text
+        notes = []
+        if accuracy.objective_estimate is not None:
+            notes.append(f"{accuracy.objective_estimate:.10g} on the finer rule")
+        if accuracy.objective_change is not None:
+            notes.append(f"changed {accuracy.objective_change:.1e} since the previous mesh")
+        return text + (f" ({'; '.join(notes)})" if notes else "")
 
     def _repr_html_(self) -> str:
         """The summary as an HTML table, which notebooks show.

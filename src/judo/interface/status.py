@@ -41,8 +41,18 @@ class TerminationStatus(Enum):
         "The iteration limit was reached. Try increasing `max_iter` in the solver options, "
         "or a better warm start."
     )
+    OTHER_LIMIT = (
+        "A limit other than iterations or time stopped the solve: for Interesso, mesh "
+        "refinement ended (max_refinements, max_degree, or the error stopped falling) before "
+        "the assessed accuracy met the tolerance. The summary names the error that is over and "
+        "where; raise max_refinements or max_degree, start from a finer mesh, or loosen the "
+        "tolerance."
+    )
     TIME_LIMIT = "The time limit was reached. Try increasing `max_wall_time` or `max_cpu_time`."
-    NORM_LIMIT = "The iterates diverged (their norm grew without bound). Add bounds."
+    NORM_LIMIT = (
+        "The iterates diverged (their norm grew without bound): the objective is probably "
+        "unbounded. Bound the variables it drives, or check the objective's sense."
+    )
     SLOW_PROGRESS = "The solver stopped making progress."
     NUMERICAL_ERROR = (
         "The solver met a numerical difficulty (NaN or Inf, or a failed step computation). "

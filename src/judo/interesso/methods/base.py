@@ -108,6 +108,12 @@ class Method(ABC):
         """The NLP's objective from the user's (already signed to be minimised) and the terms."""
         return user
 
+    def quadrature_points(self, degree: int) -> int | None:
+        """Gauss points per interval of degree n of the method's own quadrature of the
+        integrals, or None for the quadrature at the collocation nodes (what ``integrals``
+        returning None means); the assessment compares it with a finer rule."""
+        return None
+
     def assessment_points(self, degree: int) -> int:
         """Gauss points in an interval of degree n for the assessment (finer than solving)."""
         return 2 * degree + 3

@@ -257,6 +257,9 @@ class IntegratedResiduals(Method):
             return terms
         return user
 
+    def quadrature_points(self, degree: int) -> int | None:
+        return self.points(degree)
+
     def assessment_points(self, degree: int) -> int:
         return max(2 * degree + 3, self.points(degree) + 3)
 

@@ -87,7 +87,17 @@ def transcribe(
         terms = terms + term
     nlp = builder.finish(method.objective(sign * objective, terms))
     nlp.user_objective = sign * objective
-    return nlp, builder.transcription()
+    inverse = builder.transcription()
+    # The objective as a function of the NLP point and of its integrals' values, so that the
+    # assessment can evaluate it with the integrals on a finer rule.
+    free = casadi.MX.sym("I", len(integrals))
+    with_integrals = boundary.function(*boundary_args, statics, free)[0]
+    inverse.integrals = integrals
+    inverse.objective_of_integrals = casadi.Function(
+        "objective_of_integrals", [*builder.variables, free], [with_integrals]
+    )
+    inverse.variable_sizes = [symbol.numel() for symbol in builder.variables]
+    return nlp, inverse
 
 
 class _Builder:

@@ -158,6 +158,24 @@ class Transcription:
     sense: ObjectiveSense
     rows: list[RowBlock] = field(default_factory=list)  # what each constraint row is
     columns: list[RowBlock] = field(default_factory=list)  # what each variable is
+    integrals: list = field(default_factory=list)  # the problem's Integral nodes, in NLP order
+    objective_of_integrals: casadi.Function | None = None  # (variables..., I) -> objective
+    variable_sizes: list[int] = field(default_factory=list)
+
+    def objective_with(self, z: np.ndarray, values: dict[int, float]) -> float | None:
+        """The user's objective at ``z`` with the integrals replaced by ``values`` (by the id
+        of each Integral node; the others keep their NLP values), or None if unknown.
+
+        >>> Transcription([], [], slice(0, 0), np.ones(0), ObjectiveSense.MIN).objective_with(
+        ...     np.zeros(0), {}) is None
+        True
+        """
+        if self.objective_of_integrals is None or any(id(n) not in values for n in self.integrals):
+            return None
+        sizes = self.variable_sizes
+        parts = np.split(np.asarray(z, dtype=float), np.cumsum(sizes)[:-1]) if sizes else []
+        integrals = np.array([values[id(node)] for node in self.integrals])
+        return float(self.objective_of_integrals(*parts, integrals))  # in the user's sense
 
     def spans(self, z: np.ndarray) -> dict[int, tuple[float, float]]:
         """Each phase's initial and final times at ``z``, by phase index.
