@@ -79,7 +79,7 @@ def test_plot_accuracy_shows_errors_per_state_and_every_mesh(cart_pole) -> None:
     top, bottom = figure.axes
     assert top.get_yscale() == "log"
     legend = [text.get_text() for text in top.get_legend().get_texts()]
-    assert legend == ["r", "nu", "theta", "omega", "tolerance"]
+    assert legend == ["r", "nu", "theta", "omega", "integral(u ** 2.0)", "tolerance"]
     steps = dop.summary().refinement
     assert len(bottom.get_lines()) == len(steps)  # one row of interval ticks per iteration
     last = bottom.get_lines()[-1].get_xdata()

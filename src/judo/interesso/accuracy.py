@@ -23,8 +23,10 @@ error are measured on the same points, each per interval, named in the summary a
   ``max(1, |I|)``, is at most the largest interval error. (Controls that oscillate between
   the nodes, unseen by the dynamics of ``x' = u``, are seen here: the quadrature of the
   curve's length under-measures it.)
-- ``bounds``: how far a control leaves its bounds between the nodes, relative to
-  ``1 + max |u|``.
+- controls leave their bounds between the nodes (a polynomial through nodes at a bound
+  overshoots it): they are applied clipped to their bounds, so that an overshoot counts through
+  the dynamics residual, the integrals and the path constraints; the largest overshoot of each
+  control, relative to ``1 + max |u|``, is reported beside them (``overshoot``).
 - ``path``: how far a path constraint is violated between the nodes, relative to
   ``max(1, |bound|)``.
 
@@ -78,8 +80,9 @@ class PhaseAccuracy:
     scale: np.ndarray | None = None  # 1 + max |x_i| of each state
     others: tuple[str, ...] = ()  # the other measured quantities, by name
     other_errors: np.ndarray | None = None  # (intervals, others)
-    kinds: tuple[str, ...] = ()  # each other quantity's kind: "integral", "bounds", "path"
+    kinds: tuple[str, ...] = ()  # each other quantity's kind: "integral" or "path"
     integrals: dict = field(default_factory=dict)  # id(Integral) -> (fine, NLP) values
+    overshoot: dict = field(default_factory=dict)  # control name -> largest relative overshoot
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -152,7 +155,11 @@ def assess_phase(
     states = phase_map.state_values(z)
     controls = phase_map.control_values(z)
     x = (rule.state @ states.T).T if states.size else np.zeros((0, rule.tau.size))
-    u = (rule.control @ controls.T).T if controls.size else np.zeros((0, rule.tau.size))
+    u_polynomial = (rule.control @ controls.T).T if controls.size else np.zeros((0, rule.tau.size))
+    # A control polynomial that leaves its bounds between the nodes is applied clipped to them,
+    # as an actuator would: its overshoot then counts through the dynamics, the integrals and
+    # the path constraints, in their own units.
+    u = _clipped(problem, phase_map.controls, u_polynomial)
     times = t0 + duration * rule.tau
     dynamics, path, integrands = _evaluate(phase_map, x, u, times, statics)
     errors = np.zeros((grid.mesh.intervals, len(names)))
@@ -181,16 +188,13 @@ def assess_phase(
         others.append(f"integral({node.argument})")
         kinds.append("integral")
         integral_values[id(node)] = (float(fine[:, k].sum()), float(nlp[:, k].sum()))
+    overshoot = {}
     if controls.size:
         control_scale = 1.0 + np.max(np.abs(controls), axis=1)
-        overshoot = _bound_violations(problem, phase_map.controls, u, rule, control_scale,
-                                      grid.mesh.intervals)  # fmt: skip
-        for row, index in enumerate(phase_map.controls):
-            variable = problem.variables[index]
-            if math.isfinite(variable.lower) or math.isfinite(variable.upper):
-                columns.append(overshoot[:, row])
-                others.append(f"bounds of {variable.name}")
-                kinds.append("bounds")
+        excess = _bound_violations(problem, phase_map.controls, u_polynomial, rule,
+                                   control_scale, grid.mesh.intervals)  # fmt: skip
+        overshoot = {problem.variables[index].name: float(excess[:, row].max())
+                     for row, index in enumerate(phase_map.controls)}  # fmt: skip
     for row, position in enumerate(phase_map.functions.path):
         constraint = problem.constraints[position]
         columns.append(_path_violation(constraint.set.bounds(), path[row], rule,
@@ -202,7 +206,13 @@ def assess_phase(
     )
     other_errors = np.where(np.isnan(other_errors), np.inf, other_errors)
     return PhaseAccuracy(phase_name, names, edges, errors, scale, tuple(others), other_errors,
-                         tuple(kinds), integral_values)  # fmt: skip
+                         tuple(kinds), integral_values, overshoot)  # fmt: skip
+
+
+def _clipped(problem: Problem, indices: list[int], values: np.ndarray) -> np.ndarray:
+    lower = np.array([problem.variables[i].lower for i in indices]).reshape(-1, 1)
+    upper = np.array([problem.variables[i].upper for i in indices]).reshape(-1, 1)
+    return np.clip(values, lower, upper)
 
 
 def _phase_name(problem: Problem, phase_map: PhaseMap) -> str:

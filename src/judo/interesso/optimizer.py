@@ -432,12 +432,18 @@ class Optimizer(AbstractOptimizer):
 
         The assessed residual cannot fall below what the NLP solver leaves in the defects, so
         for a tolerance finer than 1e-6 IPOPT's ``tol`` is set to 1e-2 times it (unless given).
+        With scaling, an iterate beyond 1e10 (scaled) ends the solve as NORM_LIMIT: unbounded.
         """
         options = dict(self.solver_options)
         if self.verbose and self.solver == "ipopt":
             options = {"print_level": 5, "sb": "no", **options}
         if self.solver == "ipopt" and self.tolerance is not None and "tol" not in options:
             options["tol"] = min(1e-8, 1e-2 * self.tolerance)
+        if self.solver == "ipopt" and self.scaling:
+            # Scaled variables are of order one: an iterate 1e10 times its scale is diverging,
+            # which is how an unbounded objective shows (in a few dozen iterations, where
+            # IPOPT's default of 1e20 took 3000 iterations to say only ITERATION_LIMIT).
+            options.setdefault("diverging_iterates_tol", 1e10)
         return options
 
     def _finish(self, problem: Problem, solution: Solution, steps: list[RefinementStep],
@@ -596,8 +602,10 @@ def _accuracy(phases: list[PhaseAccuracy], tolerance: float | None,
     for phase in phases:
         for kind, value in phase.by_kind().items():
             errors[kind] = max(errors.get(kind, 0.0), value)
+    overshoot = {name: value for phase in phases for name, value in phase.overshoot.items()
+                 if value > 0.0}  # fmt: skip
     return Accuracy(max_error=error, tolerance=tolerance, worst=where, errors=errors,
-                    objective_estimate=estimate)  # fmt: skip
+                    objective_estimate=estimate, overshoot=overshoot)  # fmt: skip
 
 
 def _with_change(solution: Solution, previous: float | None) -> Accuracy:
@@ -620,9 +628,9 @@ def _with_change(solution: Solution, previous: float | None) -> Accuracy:
 def _advice(accuracy: Accuracy) -> str:
     """What to do about the errors that are over the tolerance."""
     over = accuracy.over
-    if set(over) <= {"bounds", "path"}:
-        return ("a control or path constraint leaves its bounds between the nodes, as where a "
-                "control switches inside an interval: raise max_refinements, or start from a "
+    if set(over) <= {"path"}:
+        return ("a path constraint is violated between the nodes, as where a constraint "
+                "becomes active inside an interval: raise max_refinements, or start from a "
                 "finer mesh")  # fmt: skip
     if "integral" in over:
         return ("the NLP's quadrature of an integral disagrees with a finer rule (controls that "

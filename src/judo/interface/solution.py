@@ -94,7 +94,9 @@ class Accuracy:
     ``path``, bounds and path constraints between the nodes; ``objective``, the objective's
     change since the previous mesh); ``worst`` says where the largest is.
     ``objective_estimate`` is the objective with its integrals on the finer rule and
-    ``objective_change`` its relative change since the previous mesh (None when unknown).
+    ``objective_change`` its relative change since the previous mesh (None when unknown);
+    ``overshoot`` how far each control leaves its bounds between the nodes, relative to its
+    scale (the assessment applies it clipped, so it counts through the errors above).
     "Met" means every error is within the tolerance.
 
     >>> print(Accuracy(max_error=3e-7, tolerance=1e-6, worst="x on [0, 0.1]"))
@@ -110,6 +112,7 @@ class Accuracy:
     errors: dict[str, float] = field(default_factory=dict)
     objective_estimate: float | None = None
     objective_change: float | None = None
+    overshoot: dict[str, float] = field(default_factory=dict)  # control -> between the nodes
 
     @property
     def met(self) -> bool | None:
@@ -224,6 +227,11 @@ class SolveSummary:
             rows.append(("accuracy", str(self.accuracy)))
             if len(self.accuracy.errors) > 1:
                 rows.append(("errors", self.accuracy.describe_errors()))
+            tolerance = self.accuracy.tolerance or 0.0
+            beyond = {k: v for k, v in self.accuracy.overshoot.items() if v > tolerance}
+            if beyond:
+                rows.append(("overshoot", ", ".join(f"{name} {value:.1e} between the nodes"
+                                                      for name, value in beyond.items())))
         if self.iterations:
             rows.append(("iterations", str(self.iterations)))
         if self.build_time or self.solve_time:
