@@ -10,8 +10,8 @@ from judo import DynModel, Verification, derivative, final, initial, verify
 from judo.interface.errors import InvalidOption, NoSolution, OptimizeNotCalled
 from judo.interface.optimizer import AbstractOptimizer
 from judo.interface.solution import Solution
-from judo.interface.status import TerminationStatus
-from judo.interface.testing import MockOptimizer
+from judo.interface.status import ResultStatus, TerminationStatus
+from judo.interface.testing import FunctionTrajectory, MockOptimizer
 from judo.model.verify import StateDeviation
 
 
@@ -120,11 +120,15 @@ def test_the_table_names_the_states_and_concludes() -> None:
     model.optimize()
     text = str(model.verify())
     lines = text.splitlines()
-    assert "max deviation" in lines[1] and "relative final" in lines[1]
+    assert lines[0].startswith("judo re-simulation (DOP853, rtol 1e-10 and 1e-12, atol 1e-10")
+    assert "local max" in lines[1] and "max deviation" in lines[1] and "relative final" in lines[1]
     assert any(line.split()[:2] == ["t", "altitude"] for line in lines)
     assert any(line.split()[:2] == ["t", "speed"] for line in lines)
-    assert lines[-1] == "largest deviation: altitude 1.5e-01 (7.7e-02 relative) at t = 0.69"
-    assert len({len(line) for line in lines[1:-1]}) == 1  # the table's rows are aligned
+    # One interval (the mock has no mesh), so the local check and the drift agree.
+    assert lines[-3] == "largest deviation: altitude 1.5e-01 (7.7e-02 relative) at t = 0.69"
+    assert lines[-2].startswith("largest in one interval: altitude 7.7e-02 relative at t = 0.69")
+    assert lines[-1].endswith("both checks conclusive")
+    assert len({len(line) for line in lines[1:-3]}) == 1  # the table's rows are aligned
 
 
 def test_reading_before_optimize_raises() -> None:
@@ -228,3 +232,112 @@ def test_evaluation_is_fast() -> None:
     start = time.perf_counter()
     model.verify()
     assert time.perf_counter() - start < 0.5
+
+
+class Piecewise(FunctionTrajectory):
+    """A trajectory made of pieces on a mesh, which says where its pieces meet (``edges``)."""
+
+    def __init__(self, edges, pieces) -> None:  # noqa: ANN001
+        self.edges = np.asarray(edges, dtype=float)
+        self.pieces = pieces  # one function of time per interval
+
+        def value(t):  # noqa: ANN001, ANN202
+            # Right-continuous, as Interesso's are: at a boundary, the later interval's value.
+            k = np.clip(np.searchsorted(self.edges, t, side="right") - 1, 0, len(pieces) - 1)
+            return np.choose(k, [np.broadcast_to(piece(t), np.shape(t)) for piece in pieces])
+
+        super().__init__(value, float(self.edges[0]), float(self.edges[-1]))
+
+
+class Given(AbstractOptimizer):
+    """An optimizer that returns the trajectories it is given, by variable name."""
+
+    def __init__(self, trajectories: dict) -> None:
+        self.trajectories = trajectories
+
+    def optimize(self, problem):  # noqa: ANN001, ANN201
+        found = {v.index: self.trajectories[v.name] for v in problem.variables}
+        return Solution(
+            TerminationStatus.LOCALLY_SOLVED,
+            ResultStatus.FEASIBLE_POINT,
+            phase_initial=[0.0],
+            phase_final=[2.0],
+            trajectories=found,
+        )
+
+
+EDGES = [0.0, 0.3, 1.0, 1.2, 2.0]
+
+
+def given(trajectories: dict, rhs):  # noqa: ANN001, ANN201
+    """A model x' = rhs(x, u) on [0, 2] 'solved' as the given trajectories."""
+    model = DynModel(Given(trajectories))
+    t = model.phase("t")
+    model.constraint(initial(t) == 0)
+    model.constraint(final(t) == 2)
+    x = model.variable("x", defined_on=t)
+    u = model.variable("u", defined_on=t)
+    model.constraint(derivative(x) == rhs(x, u))
+    model.optimize()
+    return model
+
+
+def test_controls_that_jump_at_the_mesh_edges_verify_to_rounding() -> None:
+    # x' = u, u piecewise constant, x its exact integral: the solution is exact, and an
+    # integration across the jumps would not see that (one solve_ivp call reported 2.7e-7).
+    levels = [1.0, -2.0, 3.0, 0.5]
+    starts = np.concatenate([[0.0], np.cumsum(np.diff(EDGES) * levels)])
+    u = Piecewise(EDGES, [lambda t, c=c: c + 0 * t for c in levels])
+    x = Piecewise(EDGES, [lambda t, k=k: starts[k] + levels[k] * (t - EDGES[k])
+                          for k in range(4)])  # fmt: skip
+    check = given({"x": x, "u": u}, lambda x, u: u).verify()
+    assert check.success and check.intervals == 4
+    assert check.max_local_deviation < 1e-13
+    assert check.max_relative_deviation < 1e-13
+
+
+def test_the_drift_adds_up_what_the_local_check_sees_interval_by_interval() -> None:
+    # x' = 1 "solved" as t + 0.1 k on interval k: each interval is exact from its own start,
+    # but every boundary jumps by 0.1. The local check sees one jump (at an interval's end);
+    # the simulation carries on without the jumps, so the drift is the sum of all of them.
+    x = Piecewise(EDGES, [lambda t, k=k: t + 0.1 * k for k in range(4)])
+    u = Piecewise(EDGES, [lambda t: 0 * t] * 4)
+    check = given({"x": x, "u": u}, lambda x, u: 1 + u).verify()
+    (row,) = check.rows
+    scale = 1 + 2.0 + 0.3
+    assert row.scale == pytest.approx(scale)
+    assert row.local_relative_max == pytest.approx(0.1 / scale, rel=1e-9)
+    assert row.local_relative_end == pytest.approx(0.1 / scale, rel=1e-9)
+    assert row.local_relative_final < 1e-12  # the last interval has no jump after it
+    assert row.max_deviation == pytest.approx(0.3, rel=1e-9)
+    assert row.final_deviation == pytest.approx(0.3, rel=1e-9)
+    assert row.at_time >= 1.2  # the third jump is seen from the third boundary on
+
+
+def test_the_integrators_own_error_is_measured() -> None:
+    # Off exp(-t) by 1e-6 sin(20 t) exp(-t): at most 9.2e-7 (near t = pi / 40), on the scale 2.
+    model = decay(lambda time: np.exp(-time) * (1 + 1e-6 * np.sin(20 * time)))
+    tight, loose = model.verify(), model.verify(rtol=1e-4, atol=1e-4)
+    expected = 1e-6 * math.exp(-math.pi / 40) / 2
+    assert tight.max_local_deviation == pytest.approx(expected, rel=0.01)
+    assert 0 < tight.max_integrator_error < 1e-9 and tight.conclusive
+    assert tight.conclusion().endswith("both checks conclusive")
+    # At 1e-4 the integrator's own error is as large as the deviation: the check says so.
+    assert loose.max_integrator_error > loose.max_local_deviation / 10
+    assert not loose.conclusive
+    assert "the local check is inconclusive below" in loose.conclusion()
+
+
+def test_a_stiff_problem_is_verified_by_an_implicit_method() -> None:
+    # x' = -1000 (x - cos t): the solution follows cos t closely; DOP853 would need
+    # thousands of steps for stability, Radau a few.
+    model, t = phase_model()
+    x = model.variable("x", defined_on=t, start=lambda time: np.cos(time))
+    model.constraint(derivative(x) == -1000 * (x - np.cos(t)))
+    model.optimize()
+    started = time.perf_counter()
+    check = model.verify(method="Radau")
+    assert time.perf_counter() - started < 2.0
+    assert check.success
+    # x = cos t is off by the lag sin(t) / 1000 once the fast mode has decayed: 1e-3 at pi / 2.
+    assert check.max_relative_deviation == pytest.approx(1e-3 / 2, rel=0.01)

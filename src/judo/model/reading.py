@@ -294,7 +294,7 @@ class Results:
     def verify(
         self,
         rtol: float = 1e-10,
-        atol: float = 1e-12,
+        atol: float = 1e-10,
         method: str = "DOP853",
         samples: int = 200,
     ) -> Verification:
