@@ -1,0 +1,236 @@
+"""Solve library problems with interesso and judge each answer against its verified optimum.
+
+A row is PASS when the solve ended LOCALLY_SOLVED, its assessed accuracy met the problem's
+tolerance, and the objective is within 10 times that tolerance of the optimum (relative to
+``max(1, |optimum|)``). A solve that claims all of that yet misses the optimum is the worst
+defect a solver can have and is flagged as a FALSE CERTIFICATE; any other miss is a FAIL, and
+an exception while building or solving is an ERROR (the run goes on).
+
+>>> from judo.problems import problem
+>>> row = solve_row(problem("lqr_scalar"))
+>>> row.verdict, row.status
+('PASS', 'LOCALLY_SOLVED')
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from judo.problems._library import LibraryProblem
+
+__all__ = ["Row", "solve_row", "select", "format_table", "main", "VERDICTS"]
+
+VERDICTS = ("PASS", "FAIL", "FALSE CERTIFICATE", "ERROR")
+POINTS = ("radau", "lobatto", "gauss")
+
+
+@dataclass(frozen=True)
+class Row:
+    """The outcome of one problem's solve.
+
+    Attributes:
+        name: the problem's name.
+        optimum: its verified optimum.
+        objective: judo's objective (nan when there is none).
+        error: ``|objective - optimum| / max(1, |optimum|)`` (nan without an objective).
+        tolerance: the problem's tolerance.
+        accuracy: the solver's assessed accuracy (``summary().accuracy.max_error``; nan if none).
+        met: whether that accuracy met the tolerance (None when not assessed).
+        status: the termination status's name (``"ERROR"`` after an exception).
+        seconds: the wall time of build and solve.
+        verdict: one of :data:`VERDICTS`.
+        message: the exception's last line for an ERROR, else empty.
+
+    >>> Row("p", 1.0, 1.0, 0.0, 1e-6, 1e-8, True, "LOCALLY_SOLVED", 0.1, "PASS").passed
+    True
+    """
+
+    name: str
+    optimum: float
+    objective: float
+    error: float
+    tolerance: float
+    accuracy: float
+    met: bool | None
+    status: str
+    seconds: float
+    verdict: str
+    message: str = ""
+
+    @property
+    def passed(self) -> bool:
+        """Whether the verdict is PASS.
+
+        >>> Row("p", 1.0, 2.0, 1.0, 1e-6, 1e-8, True, "LOCALLY_SOLVED", 0.1,
+        ...     "FALSE CERTIFICATE").passed
+        False
+        """
+        return self.verdict == "PASS"
+
+
+def _verdict(status: str, met: bool | None, error: float, tolerance: float) -> str:
+    certified = status == "LOCALLY_SOLVED" and met is True
+    if not certified:
+        return "FAIL"
+    # A nan error (no objective) under a certificate is as false as a wrong one.
+    return "PASS" if error <= 10 * tolerance else "FALSE CERTIFICATE"
+
+
+def optimizer_options(problem: LibraryProblem, points: str | None = None,
+                      degree: int | None = None, intervals: int | None = None) -> dict[str, Any]:
+    """The ``interesso.Optimizer`` options of a run: the problem's tolerance and options, then
+    the points (degree 4 by default, the solver's own), degree and first mesh asked for.
+
+    >>> from judo.problems import problem
+    >>> optimizer_options(problem("lqr_scalar"), "gauss", 3, 10)
+    {'tolerance': 1e-06, 'points': Gauss(3), 'intervals': 10}
+    """
+    from judo import interesso
+
+    options: dict[str, Any] = {"tolerance": problem.tolerance, **problem.options}
+    if points is not None or degree is not None:
+        family = {"radau": interesso.Radau, "lobatto": interesso.Lobatto,
+                  "gauss": interesso.Gauss}[points or "radau"]  # fmt: skip
+        options["points"] = family(4 if degree is None else degree)
+    if intervals is not None:
+        options["intervals"] = intervals
+    return options
+
+
+def solve_row(problem: LibraryProblem, points: str | None = None, degree: int | None = None,
+              intervals: int | None = None) -> Row:
+    """Build a fresh model of ``problem``, solve it with ``interesso.Optimizer`` and judge it.
+
+    Never raises for the problem's sake: an exception gives an ERROR row.
+
+    >>> from judo.problems import problem
+    >>> row = solve_row(problem("min_energy_double_integrator"), "lobatto", 3, 10)
+    >>> row.verdict, round(row.objective, 6)
+    ('PASS', 12.0)
+    """
+    from judo import interesso
+
+    start = time.perf_counter()
+    try:
+        dop = problem.build(interesso.Optimizer(**optimizer_options(problem, points, degree,
+                                                                    intervals)))  # fmt: skip
+        dop.optimize()
+        status = dop.termination_status().name
+        summary = dop.summary()
+        try:
+            objective = float(dop.objective_value())
+        except Exception:  # no primal solution: judge it as a missing objective
+            objective = math.nan
+        accuracy = summary.accuracy
+        max_error = math.nan if accuracy is None else float(accuracy.max_error)
+        met = None if accuracy is None else accuracy.met
+    except Exception as error:  # noqa: BLE001  (one problem's failure must not stop the run)
+        text = f"{type(error).__name__}: {error}".splitlines()[0][:200]
+        return Row(problem.name, problem.optimum, math.nan, math.nan, problem.tolerance,
+                   math.nan, None, "ERROR", time.perf_counter() - start, "ERROR", text)
+    error = problem.relative_error(objective) if math.isfinite(objective) else math.nan
+    return Row(problem.name, problem.optimum, objective, error, problem.tolerance, max_error,
+               met, status, time.perf_counter() - start,
+               _verdict(status, met, error, problem.tolerance))  # fmt: skip
+
+
+def select(problems: Iterable[LibraryProblem], fast: bool = False, held_out: bool = False,
+           tuning: bool = False, only: Sequence[str] | None = None) -> list[LibraryProblem]:
+    """The problems of a run: ``fast`` ones only, the ``held_out`` or the ``tuning`` set (the
+    others), or the named ones (``only``, in their library order; an unknown name is an error).
+
+    >>> from judo.problems import PROBLEMS
+    >>> [p.name for p in select(PROBLEMS, only=["dido", "lqr_scalar"])]
+    ['lqr_scalar', 'dido']
+    >>> all(p.held_out for p in select(PROBLEMS, held_out=True))
+    True
+    """
+    problems = list(problems)
+    if only:
+        unknown = set(only) - {p.name for p in problems}
+        if unknown:
+            raise KeyError(f"no library problem {sorted(unknown)}")
+        problems = [p for p in problems if p.name in set(only)]
+    if fast:
+        problems = [p for p in problems if p.fast]
+    if held_out:
+        problems = [p for p in problems if p.held_out]
+    if tuning:
+        problems = [p for p in problems if not p.held_out]
+    return problems
+
+
+def _number(value: float, spec: str) -> str:
+    return "-" if value is None or (isinstance(value, float) and math.isnan(value)) \
+        else format(value, spec)  # fmt: skip
+
+
+def format_table(rows: Sequence[Row]) -> str:
+    """One line per row, then the totals.
+
+    >>> print(format_table([Row("p", 1.0, 1.0, 0.0, 1e-6, 1e-8, True, "LOCALLY_SOLVED", 0.1,
+    ...                         "PASS")]))  # doctest: +NORMALIZE_WHITESPACE
+    problem  optimum  objective  rel.error  accuracy  met  status  time  verdict
+    p  1  1  0.0e+00  1.0e-08  yes  LOCALLY_SOLVED  0.1s  PASS
+    1 problems: 1 PASS, 0 FAIL, 0 FALSE CERTIFICATE, 0 ERROR in 0.1 s
+    """
+    header = ("problem", "optimum", "objective", "rel.error", "accuracy", "met", "status",
+              "time", "verdict")  # fmt: skip
+    lines = [header]
+    for row in rows:
+        met = {True: "yes", False: "no", None: "-"}[row.met]
+        verdict = row.verdict + (f" ({row.message})" if row.message else "")
+        lines.append((row.name, _number(row.optimum, ".10g"), _number(row.objective, ".10g"),
+                      _number(row.error, ".1e"), _number(row.accuracy, ".1e"), met, row.status,
+                      f"{row.seconds:.1f}s", verdict))  # fmt: skip
+    widths = [max(len(line[i]) for line in lines) for i in range(len(header) - 1)]
+    text = ["  ".join(cell.ljust(width) for cell, width in zip(line, widths)) + "  " + line[-1]
+            for line in lines]  # fmt: skip
+    counts = ", ".join(f"{sum(r.verdict == v for r in rows)} {v}" for v in VERDICTS)
+    total = sum(row.seconds for row in rows)
+    text.append(f"{len(rows)} problems: {counts} in {total:.1f} s")
+    return "\n".join(line.rstrip() for line in text)
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="python -m judo.problems",
+        description="Solve the conformance library with interesso and judge each answer.")
+    parser.add_argument("--fast", action="store_true", help="only the problems marked fast")
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument("--held-out", action="store_true", help="only the held-out problems")
+    group.add_argument("--tuning", action="store_true", help="only the not held-out problems")
+    parser.add_argument("--only", nargs="+", metavar="NAME", help="only these problems")
+    parser.add_argument("--points", choices=POINTS, help="collocation points (default Radau)")
+    parser.add_argument("--degree", type=int, help="the points' degree (default 4)")
+    parser.add_argument("--intervals", type=int, help="intervals of the first mesh")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the library from the command line; 0 when every row passes, else 1.
+
+    >>> main(["--only", "lqr_scalar"])  # doctest: +ELLIPSIS
+    problem ...
+    lqr_scalar ... PASS
+    1 problems: 1 PASS, 0 FAIL, 0 FALSE CERTIFICATE, 0 ERROR in ...
+    0
+    """
+    from judo.problems import PROBLEMS
+
+    arguments = _parser().parse_args(argv)
+    problems = select(PROBLEMS, arguments.fast, arguments.held_out, arguments.tuning,
+                      arguments.only)  # fmt: skip
+    rows = []
+    for problem in problems:
+        rows.append(solve_row(problem, arguments.points, arguments.degree, arguments.intervals))
+    print(format_table(rows))
+    false = [row.name for row in rows if row.verdict == "FALSE CERTIFICATE"]
+    if false:
+        print(f"FALSE CERTIFICATE (solved, tolerance met, objective wrong): {', '.join(false)}")
+    return 0 if all(row.passed for row in rows) else 1
