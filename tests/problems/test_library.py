@@ -58,7 +58,8 @@ def test_closed_forms_agree_with_the_pasted_optima():
                         ("parameter_fit", smooth.fit_optimum()),
                         ("brachistochrone", free_time.brachistochrone_time(1.0, 1.0)),
                         ("energy_limited_min_time", free_time.energy_limited_time()),
-                        ("waypoint_spline", multiphase.waypoint_optimum())):
+                        ("waypoint_spline", multiphase.waypoint_optimum()),
+                        ("brachistochrone_two_phase", free_time.brachistochrone_time(1.0, 1.0))):
         assert abs(by_name[name] - value) <= 1e-9 * max(1.0, abs(value)), name
 
 

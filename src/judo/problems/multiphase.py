@@ -1,18 +1,20 @@
 """Library problems in several phases, linked by boundary constraints.
 
-Betts' three-phase Goddard rocket, Schwartz's two-phase problem and a two-phase spline through
-a waypoint with a closed form.
+Betts' three-phase Goddard rocket, Schwartz's two-phase problem, a two-phase spline through
+a waypoint and the brachistochrone split where the bead crosses x = 1/2 (both closed forms).
 
 >>> from judo.interface.testing import MockOptimizer
 >>> [problem.name for problem in PROBLEMS]
-['goddard_three_phase', 'schwartz_two_phase', 'waypoint_spline']
+['goddard_three_phase', 'schwartz_two_phase', 'waypoint_spline', 'brachistochrone_two_phase']
 >>> waypoint_optimum()
 10.125
 """
 
 from __future__ import annotations
 
-from judo import DynModel, derivative, exp, final, initial, integral
+import math
+
+from judo import DynModel, cos, derivative, exp, final, initial, integral, pi, sin
 from judo.problems._library import LibraryProblem
 
 __all__ = ["PROBLEMS", "waypoint_optimum"]
@@ -142,6 +144,42 @@ def _waypoint(optimizer: object) -> DynModel:
     return dop
 
 
+def _brachistochrone_two_phase(optimizer: object) -> DynModel:
+    gravity = 9.81
+    dop = DynModel(optimizer)
+    previous = None
+    for name, (start, end) in (("upper", (0.0, 0.4)), ("lower", (0.4, 1.0))):
+        t = dop.phase(name)
+        dop.warmstart(initial(t), start)
+        dop.warmstart(final(t), end)
+        x = dop.variable(f"x_{name}", defined_on=t)
+        y = dop.variable(f"y_{name}", defined_on=t)  # downward
+        v = dop.variable(f"v_{name}", defined_on=t)
+        theta = dop.variable(f"theta_{name}", defined_on=t, lower=0, upper=pi)
+        dop.constraint(derivative(x) == v * cos(theta))
+        dop.constraint(derivative(y) == v * sin(theta))
+        dop.constraint(derivative(v) == gravity * sin(theta))
+        dop.warmstart(x, lambda time: time)
+        dop.warmstart(y, lambda time: time)
+        dop.warmstart(v, lambda time: math.sqrt(2 * gravity) * time)
+        dop.warmstart(theta, 0.8)
+        if previous is None:
+            dop.constraint(initial(t) == 0)
+            for state in (x, y, v):
+                dop.constraint(initial(state) == 0)
+            dop.constraint(final(x) == 0.5)  # the phases meet where the bead crosses x = 1/2
+        else:
+            dop.constraint(final(previous[0]) == initial(t))  # a free, linked interior time
+            for before, after in zip(previous[1:], (x, y, v)):
+                dop.constraint(final(before) == initial(after))
+            dop.constraint(final(t) <= 10)
+            dop.constraint(final(x) == 1)
+            dop.constraint(final(y) == 1)
+        previous = (t, x, y, v)
+    dop.objective("min", final(previous[0]))
+    return dop
+
+
 PROBLEMS: list[LibraryProblem] = [
     LibraryProblem(
         name="goddard_three_phase",
@@ -172,5 +210,15 @@ PROBLEMS: list[LibraryProblem] = [
         source="least-energy double integrator through a waypoint, in two phases",
         reference="closed form: two cubics, the waypoint slope 3/4, J* = 81/8 (waypoint_optimum)",
         features=frozenset({"multi-phase", "smooth", "lagrange"}),
+    ),
+    LibraryProblem(
+        name="brachistochrone_two_phase",
+        build=_brachistochrone_two_phase,
+        # The cycloid to (1, 1) crosses x = 1/2 once, so the split does not bind: the optimum
+        # is brachistochrone_time(1, 1) of judo.problems.free_time (g = 9.81).
+        optimum=0.582895463155,
+        source="Bernoulli's brachistochrone to (1, 1) in two phases linked at x = 1/2",
+        reference="closed form: the cycloid's end angle by brentq (brachistochrone_time)",
+        features=frozenset({"multi-phase", "free-time", "smooth", "mayer"}),
     ),
 ]
