@@ -23,7 +23,7 @@ from typing import Any
 
 from judo.problems._library import LibraryProblem
 
-__all__ = ["Row", "solve_row", "select", "format_table", "main", "VERDICTS"]
+__all__ = ["Row", "solve_row", "select", "optimizer_options", "format_table", "main", "VERDICTS"]
 
 VERDICTS = ("PASS", "FAIL", "FALSE CERTIFICATE", "ERROR")
 POINTS = ("radau", "lobatto", "gauss")

@@ -300,6 +300,6 @@ PROBLEMS: list[LibraryProblem] = [
         source="Space Shuttle reentry, max crossrange: Betts (2010) section 6.1, the JuDO seed",
         reference="casadi: benchmarks/peers/opti.py",
         features=frozenset({"free-time", "mayer", "maximise", "many-state", "state-constrained"}),
-        fast=False,  # 2.1 s with today's default solver
+        # 0.7 s and 2.1 s measured on a shared 2-core machine
     ),
 ]

@@ -201,7 +201,7 @@ PROBLEMS: list[LibraryProblem] = [
         reference="casadi: benchmarks/references/schwartz.py",
         features=frozenset({"multi-phase", "path-constraint", "state-constrained", "mayer"}),
         held_out=True,
-        fast=False,  # 1.9 s measured: at the limit of the fast set
+        # 0.7 s and 1.9 s measured on a shared 2-core machine
     ),
     LibraryProblem(
         name="waypoint_spline",
