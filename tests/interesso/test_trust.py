@@ -174,3 +174,17 @@ def test_gauss_points_solve_the_hanging_chain_directly() -> None:
     dop = hanging_chain(Optimizer(points=Gauss(3)))
     assert dop.termination_status() is SOLVED
     assert abs(dop.objective_value() - CATENARY) < 1e-5 * CATENARY
+
+
+@pytest.mark.parametrize("name", ["zermelo_loose", "orbit_transfer"])
+def test_an_angle_control_stays_on_one_branch_between_the_nodes(name: str) -> None:
+    # Observed before angle controls were unwrapped: Zermelo with 0.1 <= tf <= 50 had heading
+    # nodes from -262 to 329 rad (71 s, ITERATION_LIMIT, error 1.4e-1); the orbit transfer's
+    # thrust angle jumped by turns mid-course (213 s, error 6.9e-4 NOT met). After: one solve
+    # of 90 iterations, and six solves of 46 iterations in all, both met.
+    library = problem(name)
+    dop = library.build(Optimizer())
+    dop.optimize()
+    assert dop.termination_status() is SOLVED, str(dop.summary())
+    assert library.relative_error(dop.objective_value()) < 10 * library.tolerance
+    assert dop.summary().iterations < 300

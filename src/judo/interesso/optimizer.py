@@ -22,6 +22,7 @@ from judo.interesso.diagnose import non_finite, worst_violations
 from judo.interesso.mesh import Mesh
 from judo.interesso.methods import Collocation, IntegratedResiduals, Method
 from judo.interesso.nlp import NLPResult, check_solver_options, solve_nlp
+from judo.interesso.periodic import periodic_controls, unwrap
 from judo.interesso.points import Gauss, Points, Radau
 from judo.interesso.refinement import PHRefinement, Refinement
 from judo.interesso.solution import PiecewisePolynomial
@@ -401,6 +402,7 @@ class Optimizer(AbstractOptimizer):
             # it instead of pushing it to the centre of the feasible set.
             options = {"mu_init": 1e-6, **options}
         result = solve_nlp(nlp, self.solver, options, self.expand)
+        _unwrap_angles(problem, transcription, result)
         totals["build"] += (transcribed - started) + result.build_time
         totals["solve"] += result.solve_time
         totals["iterations"] += result.iterations
@@ -637,6 +639,26 @@ def _advice(accuracy: Accuracy) -> str:
                 "oscillate between the nodes): try points=Gauss(n), a finer first mesh, or "
                 "raise max_refinements")  # fmt: skip
     return "raise max_refinements or the refinement's max_degree, or loosen the tolerance"
+
+
+def _unwrap_angles(problem: Problem, transcription: Transcription, result: NLPResult) -> None:
+    """Move the node values of every angle control (one that enters the model only through
+    sin and cos) onto one branch along its phase: the same NLP point for the model, a smooth
+    control polynomial for the trajectories, the assessment and the next warm start."""
+    angles = periodic_controls(problem)
+    if not angles or result.z is None or not np.all(np.isfinite(result.z)):
+        return
+    z = np.array(result.z, dtype=float)
+    for phase_map in transcription.phases:
+        rows = [row for row, index in enumerate(phase_map.controls) if index in angles]
+        if not rows:
+            continue
+        values = phase_map.control_values(z)
+        values[rows] = unwrap(values[rows])
+        block = z[phase_map.u_slice].reshape(values.shape, order="F")
+        block[rows] = values[rows] / phase_map.u_scale[rows, None]
+        z[phase_map.u_slice] = block.ravel(order="F")
+    result.z = z
 
 
 def _max_error(phases: list[PhaseAccuracy]) -> float:

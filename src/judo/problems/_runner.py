@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 import time
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
@@ -229,6 +230,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     rows = []
     for problem in problems:
         rows.append(solve_row(problem, arguments.points, arguments.degree, arguments.intervals))
+        row = rows[-1]
+        # One progress line per problem on stderr: a full run takes minutes.
+        print(f"{row.name}: {row.verdict}, {row.status}, error {row.error:.1e}, "
+              f"{row.seconds:.1f} s", file=sys.stderr, flush=True)
     print(format_table(rows))
     false = [row.name for row in rows if row.verdict == "FALSE CERTIFICATE"]
     if false:
