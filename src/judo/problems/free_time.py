@@ -256,8 +256,8 @@ PROBLEMS: list[LibraryProblem] = [
         source="Zermelo's problem as zermelo, with 0.1 <= tf <= 50 and the heading unbounded",
         reference="casadi: benchmarks/references/zermelo.py",
         features=frozenset({"smooth", "free-time", "mayer"}),
-        held_out=True,
-        fast=False,  # 95 s to ITERATION_LIMIT with today's default solver
+        held_out=False,  # named by the accuracy issue: known while tuning
+        fast=True,  # 0.2 s since angle controls are unwrapped (95 s, ITERATION_LIMIT, before)
     ),
     LibraryProblem(
         name="linear_tangent_steering",
@@ -276,7 +276,7 @@ PROBLEMS: list[LibraryProblem] = [
         source="rest-to-rest double integrator in least time on int u^2 <= 1.5, tf <= 1e6",
         reference="closed form: T* = (12 d^2 / E)^(1/3) = 2 (energy_limited_time)",
         features=frozenset({"smooth", "free-time", "integral-constraint", "mayer"}),
-        held_out=True,
+        held_out=False,  # named by the accuracy issue: known while tuning
     ),
     LibraryProblem(
         name="hang_glider",

@@ -346,7 +346,7 @@ PROBLEMS: list[LibraryProblem] = [
         source="Bryson & Ho (1975) section 2.5: maximum-radius orbit transfer, tf = 3.32",
         reference="casadi: benchmarks/references/orbit_transfer.py",
         features=frozenset({"smooth", "mayer", "maximise"}),
-        fast=False,  # 303 s to ITERATION_LIMIT with today's default solver
+        fast=True,  # 0.4 s since angle controls are unwrapped (303 s, ITERATION_LIMIT, before)
     ),
     LibraryProblem(
         name="parameter_fit",
