@@ -1,7 +1,267 @@
-"""Library problems: nonsmooth."""
+"""Library problems with a non-smooth optimal control: bang-bang and singular arcs.
+
+Each builder makes the model on any optimizer, with a straight-line guess, unsolved:
+
+>>> from judo.interface.testing import MockOptimizer
+>>> dop = double_integrator_min_time(MockOptimizer)
+>>> sorted(problem.name for problem in PROBLEMS)[:2]
+['catalyst_mixing', 'double_integrator_irrational_switch']
+"""
 
 from __future__ import annotations
 
+import math
+from typing import Any
+
+from judo import DynModel, derivative, final, initial, integral, log
 from judo.problems._library import LibraryProblem
 
-PROBLEMS: list[LibraryProblem] = []
+__all__ = [
+    "PROBLEMS", "double_integrator_min_time", "double_integrator_irrational_switch",
+    "moon_lander", "min_fuel_double_integrator", "singular_arc", "singular_arc_exponential",
+    "catalyst_mixing",
+]  # fmt: skip
+
+
+def _double_integrator(optimizer: Any, v0: float) -> DynModel:
+    """x'' = u, |u| <= 1, from (0, v0) to (1, 0) in least time."""
+    dop = DynModel(optimizer)
+    t = dop.phase("t")
+    dop.constraint(initial(t) == 0)
+    dop.constraint(final(t) <= 10)
+    x = dop.variable("x", defined_on=t)
+    v = dop.variable("v", defined_on=t)
+    u = dop.variable("u", defined_on=t, lower=-1, upper=1)
+    dop.constraint(derivative(x) == v)
+    dop.constraint(derivative(v) == u)
+    for condition in (initial(x) == 0, initial(v) == v0, final(x) == 1, final(v) == 0):
+        dop.constraint(condition)
+    dop.objective("min", final(t))
+    dop.warmstart(final(t), 3.0)
+    dop.warmstart(x, lambda time: time / 3.0)
+    return dop
+
+
+def double_integrator_min_time(optimizer: Any) -> DynModel:
+    """The minimum-time double integrator, rest to rest: u = +1 then -1, tf = 2.
+
+    >>> from judo.interface.testing import MockOptimizer
+    >>> double_integrator_min_time(MockOptimizer).optimize()
+    """
+    return _double_integrator(optimizer, 0.0)
+
+
+def double_integrator_irrational_switch(optimizer: Any) -> DynModel:
+    """The same from v(0) = 1: the switch at sqrt(3/2) - 1 is on no bisected mesh.
+
+    >>> from judo.interface.testing import MockOptimizer
+    >>> double_integrator_irrational_switch(MockOptimizer).optimize()
+    """
+    return _double_integrator(optimizer, 1.0)
+
+
+# Moon lander data (normalised units), as in benchmarks/references/moon_lander.py.
+_G, _EXHAUST, _THRUST = 1.5, 10.0, 3.0
+
+
+def moon_lander(optimizer: Any) -> DynModel:
+    """Meditch's soft landing with least fuel: free fall, then full thrust (max m(tf)).
+
+    >>> from judo.interface.testing import MockOptimizer
+    >>> moon_lander(MockOptimizer).optimize()
+    """
+    dop = DynModel(optimizer)
+    t = dop.phase("t")
+    dop.constraint(initial(t) == 0)
+    dop.constraint(final(t) <= 20)
+    h = dop.variable("h", defined_on=t, lower=0)
+    v = dop.variable("v", defined_on=t)
+    m = dop.variable("m", defined_on=t, lower=0.2, upper=1)
+    thrust = dop.variable("T", defined_on=t, lower=0, upper=_THRUST)
+    dop.constraint(derivative(h) == v)
+    dop.constraint(derivative(v) == -_G + thrust / m)
+    dop.constraint(derivative(m) == -thrust / _EXHAUST)
+    for condition in (initial(h) == 10, initial(v) == -2, initial(m) == 1,
+                      final(h) == 0, final(v) == 0):  # fmt: skip
+        dop.constraint(condition)
+    dop.objective("max", final(m))
+    # A straight descent over a guessed 4 s, at constant speed, burning at hover thrust.
+    dop.warmstart(final(t), 4.0)
+    dop.warmstart(h, lambda time: 10.0 - 2.5 * time)
+    dop.warmstart(v, -2.5)
+    dop.warmstart(m, lambda time: 1.0 - 0.1 * time)
+    dop.warmstart(thrust, _G)
+    return dop
+
+
+def min_fuel_double_integrator(optimizer: Any) -> DynModel:
+    """min int |u|, x'' = u, |u| <= 1, (0, 0) to (1, 0) in tf = 3: full, coast, full.
+
+    |u| is written u = up - um with up, um >= 0 and the cost int (up + um), as a modeller
+    would to keep the problem smooth.
+
+    >>> from judo.interface.testing import MockOptimizer
+    >>> min_fuel_double_integrator(MockOptimizer).optimize()
+    """
+    dop = DynModel(optimizer)
+    t = dop.phase("t")
+    dop.constraint(initial(t) == 0)
+    dop.constraint(final(t) == 3)
+    x = dop.variable("x", defined_on=t)
+    v = dop.variable("v", defined_on=t)
+    up = dop.variable("up", defined_on=t, lower=0, upper=1)
+    um = dop.variable("um", defined_on=t, lower=0, upper=1)
+    dop.constraint(up + um <= 1)  # so that |u| <= 1 whatever the split
+    dop.constraint(derivative(x) == v)
+    dop.constraint(derivative(v) == up - um)
+    for condition in (initial(x) == 0, initial(v) == 0, final(x) == 1, final(v) == 0):
+        dop.constraint(condition)
+    dop.objective("min", integral(up + um))
+    dop.warmstart(x, lambda time: time / 3.0)
+    dop.warmstart(v, 1.0 / 3.0)
+    return dop
+
+
+def singular_arc(optimizer: Any) -> DynModel:
+    """min int_0^2 x^2, x' = u, |u| <= 1, x(0) = 1: u = -1 up to t = 1, then singular u = 0.
+
+    >>> from judo.interface.testing import MockOptimizer
+    >>> singular_arc(MockOptimizer).optimize()
+    """
+    dop = DynModel(optimizer)
+    t = dop.phase("t")
+    dop.constraint(initial(t) == 0)
+    dop.constraint(final(t) == 2)
+    x = dop.variable("x", defined_on=t)
+    u = dop.variable("u", defined_on=t, lower=-1, upper=1)
+    dop.constraint(derivative(x) == u)
+    dop.constraint(initial(x) == 1)
+    dop.objective("min", integral(x**2))
+    dop.warmstart(x, lambda time: 1.0 - time / 2.0)
+    return dop
+
+
+def singular_arc_exponential(optimizer: Any) -> DynModel:
+    """The singular arc in y = exp(x): y' = y u, y(0) = e, min int (log y)^2 (same J = 1/3).
+
+    >>> from judo.interface.testing import MockOptimizer
+    >>> singular_arc_exponential(MockOptimizer).optimize()
+    """
+    dop = DynModel(optimizer)
+    t = dop.phase("t")
+    dop.constraint(initial(t) == 0)
+    dop.constraint(final(t) == 2)
+    y = dop.variable("y", defined_on=t, lower=0.1)
+    u = dop.variable("u", defined_on=t, lower=-1, upper=1)
+    dop.constraint(derivative(y) == y * u)
+    dop.constraint(initial(y) == math.e)
+    dop.objective("min", integral(log(y) ** 2))
+    dop.warmstart(y, lambda time: math.e - (math.e - 1) * time / 2.0)
+    return dop
+
+
+def catalyst_mixing(optimizer: Any) -> DynModel:
+    """COPS 14: the mix u of two catalysts in a tubular reactor; bang-singular-bang.
+
+    >>> from judo.interface.testing import MockOptimizer
+    >>> catalyst_mixing(MockOptimizer).optimize()
+    """
+    dop = DynModel(optimizer)
+    t = dop.phase("t")
+    dop.constraint(initial(t) == 0)
+    dop.constraint(final(t) == 1)
+    x1 = dop.variable("x1", defined_on=t)
+    x2 = dop.variable("x2", defined_on=t)
+    u = dop.variable("u", defined_on=t, lower=0, upper=1)
+    dop.constraint(derivative(x1) == u * (10 * x2 - x1))
+    dop.constraint(derivative(x2) == u * (x1 - 10 * x2) - (1 - u) * x2)
+    dop.constraint(initial(x1) == 1)
+    dop.constraint(initial(x2) == 0)
+    dop.objective("min", -1 + final(x1) + final(x2))
+    # COPS' guess: x1 = 1, x2 = 0, u = 0.
+    dop.warmstart(x1, 1.0)
+    dop.warmstart(x2, 0.0)
+    dop.warmstart(u, 0.0)
+    return dop
+
+
+
+PROBLEMS: list[LibraryProblem] = [
+    LibraryProblem(
+        name="double_integrator_min_time",
+        build=double_integrator_min_time,
+        optimum=2.0,
+        source="Bryson & Ho (1975), section 7.2: minimum-time control of x'' = u, |u| <= 1",
+        reference="closed form: u = +1 then -1, switch at t = 1, tf = 2 (rest to rest, unit "
+        "distance; derivation in tests/interesso/test_literature.py)",
+        features=frozenset({"bang-bang", "free-time", "mayer"}),
+        fast=True,
+    ),
+    LibraryProblem(
+        name="double_integrator_irrational_switch",
+        build=double_integrator_irrational_switch,
+        optimum=2 * math.sqrt(1.5) - 1,
+        source="Bryson & Ho (1975), section 7.2, from v(0) = 1",
+        reference="closed form: switch speed sqrt(1 + v0^2/2), t_s = sqrt(3/2) - 1, "
+        "tf = 2 sqrt(3/2) - 1 = 1.449489742783178",
+        features=frozenset({"bang-bang", "free-time", "mayer"}),
+        fast=True,
+        held_out=True,
+    ),
+    LibraryProblem(
+        name="moon_lander",
+        build=moon_lander,
+        # Closed-form arcs, the two landing conditions solved by Newton to 1e-15 residual.
+        optimum=0.493866776885994,
+        source="Meditch (1964), 'On the problem of optimal thrust programming for a lunar soft "
+        "landing', IEEE TAC 9(4); here g = 1.5, E = 10, T_max = 3, (h, v, m)(0) = (10, -2, 1)",
+        reference="closed form: benchmarks/references/moon_lander.py (free fall, then full "
+        "thrust from t_s = 1.682819126833802 to tf = 3.369929870547157)",
+        features=frozenset({"bang-bang", "free-time", "mayer", "maximise"}),
+        fast=True,
+    ),
+    LibraryProblem(
+        name="min_fuel_double_integrator",
+        build=min_fuel_double_integrator,
+        optimum=3 - math.sqrt(5),
+        source="Athans & Falb (1966), Optimal Control, section 8.4 (fuel-optimal double "
+        "integrator, fixed time)",
+        reference="closed form: u = 1 on [0, t1], 0, -1 on [3 - t1, 3] with t1 tf - t1^2 = 1, "
+        "t1 = (3 - sqrt 5) / 2; J = 2 t1 = 3 - sqrt 5",
+        features=frozenset({"bang-bang", "lagrange", "path-constraint"}),
+        fast=True,
+    ),
+    LibraryProblem(
+        name="singular_arc",
+        build=singular_arc,
+        optimum=1 / 3,
+        source="a classic singular arc (e.g. Bryson & Ho 1975, section 8.3): x' = u, |u| <= 1, "
+        "min int_0^2 x^2, x(0) = 1",
+        reference="closed form: x = max(1 - t, 0), J = int_0^1 (1 - t)^2 dt = 1/3",
+        features=frozenset({"singular", "lagrange"}),
+        fast=True,
+    ),
+    LibraryProblem(
+        name="singular_arc_exponential",
+        build=singular_arc_exponential,
+        optimum=1 / 3,
+        source="singular_arc with y = exp(x): nonlinear dynamics, the same optimum",
+        reference="closed form: y = exp(max(1 - t, 0)), J = 1/3",
+        features=frozenset({"singular", "lagrange"}),
+        fast=True,
+        held_out=True,
+    ),
+    LibraryProblem(
+        name="catalyst_mixing",
+        build=catalyst_mixing,
+        # Three-arc Radau solve with the switch times as variables: 20 x Radau 4 and
+        # 40 x Radau 5 agree to 5.4e-12 (-0.048055685860102 and -0.048055685865546).
+        optimum=-0.048055685865546,
+        source="Dolan, More & Munson (2004), COPS 3.0, problem 14 (catalyst mixing); their "
+        "table 14.2 gives -4.8055e-02",
+        reference="casadi: benchmarks/references/catalyst_mixing.py (switches at 0.136299, "
+        "0.725230; published -4.8055e-02 agrees)",
+        features=frozenset({"singular", "bang-bang", "mayer"}),
+        fast=True,
+    ),
+]
