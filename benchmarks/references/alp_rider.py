@@ -8,7 +8,10 @@ p(t, a, b) = exp(-b (t - a)^2),  y(0) = (2, 1, 2, 1),  y(20) = (2, 3, 1, -2).
 Betts reports J* = 2030.85609 (Betts 2010, pp. 163-165).
 
 Hand-written Radau collocation (``_collocation.py``) with the path constraint at every node,
-IPOPT tol 1e-12, on two uniform meshes.
+IPOPT tol 1e-12, on two uniform meshes. Observed: 2037.888137569818 (200 intervals, 301
+iterations) and 2032.149474800134 (400 intervals, 884 iterations), converging from above
+towards Betts' 2030.85609 at order ~2.4 (the junctions of the state constraint): a check of
+the statement, not a replacement of the published digits.
 
     python benchmarks/references/alp_rider.py
 """
@@ -21,7 +24,7 @@ import casadi as ca
 import numpy as np
 from _collocation import agreement, radau_phase, solve, uniform
 
-Y0, YF = [2.0, 1.0, 2.0, 1.0], [2.0, 3.0, 1.0, -3.0]
+Y0, YF = [2.0, 1.0, 2.0, 1.0], [2.0, 3.0, 1.0, -2.0]
 
 
 def rhs(y, u, _t):  # noqa: ANN001, ANN201

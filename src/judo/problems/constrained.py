@@ -10,6 +10,7 @@ Each builder makes the model on any optimizer, with a straight-line guess, unsol
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 from judo import DynModel, derivative, exp, final, initial, integral
@@ -17,7 +18,7 @@ from judo.problems._library import LibraryProblem
 
 __all__ = [
     "PROBLEMS", "bryson_denham_ninth", "bryson_denham_sixth", "speed_limited_transfer",
-    "alp_rider", "rayleigh_mixed",
+    "alp_rider", "rayleigh_mixed", "saturated_min_energy",
 ]  # fmt: skip
 
 
@@ -75,6 +76,31 @@ def speed_limited_transfer(optimizer: Any) -> DynModel:
     v = dop.variable("v", defined_on=t)
     u = dop.variable("u", defined_on=t)
     dop.constraint(v <= 1.2)  # a path constraint, not a bound, as it is usually written
+    dop.constraint(derivative(x) == v)
+    dop.constraint(derivative(v) == u)
+    for condition in (initial(x) == 0, initial(v) == 0, final(x) == 1, final(v) == 0):
+        dop.constraint(condition)
+    dop.objective("min", integral(0.5 * u**2))
+    dop.warmstart(x, lambda time: time)
+    dop.warmstart(v, 1.0)
+    return dop
+
+
+def saturated_min_energy(optimizer: Any) -> DynModel:
+    """Rest to rest over unit distance in unit time, min 1/2 int u^2, |u| <= 5 (saturates).
+
+    Unconstrained u = 6 - 12 t peaks at 6; the bound clips the linear control at both ends.
+
+    >>> from judo.interface.testing import MockOptimizer
+    >>> saturated_min_energy(MockOptimizer).optimize()
+    """
+    dop = DynModel(optimizer)
+    t = dop.phase("t")
+    dop.constraint(initial(t) == 0)
+    dop.constraint(final(t) == 1)
+    x = dop.variable("x", defined_on=t)
+    v = dop.variable("v", defined_on=t)
+    u = dop.variable("u", defined_on=t, lower=-5, upper=5)
     dop.constraint(derivative(x) == v)
     dop.constraint(derivative(v) == u)
     for condition in (initial(x) == 0, initial(v) == 0, final(x) == 1, final(v) == 0):
@@ -179,7 +205,10 @@ PROBLEMS: list[LibraryProblem] = [
     LibraryProblem(
         name="alp_rider",
         build=alp_rider,
-        # Betts' value has 9 digits (5e-10 relative), enough for the tolerance 1e-6.
+        # Betts' value has 9 digits (5e-10 relative), enough for the tolerance 1e-6. The
+        # hand-written check (Radau 4 with the constraint at the nodes) converges to it
+        # slowly from above: 2037.888 on 200 intervals, 2032.149 on 400 (order ~2.4); it
+        # confirms the statement and the digits' leading part, not all nine digits.
         optimum=2030.85609,
         source="Betts (2010), Practical Methods for Optimal Control, 2nd ed., pp. 163-165 "
         "(the Alp rider)",
@@ -200,5 +229,18 @@ PROBLEMS: list[LibraryProblem] = [
         reference="casadi: benchmarks/references/rayleigh_mixed.py",
         features=frozenset({"path-constraint", "lagrange"}),
         fast=True,
+    ),
+    LibraryProblem(
+        name="saturated_min_energy",
+        build=saturated_min_energy,
+        optimum=12.5 - 50 / 3 * math.sqrt(0.15),
+        source="the minimum-energy double integrator with a saturating control bound (after "
+        "Bryson & Ho 1975, section 3.9)",
+        reference="closed form: u = min(5, c s) antisymmetric in s = 1/2 - t; x(1) = 5/4 - "
+        "(5/3) s*^2 = 1 gives s* = sqrt(3/20), J = 25/2 - (50/3) s* = 6.045027756320971 "
+        "(hand-written Radau(4), 40 and 80 intervals: 6.0450277836, 6.0450277503)",
+        features=frozenset({"lagrange"}),
+        fast=True,
+        held_out=True,
     ),
 ]

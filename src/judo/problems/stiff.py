@@ -21,6 +21,7 @@ from judo.problems._library import LibraryProblem
 
 __all__ = [
     "PROBLEMS", "heat_boundary_control", "hypersensitive_50", "hypersensitive_1000",
+    "hypersensitive_floor",
     "robertson_temperature", "attitude_slew",
 ]  # fmt: skip
 
@@ -59,13 +60,13 @@ def heat_boundary_control(optimizer: Any) -> DynModel:
     return dop
 
 
-def _hypersensitive(optimizer: Any, tf: float) -> DynModel:
+def _hypersensitive(optimizer: Any, tf: float, floor: float = -math.inf) -> DynModel:
     """Rao & Mease: min 1/2 int (x^2 + u^2), x' = -x^3 + u, x(0) = 1.5, x(tf) = 1."""
     dop = DynModel(optimizer)
     t = dop.phase("t")
     dop.constraint(initial(t) == 0)
     dop.constraint(final(t) == tf)
-    x = dop.variable("x", defined_on=t)
+    x = dop.variable("x", defined_on=t, lower=floor)  # -inf: no floor
     u = dop.variable("u", defined_on=t)
     dop.constraint(derivative(x) == -(x**3) + u)
     dop.constraint(initial(x) == 1.5)
@@ -91,6 +92,17 @@ def hypersensitive_1000(optimizer: Any) -> DynModel:
     >>> hypersensitive_1000(MockOptimizer).optimize()
     """
     return _hypersensitive(optimizer, 1000.0)
+
+
+def hypersensitive_floor(optimizer: Any) -> DynModel:
+    """The hyper-sensitive problem over tf = 50 with the state floor x >= 0.3.
+
+    Between the layers the state rides the floor (u = 0.027) instead of resting at 0.
+
+    >>> from judo.interface.testing import MockOptimizer
+    >>> hypersensitive_floor(MockOptimizer).optimize()
+    """
+    return _hypersensitive(optimizer, 50.0, floor=0.3)
 
 
 _B_SCALE = 1e4  # B is carried as s = 1e4 b, so that it is of order one (b ~ 3.6e-5)
@@ -196,7 +208,7 @@ PROBLEMS: list[LibraryProblem] = [
         "correction O(exp(-tf)) ~ 1e-22); casadi and solve_bvp: "
         "benchmarks/references/hypersensitive.py",
         features=frozenset({"stiff", "lagrange"}),
-        fast=False,
+        fast=True,
     ),
     LibraryProblem(
         name="hypersensitive_1000",
@@ -205,8 +217,20 @@ PROBLEMS: list[LibraryProblem] = [
         source="Rao & Mease (2000), over a horizon 20 times theirs (tf = 1000)",
         reference="closed form: V(1.5) + W(1), exact to rounding at tf = 1000",
         features=frozenset({"stiff", "lagrange"}),
-        fast=False,
+        fast=True,
         held_out=True,
+    ),
+    LibraryProblem(
+        name="hypersensitive_floor",
+        build=hypersensitive_floor,
+        # Radau by hand: 400 x Radau 4 3.38258994045778, 800 x Radau 5 3.38258996212219
+        # (6.4e-9 apart: 8 digits).
+        optimum=3.38258996212219,
+        source="Rao & Mease (2000)'s problem with a state floor x >= 0.3 (a variant written "
+        "for this library)",
+        reference="casadi: benchmarks/references/hypersensitive_floor.py",
+        features=frozenset({"stiff", "state-constrained", "lagrange"}),
+        fast=True,
     ),
     LibraryProblem(
         name="robertson_temperature",
@@ -231,7 +255,7 @@ PROBLEMS: list[LibraryProblem] = [
         "Wie 2008, Space Vehicle Dynamics and Control, ch. 7)",
         reference="casadi: benchmarks/references/attitude_slew.py",
         features=frozenset({"many-state", "lagrange"}),
-        fast=False,
+        fast=True,
         held_out=True,
     ),
 ]
