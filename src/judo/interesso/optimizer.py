@@ -12,7 +12,7 @@ import dataclasses
 import logging
 import math
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Any
 
 import numpy as np
@@ -410,7 +410,7 @@ class Optimizer(AbstractOptimizer):
         solution.costates = _costates(transcription, result, method)
         solution.duals = _duals(problem, transcription, result, method)
         statics = np.array(list(transcription.static_values(result.z).values()))
-        points, quadrature = method.assessment_points, _quadrature(method, transcription)
+        points, quadrature = method.assessment_points, _quadrature(method)
         phases = [assess_phase(problem, p, result.z, statics, points, quadrature)
                   for p in transcription.phases]  # fmt: skip
         solution.summary.mesh = {
@@ -681,7 +681,7 @@ def _better(error: float, solution: Solution, best: tuple[float, Solution]) -> b
     return error <= best[0]
 
 
-def _quadrature(method: Method, transcription: Transcription):  # noqa: ANN202
+def _quadrature(method: Method) -> Callable[[int], int | None] | None:
     """The method's own quadrature of the integrals, as points per degree (None: the nodes)."""
     return method.quadrature_points if method.quadrature_points(3) is not None else None
 
