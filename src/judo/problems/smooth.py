@@ -326,6 +326,7 @@ PROBLEMS: list[LibraryProblem] = [
         source="Rayleigh problem without control bounds (Maurer & Augustin 2001), tf = 4.5",
         reference="casadi: benchmarks/references/rayleigh.py",
         features=frozenset({"smooth", "lagrange"}),
+        held_out=True,
     ),
     LibraryProblem(
         name="van_der_pol",
