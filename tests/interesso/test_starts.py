@@ -73,7 +73,7 @@ def test_default_guess_is_clipped_into_the_bounds() -> None:
 
 def test_phase_time_guesses() -> None:
     phase = PhaseData(0, "t", initial_time=EqualTo(0.0), final_time=LessThan(2500.0))
-    assert phase_time_guess(phase) == (0.0, 2500.0)
+    assert phase_time_guess(phase) == (0.0, 2250.0)  # inside the bound, not on it
     phase.final_start = 2000.0
     assert phase_time_guess(phase) == (0.0, 2000.0)
 

@@ -50,7 +50,7 @@ def test_scaling_divides_bounds_and_the_inverse_restores_values() -> None:
     values = phase.state_values(nlp.lbz)
     assert np.isclose(values[0, 0], 3.0) and values.shape == (1, 13)
     t0, tf = phase.times(nlp.z0)
-    assert t0 == 0.0 and tf == 10.0
+    assert t0 == 0.0 and tf == 9.0  # inside final(t) <= 10 (judo.interface.guesses)
     assert inverse.static_values(nlp.z0) == {2: 1.0}
 
 

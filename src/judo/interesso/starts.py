@@ -18,7 +18,10 @@ import numpy as np
 from judo.interface.guesses import evaluate_guess, phase_time_guess
 from judo.interface.problem import VariableData
 
-__all__ = ["evaluate_guess", "node_guess", "phase_time_guess", "variable_scale"]
+__all__ = [
+    "NEAR", "evaluate_guess", "magnitude", "node_guess", "phase_time_guess", "time_scale",
+    "variable_scale",
+]
 
 
 def node_guess(
@@ -58,26 +61,67 @@ def node_guess(
     return np.clip(guess, lower, upper)
 
 
+#: A bound sets a scale only when it is within this factor of the guess's magnitude: a loose
+#: bound (``tf <= 1e6`` for a tf near 1, ``|u| <= 1e3`` for a u near 5) says that the modeller
+#: does not know the magnitude, and scaling by it shrinks the variable to noise in the NLP.
+#: Measured (benchmarks/scaling.py, fixed mesh): the min-time double integrator with
+#: ``tf <= 1e6`` took 31 iterations and stopped 2e-3 off with the bound as scale, 17 with the
+#: guess (16 with ``tf <= 10``); Zermelo (guess tf = 5) took 44 with ``tf <= 1e6`` as scale.
+#: With a factor of 10, Zermelo's ``tf <= 50`` was "near" and gave 15 iterations against 29
+#: for ``tf <= 1e6``; with 3 both use the guess (31 and 29): the bound no longer decides.
+NEAR = 3.0
+
+
+def magnitude(guess: float, bounds: tuple[float, float], floor: float = 0.0) -> float:
+    """A typical magnitude from a guess's size and the bounds: the guess, raised to a finite
+    bound's size where that bound is within :data:`NEAR` times the guess; the bounds alone
+    where the guess is zero (no guess); never below ``floor``; 1 where nothing says more.
+
+    >>> magnitude(5.0, (0.1, 12.0)), magnitude(5.0, (0.1, 1e6)), magnitude(0.0, (-1e3, 1e3))
+    (12.0, 5.0, 1000.0)
+    """
+    finite = [abs(b) for b in bounds if math.isfinite(b) and b != 0]
+    guess = abs(guess)
+    if guess > 0:
+        near = [b for b in finite if b <= NEAR * guess]
+        scale = max([guess, *near])
+    elif len(finite) == 2:
+        scale = max(finite)
+    else:
+        # One small bound and no guess say little of a magnitude (u >= 1e-200 is not tiny).
+        scale = max([1.0, *finite])
+    scale = max(scale, floor)
+    # Scales far below any physical magnitude (|u| <= 1e-200) would underflow in the NLP.
+    return max(scale, 1e-20) if scale > 0 else 1.0
+
+
 def variable_scale(
     variable: VariableData, times: np.ndarray | None, span: tuple[float, float]
 ) -> float:
-    """A typical magnitude of a variable: from its bounds when both are finite, else its guess.
+    """A typical magnitude of a variable: its guess's largest size, from a bound only where
+    the bound is near it (see :func:`magnitude`) or there is no guess.
 
     >>> variable_scale(VariableData(0, "h", phase=0, lower=0.0, start=2.6e5), np.zeros(2), (0, 1))
     260000.0
+    >>> loose = VariableData(0, "u", phase=0, lower=-1e3, upper=1e3, start=2.0)
+    >>> variable_scale(loose, np.zeros(2), (0, 1))  # the bound is 500 times the guess
+    2.0
     """
-    bounds = [b for b in (variable.lower, variable.upper) if math.isfinite(b)]
-    candidates = [abs(b) for b in bounds]
-    guess = None
-    if len(bounds) < 2:
-        guess = evaluate_guess(variable, times) if times is not None else None
-        if guess is None and times is None and variable.start is not None:
-            guess = np.array([float(variable.start)])  # type: ignore[arg-type]
-        if guess is not None:
-            candidates.append(float(np.max(np.abs(guess))))
-    scale = max(candidates, default=0.0)
-    if len(bounds) < 2 and guess is None:
-        # One bound and no guess say little of a magnitude (u >= 1e-200 is not tiny).
-        scale = max(scale, 1.0)
-    # Scales far below any physical magnitude (|u| <= 1e-200) would underflow in the NLP.
-    return max(scale, 1e-20) if scale > 0 else 1.0
+    guess = evaluate_guess(variable, times) if times is not None else None
+    if guess is None and times is None and variable.start is not None:
+        guess = np.array([float(variable.start)])  # type: ignore[arg-type]
+    size = float(np.max(np.abs(guess))) if guess is not None and guess.size else 0.0
+    return magnitude(size, (variable.lower, variable.upper))
+
+
+def time_scale(guess: float, bounds: tuple[float, float], span: tuple[float, float]) -> float:
+    """The scale of a free phase time: its guess's size, at least the guessed duration (a
+    time near 0 still moves on the phase's time scale), from a bound only where it is near.
+
+    >>> time_scale(5.0, (0.1, 12.0), (0.0, 5.0)), time_scale(5.0, (0.1, 1e6), (0.0, 5.0))
+    (12.0, 5.0)
+    >>> time_scale(0.0, (-1.0, 1.0), (0.0, 20.0))  # a free start of a 20 s phase
+    20.0
+    """
+    duration = abs(span[1] - span[0])
+    return magnitude(max(abs(guess), duration), bounds, floor=duration)

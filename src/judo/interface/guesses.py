@@ -73,10 +73,20 @@ def evaluate_guess(variable: VariableData, times: np.ndarray) -> np.ndarray | No
 
 
 def phase_time_guess(phase: PhaseData) -> tuple[float, float]:
-    """Guesses of a phase's initial and final times: fixed values, user guesses, or bounds.
+    """Guesses of a phase's initial and final times: fixed values, user guesses, or a point
+    inside the bounds.
 
-    >>> from judo.interface.sets import EqualTo, LessThan
+    A free final time without a guess is put inside its bounds, never on the far one (a
+    loose ``final(t) <= 1e6`` would start every solve a million seconds long): nine tenths of
+    the way to an upper bound when the duration may be as short as zero (measured on the
+    shuttle, tf <= 2500 from 0: 83 iterations against 246 from the midpoint), the geometric
+    mean of the durations when a positive lower bound is more than 10 times below the upper
+    one, else the middle.
+
+    >>> from judo.interface.sets import EqualTo, Interval, LessThan
     >>> phase_time_guess(PhaseData(0, "t", initial_time=EqualTo(0.0), final_time=LessThan(10.0)))
+    (0.0, 9.0)
+    >>> phase_time_guess(PhaseData(0, "t", initial_time=EqualTo(0.0), final_time=Interval(1, 100)))
     (0.0, 10.0)
     """
 
@@ -90,8 +100,25 @@ def phase_time_guess(phase: PhaseData) -> tuple[float, float]:
             return upper
         return lower if math.isfinite(lower) else None
 
+    def inside(t0: float, bounds: tuple[float, float]) -> float | None:
+        lower, upper = bounds
+        if not math.isfinite(upper):
+            return lower if math.isfinite(lower) else None
+        shortest, longest = max(lower - t0, 0.0), upper - t0
+        if longest <= 0:
+            return upper  # reported below: no room after the initial time
+        if shortest == 0:
+            return t0 + 0.9 * longest
+        if longest > 10 * shortest:
+            return t0 + math.sqrt(shortest * longest)
+        return t0 + (shortest + longest) / 2
+
     t0 = pick(phase.initial_start, phase.initial_time.bounds())
-    tf = pick(phase.final_start, phase.final_time.bounds())
+    bounds = phase.final_time.bounds()
+    if bounds[0] == bounds[1] or phase.final_start is not None or t0 is None:
+        tf = pick(phase.final_start, bounds)
+    else:
+        tf = inside(t0, bounds)
     name = phase.name
     if t0 is None:
         raise InvalidModel(

@@ -13,8 +13,6 @@ variables. With scaling on, the NLP variables are these values divided by a scal
 
 from __future__ import annotations
 
-import math
-
 import casadi
 import numpy as np
 
@@ -29,7 +27,7 @@ from judo.interesso.mesh import Mesh
 from judo.interesso.methods import Collocation, Method, PhaseDynamics
 from judo.interesso.methods.base import PhaseLimits
 from judo.interesso.points import Points, Radau
-from judo.interesso.starts import node_guess, phase_time_guess, variable_scale
+from judo.interesso.starts import node_guess, phase_time_guess, time_scale, variable_scale
 from judo.interesso.transcription.mapping import NLP, PhaseMap, Transcription, _Bounds
 from judo.interesso.transcription.rows import Label, RowBlock
 from judo.interface.errors import InvalidModel
@@ -244,8 +242,7 @@ class _Builder:
             if lower == upper:
                 ends.append((casadi.MX(lower), float(lower), False, 1.0))
                 continue
-            finite = [abs(v) for v in (lower, upper, start) if math.isfinite(v) and v != 0]
-            scale = max(finite) if (finite and self.scaling) else 1.0
+            scale = time_scale(start, (lower, upper), span) if self.scaling else 1.0
             end = "initial" if label == "t0" else "final"
             symbol, block = self._new(f"{label}_{phase}", (1, 1),
                                       Label((f"{end}({data.name})",), scaled=True))  # fmt: skip

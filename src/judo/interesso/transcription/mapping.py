@@ -104,8 +104,8 @@ class PhaseMap:
         >>> problem = Problem()
         >>> _ = problem.add_phase("t", EqualTo(0), LessThan(5)); x = problem.add_variable("x", 0)
         >>> problem.add_dynamics(x, -x); nlp, inverse = transcribe(problem, [Mesh.uniform(2, 3)])
-        >>> inverse.phases[0].times(nlp.z0)  # the free final time starts at its bound
-        (0.0, 5.0)
+        >>> inverse.phases[0].times(nlp.z0)  # the free final time starts inside its bound
+        (0.0, 4.5)
         """
         t0 = z[int(self.t0)] * self.t_scale[0] if self.t0_free else float(self.t0)
         tf = z[int(self.tf)] * self.t_scale[1] if self.tf_free else float(self.tf)
