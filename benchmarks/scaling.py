@@ -23,6 +23,7 @@ refinement (judo variants only).
     python benchmarks/scaling.py                 # every problem (about 5 minutes)
     python benchmarks/scaling.py heat reactor    # some
     python benchmarks/scaling.py --diagnose      # why the stiff ones are slow (3 minutes)
+    python benchmarks/scaling.py --near          # the rule's factor NEAR, swept (1 minute)
 
 Every solve is capped at ``max_wall_time`` (60 s); iterations are the comparison that does
 not depend on the machine.
@@ -534,6 +535,38 @@ def seed_rows(name: str) -> list[tuple[str, dict]]:
     return rows
 
 
+def sweep_near(factors: tuple[float, ...] = (1.5, 3.0, 10.0, 30.0, 100.0)) -> None:
+    """Iterations of judo's default solve for each factor ``NEAR`` (how close a bound must be
+    to the guess to set the scale): the problems with tight and loose bounds, and the seeds."""
+    import cart_pole
+    import space_shuttle
+    from judo.interesso import Mesh, starts
+    from judo.interesso.points import Radau
+
+    keys = ["zermelo", "zermelo-loose", "dint", "dint-loose", "bryson-guess-tight",
+            "bryson-guess-loose", "bryson-tight"]  # fmt: skip
+    print("| NEAR | " + " | ".join(keys) + " | shuttle 50 x Radau(3) | shuttle refined | "
+          "cart-pole refined |")
+    print("| ---: " * (len(keys) + 4) + "|")
+    saved = starts.NEAR
+    try:
+        for factor in factors:
+            starts.NEAR = factor
+            row = []
+            for key in keys:
+                spec = PROBLEMS[key]
+                mesh = Mesh(spec.mesh, (spec.degree,) * (len(spec.mesh) - 1))
+                options = {"tolerance": None, "mesh": mesh}
+                row.append(judo_run(lambda o, s=spec: judo_model(s, o), options)["iterations"])
+            fixed = {"tolerance": None, "intervals": 50, "points": Radau(3)}
+            row.append(judo_run(lambda o: space_shuttle.build(o)[0], fixed)["iterations"])
+            row.append(judo_run(lambda o: space_shuttle.build(o)[0], {})["iterations"])
+            row.append(judo_run(lambda o: cart_pole.build(o)[0], {})["iterations"])
+            print(f"| {factor:g} | " + " | ".join(map(str, row)) + " |", flush=True)
+    finally:
+        starts.NEAR = saved
+
+
 def diagnose() -> None:
     """Why the stiff problems are slow on judo's Radau points: the measurements."""
     spec = PROBLEMS["heat"]
@@ -591,5 +624,7 @@ def main(names: list[str]) -> None:
 if __name__ == "__main__":
     if sys.argv[1:] == ["--diagnose"]:
         diagnose()
+    elif sys.argv[1:] == ["--near"]:
+        sweep_near()
     else:
         main(sys.argv[1:] or [*PROBLEMS, "cart_pole", "space_shuttle"])

@@ -64,11 +64,13 @@ def node_guess(
 #: A bound sets a scale only when it is within this factor of the guess's magnitude: a loose
 #: bound (``tf <= 1e6`` for a tf near 1, ``|u| <= 1e3`` for a u near 5) says that the modeller
 #: does not know the magnitude, and scaling by it shrinks the variable to noise in the NLP.
-#: Measured (benchmarks/scaling.py, fixed mesh): the min-time double integrator with
-#: ``tf <= 1e6`` took 31 iterations and stopped 2e-3 off with the bound as scale, 17 with the
-#: guess (16 with ``tf <= 10``); Zermelo (guess tf = 5) took 44 with ``tf <= 1e6`` as scale.
-#: With a factor of 10, Zermelo's ``tf <= 50`` was "near" and gave 15 iterations against 29
-#: for ``tf <= 1e6``; with 3 both use the guess (31 and 29): the bound no longer decides.
+#: Measured (``python benchmarks/scaling.py --near``, iterations on a fixed mesh): the min-time
+#: double integrator with ``tf <= 1e6`` took 31 iterations and stopped 2e-3 off with the bound
+#: as scale, 17 with the guess (16 with ``tf <= 10``). With a factor of 10, Zermelo's
+#: ``tf <= 50`` (guess 5) counts as near: 15 iterations against 29 for ``tf <= 1e6``; with 3
+#: both use the guess (31 and 29), so the bound no longer decides. From 30 up, the shuttle's
+#: flight path angle (guess within 5 deg, bounds 89 deg) is scaled by its bound: 142
+#: iterations instead of 82 on 50 Radau(3) intervals. 1.5 gave the shuttle 66, cart-pole 21.
 NEAR = 3.0
 
 
