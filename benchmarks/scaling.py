@@ -540,6 +540,7 @@ def sweep_near(factors: tuple[float, ...] = (1.5, 3.0, 10.0, 30.0, 100.0)) -> No
     to the guess to set the scale): the problems with tight and loose bounds, and the seeds."""
     import cart_pole
     import space_shuttle
+
     from judo.interesso import Mesh, starts
     from judo.interesso.points import Radau
 

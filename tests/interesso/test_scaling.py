@@ -122,12 +122,12 @@ def bryson_denham(bound: float) -> DynModel:
 @pytest.mark.parametrize(
     "build, tight, loose",
     [
-        # Observed: 16 and 17 iterations, tf 2.00000019 both (the old rule, scaling by the
-        # bound: 31 iterations at tf 2.00198).
+        # Observed: 17 and 17 iterations, tf 2.00000019 both (the old rule, scaling by the
+        # bound: 16 and 31, the loose one stopping at tf 2.00198).
         (double_integrator, 10.0, 1e6),
         # Observed: 31 and 29 (old rule: 15 and 44).
         (zermelo, 50.0, 1e6),
-        # Observed: 16 and 16 (old rule, scale 1e3: 19).
+        # Observed: 18 and 15 (old rule: 17 and 13).
         (bryson_denham, 10.0, 1e3),
     ],
 )
