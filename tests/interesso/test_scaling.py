@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from judo import DynModel, cos, derivative, final, initial, integral, sin
+from judo import DynModel, TerminationStatus, cos, derivative, final, initial, integral, sin
 from judo.interesso import Optimizer
 from judo.interesso.starts import NEAR, magnitude, phase_time_guess, time_scale, variable_scale
 from judo.interface.problem import PhaseData, VariableData
@@ -142,3 +142,49 @@ def test_a_loose_bound_on_a_free_time_keeps_its_digits() -> None:
     # The tracker's report: tf <= 1e6 left the objective 5.9e-4 off; observed now 1.9e-7
     # above the optimum 2 with either bound (the discretisation's own error).
     assert abs(double_integrator(1e6).objective_value() - 2.0) < 1e-6
+
+
+def heat_equation(points: object, states: int = 20) -> DynModel:
+    """Boundary control of the 1-D heat equation by lines (eigenvalues to -4 (n + 1)^2 = -1764),
+    min int (tracking error^2 + 1e-3 u^2): a convex QP, one Newton step for a sound NLP."""
+    dop = DynModel(Optimizer(tolerance=None, intervals=10, points=points,
+                             solver_options={"max_iter": 100}))  # fmt: skip
+    t = dop.phase("t")
+    dop.constraint(initial(t) == 0)
+    dop.constraint(final(t) == 1)
+    x = [dop.variable(f"x{i}", defined_on=t) for i in range(states)]
+    u = dop.variable("u", defined_on=t)
+    dz = 1.0 / (states + 1)
+    for i in range(states):
+        left = u if i == 0 else x[i - 1]
+        right = 0 if i == states - 1 else x[i + 1]
+        dop.constraint(derivative(x[i]) == (left - 2 * x[i] + right) / dz**2)
+        dop.constraint(initial(x[i]) == 0)
+    target = [0.5 * math.sin(math.pi * (i + 1) * dz) for i in range(states)]
+    tracking = sum((x[i] - target[i]) ** 2 for i in range(states)) * dz
+    dop.objective("min", integral(tracking + 1e-3 * u**2))
+    dop.optimize()
+    return dop
+
+
+def test_a_stiff_problem_is_one_newton_step_on_gauss_points() -> None:
+    # Observed: 1 iteration, J = 0.0496580 (Lobatto: also 1).
+    from judo.interesso.points import Gauss
+
+    dop = heat_equation(Gauss(4))
+    assert dop.termination_status() is TerminationStatus.LOCALLY_SOLVED
+    assert dop.summary().iterations <= 2
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "judo's Radau collocates at each interval's left end: its growth factor on x' = lambda x "
+    "is unbounded as h lambda -> -inf (R(-176) ~ 40 at degree 4), so the fast modes make the "
+    "defect Jacobian numerically singular; no scaling helps (benchmarks/README.md, scaling.py "
+    "--diagnose). Observed: 13 iterations, ALMOST_LOCALLY_SOLVED at J = 0.05281."
+))  # fmt: skip
+def test_a_stiff_problem_is_one_newton_step_on_the_default_points() -> None:
+    from judo.interesso.points import Radau
+
+    dop = heat_equation(Radau(4))
+    assert dop.termination_status() is TerminationStatus.LOCALLY_SOLVED
+    assert dop.summary().iterations <= 2
