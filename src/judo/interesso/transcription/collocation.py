@@ -8,7 +8,8 @@ independent of the mesh size.
 Each phase's decision variables are its state node values ``X`` (states x nodes), its control
 node values ``U``, and its initial and final times when they are free; then come the static
 variables. With scaling on, the NLP variables are these values divided by a scale per variable
-(from its bounds and guess), and the dynamics defects of each state are divided by its scale.
+(its guess's size, or a bound near it: ``judo.interesso.starts.magnitude``), and the dynamics
+defects of each state are divided by its scale.
 """
 
 from __future__ import annotations
