@@ -8,7 +8,7 @@ interesso.Optimizer(points=Radau(3), 50 intervals, tolerance=1e-06, solver='ipop
 from judo.interesso.mesh import Mesh
 from judo.interesso.methods import Collocation, IntegratedResiduals, Method
 from judo.interesso.optimizer import Optimizer
-from judo.interesso.points import Gauss, Lobatto, Points, Radau
+from judo.interesso.points import Gauss, Lobatto, Points, Radau, RadauIIA
 from judo.interesso.refinement import PHRefinement, Refinement
 
 __all__ = [
@@ -22,5 +22,6 @@ __all__ = [
     "PHRefinement",
     "Points",
     "Radau",
+    "RadauIIA",
     "Refinement",
 ]

@@ -27,6 +27,7 @@ from judo.interesso.points import (
     Lobatto,
     Points,
     Radau,
+    RadauIIA,
     differentiation_matrix,
     interpolation_matrix,
     legendre_gauss,
@@ -35,7 +36,7 @@ from judo.interface.errors import InvalidOption
 
 __all__ = ["Assessment", "FAMILIES", "Grid"]
 
-FAMILIES: tuple[type[Points], ...] = (Radau, Lobatto, Gauss)
+FAMILIES: tuple[type[Points], ...] = (Radau, RadauIIA, Lobatto, Gauss)
 
 
 class Assessment(NamedTuple):
@@ -67,6 +68,8 @@ def _interval(family: type[Points], degree: int) -> _Interval:
     """The support and collocation nodes of one interval of a family at a degree.
 
     Radau: the n LGR nodes and +1 (a polynomial of degree n), collocated at the LGR nodes.
+    RadauIIA: -1 and the n flipped LGR nodes, which end at +1 (degree n), collocated at the
+    flipped nodes.
     Gauss: -1 and the n LG nodes (degree n), collocated at the LG nodes.
     Lobatto: the n LGL nodes and one more inside (degree n), collocated at the LGL nodes:
     Lobatto IIIA (the trapezoidal rule for n = 2, Hermite-Simpson for n = 3). The extra node
@@ -82,7 +85,7 @@ def _interval(family: type[Points], degree: int) -> _Interval:
         collocation = np.delete(np.arange(degree + 1), gap + 1)
     else:
         support = np.asarray(points.state_nodes())
-        left = 1 if family is Gauss else 0
+        left = 1 if family in (Gauss, RadauIIA) else 0
         collocation = np.arange(left, left + degree)
     derivative = differentiation_matrix(support, support[collocation])
     return _Interval(support, collocation, weights, derivative)
@@ -96,6 +99,9 @@ class Grid:
 
     - ``Radau`` (the default): collocation at the n LGR nodes, which include the interval's
       left end; the support adds the right end, which is the next interval's first node.
+    - ``RadauIIA``: collocation at the n flipped LGR nodes, which include the interval's right
+      end (the next interval's first node); the support adds the left end. L-stable: for stiff
+      dynamics.
     - ``Lobatto``: collocation at the n LGL nodes, which include both ends (shared with the
       neighbours, as are the controls there); the support adds one interior node (Lobatto
       IIIA: trapezoidal for n = 2, Hermite-Simpson for n = 3).
@@ -118,7 +124,9 @@ class Grid:
 
     def __init__(self, mesh: Mesh, family: type[Points] = Radau) -> None:
         if family not in FAMILIES:
-            raise InvalidOption(f"Grid: family must be Radau, Lobatto or Gauss, got {family!r}")
+            raise InvalidOption(
+                f"Grid: family must be Radau, RadauIIA, Lobatto or Gauss, got {family!r}"
+            )
         minimum = 2 if family is Lobatto else 1
         if min(mesh.degrees) < minimum:
             raise InvalidOption(

@@ -16,9 +16,10 @@ import numpy as np
 from scipy.special import roots_jacobi, roots_legendre
 
 __all__ = [
-    "Gauss", "Lobatto", "Points", "Radau",
+    "Gauss", "Lobatto", "Points", "Radau", "RadauIIA",
     "barycentric_weights", "differentiation_matrix", "interpolation_matrix",
     "legendre_gauss", "legendre_gauss_lobatto", "legendre_gauss_radau",
+    "flipped_legendre_gauss_radau",
 ]  # fmt: skip
 
 _Residual = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
@@ -336,6 +337,39 @@ class Radau(Points):
 
     _rule = staticmethod(legendre_gauss_radau)
     _added_ends = (False, True)
+
+
+def flipped_legendre_gauss_radau(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Return the n flipped Legendre-Gauss-Radau nodes (with +1, without -1) and weights.
+
+    They are the LGR nodes reflected, ``-x``, in increasing order: the nodes of Radau IIA.
+
+    >>> nodes, weights = flipped_legendre_gauss_radau(2)
+    >>> print(np.round(nodes, 12), np.round(weights, 12))
+    [-0.33333333  1.        ] [1.5 0.5]
+    """
+    nodes, weights = legendre_gauss_radau(n)
+    return -nodes[::-1], weights[::-1].copy()
+
+
+@dataclass(frozen=True, repr=False)
+class RadauIIA(Points):
+    """Collocation at the flipped Legendre-Gauss-Radau points, which include the interval's
+    right end (the Radau IIA methods); the state also uses -1.
+
+    Collocating at the end of each interval makes the scheme L-stable: an interval's growth
+    factor for ``x' = lambda x`` tends to zero as ``h lambda -> -infinity``, where ``Radau``'s
+    (which collocates at the left end) grows without bound (at degree 4: 18.4 at
+    ``h lambda = -100``, against -0.029 for Radau IIA). Stiff dynamics need it.
+
+    >>> RadauIIA(3).state_nodes().size, RadauIIA(3).includes_left_end
+    (4, True)
+    >>> float(RadauIIA(3).collocation_nodes()[-1])
+    1.0
+    """
+
+    _rule = staticmethod(flipped_legendre_gauss_radau)
+    _added_ends = (True, False)
 
 
 @dataclass(frozen=True, repr=False)
