@@ -11,7 +11,8 @@ whose stiffest eigenvalue is about -4 / h^2 = -3600 (printed below) and slowest 
 Objective, over t in [0, 1]: min int ( h sum_i (x_i - 1)^2 + 0.01 v^2 ) dt, a convex LQ problem
 (31 states: the 30 temperatures and w).
 
-Hand-written Radau collocation (``_radau_collocation.py``, imports nothing from judo), IPOPT tol 1e-12,
+Hand-written Radau collocation (``_radau_collocation.py``, imports nothing from judo),
+IPOPT tol 1e-12,
 on two fine uniform meshes, and on the uniform
 20-interval Radau(4) mesh for the iteration count other solvers are compared with.
 

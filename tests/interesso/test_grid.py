@@ -5,7 +5,7 @@ import pytest
 
 from judo.interesso.grid import FAMILIES, Grid
 from judo.interesso.mesh import Mesh
-from judo.interesso.points import Gauss, Lobatto, Radau
+from judo.interesso.points import Gauss, Lobatto, Radau, RadauIIA
 from judo.interface.errors import InvalidOption
 
 
@@ -83,7 +83,7 @@ def test_node_counts_of_each_family(family: type, states: int, collocation: int)
 def test_quadrature_weights_integrate_each_family_exactly(family: type) -> None:
     grid = Grid(Mesh((0.0, 0.2, 0.7, 1.0), (2, 4, 3)), family)
     # Degree 2 intervals: LGL with 2 nodes is exact for degree 1, LGR for 2, LG for 3.
-    exact = {Radau: 2, Lobatto: 1, Gauss: 3}[family]
+    exact = {Radau: 2, RadauIIA: 2, Lobatto: 1, Gauss: 3}[family]
     tau = grid.collocation_tau
     assert np.isclose(grid.weights @ tau**exact, 1 / (exact + 1))
 

@@ -40,7 +40,7 @@ from judo import (
     log,
     phase_final,
 )
-from judo.interesso import Optimizer
+from judo.interesso import Optimizer, Radau
 
 SOLVED = TerminationStatus.LOCALLY_SOLVED
 
@@ -334,7 +334,7 @@ def test_singular_arc_objective_is_one_third_to_what_the_mesh_allows(
     # objective's accuracy is then that of the first mesh, not of the tolerance. The objective
     # is far more accurate than the state near the switch, where x ~ 0 and J depends on the
     # error only to second order.
-    dop, x, u = singular_arc(Optimizer(intervals=intervals))
+    dop, x, u = singular_arc(Optimizer(points=Radau(4), intervals=intervals))
     # The dynamics residual of x' = u is zero on any mesh, but the quadrature of int x^2 on the
     # collocation nodes is not exact on degree-4 polynomials: the finer rule sees it, and so
     # does the objective's change between meshes, so refinement runs.
@@ -363,7 +363,7 @@ def test_singular_arc_objective_is_one_third_to_what_the_mesh_allows(
 def test_singular_arc_with_nonlinear_dynamics_is_refined_to_one_third(
     intervals: int, objective_error: float
 ) -> None:
-    dop, y, u = singular_arc(Optimizer(intervals=intervals), nonlinear=True)
+    dop, y, u = singular_arc(Optimizer(points=Radau(4), intervals=intervals), nonlinear=True)
     refined_and_met(dop)
     assert abs(dop.objective_value() - 1 / 3) < objective_error
     if intervals == 7:
@@ -525,7 +525,9 @@ def test_hypersensitive_fixed_coarse_mesh_is_wrong_and_refinement_fixes_it(
     reference = hypersensitive_reference[tf]
     # (a) One solve on the coarse mesh "succeeds" at an answer more than 10% off: the layers
     # of width ~1 are under-resolved by intervals of width 2 or 2.5.
-    coarse, _, _ = hypersensitive(Optimizer(tolerance=None, intervals=intervals), tf)
+    coarse, _, _ = hypersensitive(
+        Optimizer(points=Radau(4), tolerance=None, intervals=intervals), tf
+    )
     assert coarse.termination_status() is SOLVED
     assert reference - coarse.objective_value() > 0.1 * reference
     assert abs(coarse.objective_value() - coarse_objective) < 1e-4

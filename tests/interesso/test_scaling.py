@@ -176,13 +176,21 @@ def test_a_stiff_problem_is_one_newton_step_on_gauss_points() -> None:
     assert dop.summary().iterations <= 2
 
 
+def test_a_stiff_problem_is_one_newton_step_on_the_default_points() -> None:
+    # The default RadauIIA collocates at each interval's right end: L-stable. Observed: 1
+    # iteration, as on Gauss points.
+    dop = heat_equation(None)
+    assert dop.termination_status() is TerminationStatus.LOCALLY_SOLVED
+    assert dop.summary().iterations <= 2
+
+
 @pytest.mark.xfail(strict=True, reason=(
     "judo's Radau collocates at each interval's left end: its growth factor on x' = lambda x "
     "is unbounded as h lambda -> -inf (R(-176) ~ 40 at degree 4), so the fast modes make the "
     "defect Jacobian numerically singular; no scaling helps (benchmarks/README.md, scaling.py "
     "--diagnose). Observed: 13 iterations, ALMOST_LOCALLY_SOLVED at J = 0.05281."
 ))  # fmt: skip
-def test_a_stiff_problem_is_one_newton_step_on_the_default_points() -> None:
+def test_a_stiff_problem_is_one_newton_step_on_left_radau_points() -> None:
     from judo.interesso.points import Radau
 
     dop = heat_equation(Radau(4))

@@ -23,7 +23,7 @@ from judo.interesso.mesh import Mesh
 from judo.interesso.methods import Collocation, IntegratedResiduals, Method
 from judo.interesso.nlp import NLPResult, check_solver_options, solve_nlp
 from judo.interesso.periodic import periodic_controls, unwrap
-from judo.interesso.points import Gauss, Points, Radau
+from judo.interesso.points import Gauss, Points, RadauIIA
 from judo.interesso.refinement import PHRefinement, Refinement
 from judo.interesso.solution import PiecewisePolynomial
 from judo.interesso.transcription.collocation import (
@@ -56,7 +56,9 @@ class Optimizer(AbstractOptimizer):
 
     Args:
         points: the point family and the degree of every interval of the first mesh:
-            ``Radau(4)`` (the default), ``Lobatto(n)`` (Lobatto IIIA; ``Lobatto(3)`` is
+            ``RadauIIA(4)`` (the default: L-stable, for stiff dynamics too), ``Radau(n)`` (the
+            LGR points of Garg, Hager and Rao, which collocate at each interval's left end),
+            ``Lobatto(n)`` (Lobatto IIIA; ``Lobatto(3)`` is
             Hermite-Simpson) or ``Gauss(n)``; refined meshes keep the family.
         intervals: the number of equal intervals of the first mesh (20 by default; ignored if
             ``mesh`` is given).
@@ -98,7 +100,7 @@ class Optimizer(AbstractOptimizer):
         method: Method | None = None,
         verbose: bool = False,
     ) -> None:
-        self.points = Radau(4) if points is None else points
+        self.points = RadauIIA(4) if points is None else points
         if not isinstance(self.points, Points):
             raise InvalidOption(f"Optimizer(points=...): expected e.g. Radau(3), got {points!r}")
         if isinstance(intervals, bool) or not isinstance(intervals, int) or intervals < 1:
@@ -200,8 +202,9 @@ class Optimizer(AbstractOptimizer):
         for iteration in range(refinements + 1):
             solution, phases, size, *_ = self._solve_mesh(start_problem, meshes, totals,
                                                           warm=iteration > 0)  # fmt: skip
-            if iteration == 0 and not _usable(solution.termination_status):
-                rescued = self._rescue(problem, meshes, totals, solution, notes)
+            if iteration == 0 and (not _usable(solution.termination_status)
+                                   or _spurious(phases)):  # fmt: skip
+                rescued = self._rescue(problem, meshes, totals, solution, phases, notes)
                 if rescued is not None:
                     solution, phases, size, *_ = rescued
             status = solution.termination_status
@@ -259,17 +262,25 @@ class Optimizer(AbstractOptimizer):
         return self.refinement.refine(mesh, np.full(mesh.intervals, np.inf), tolerance)
 
     def _rescue(self, problem: Problem, meshes: list[Mesh], totals: dict, failed: Solution,
-                notes: list[str]):  # noqa: ANN202  # fmt: skip
-        """What an expert tries when the first solve fails from the user's guess: another
-        point family, IPOPT's adaptive barrier, a coarser mesh first; the first that works
-        starts the solve on the user's mesh and family again. Returns that solve, or None."""
+                assessed: list[PhaseAccuracy], notes: list[str]):  # noqa: ANN202  # fmt: skip
+        """What an expert tries when the first solve fails from the user's guess, or lands on
+        a spurious point (controls oscillating between the nodes, which the NLP's quadrature
+        does not see): another point family, IPOPT's adaptive barrier, a coarser mesh first;
+        the first that works, and is more accurate, starts the solve on the user's mesh and
+        family again. Returns that solve, or None."""
         status = failed.termination_status
+        before = _max_error(assessed) if _usable(status) else math.inf
+        if _usable(status):
+            status_text = (f"{status} with its integrals {failed.accuracy.errors['integral']:.1e} "
+                           "off a finer rule (controls oscillating between the nodes?)")  # type: ignore[union-attr]  # fmt: skip
+        else:
+            status_text = str(status)
         if status in (TerminationStatus.INTERRUPTED, TerminationStatus.TIME_LIMIT,
                       TerminationStatus.INVALID_MODEL, TerminationStatus.INVALID_OPTION,
                       TerminationStatus.NORM_LIMIT):  # fmt: skip
             return None
         family = type(self.points)
-        other = Gauss if family is not Gauss else Radau
+        other = Gauss if family is not Gauss else RadauIIA
         coarse = [Mesh.uniform(max(2, m.intervals // 2), max(m.degrees)) for m in meshes]
         attempts = [
             (f"collocation on {other.__name__} points", meshes, other, {}),
@@ -287,20 +298,22 @@ class Optimizer(AbstractOptimizer):
                 continue
             again = self._solve_mesh(_warm_started(problem, first[0]), meshes, totals, warm=True)
             tried[-1] += f", then the given mesh from it: {again[0].termination_status}"
-            if _usable(again[0].termination_status) and not (
-                attempt_meshes is meshes and _max_error(first[1]) < _max_error(again[1])
-            ):
-                notes.append(f"the first solve ended {status}; rescued by " + "; ".join(tried))
+            same_mesh = attempt_meshes is meshes
+            if (_usable(again[0].termination_status) and _max_error(again[1]) < before
+                    and not (same_mesh and _max_error(first[1]) < _max_error(again[1]))):
+                notes.append(f"the first solve ended {status_text}; rescued by "
+                             + "; ".join(tried))  # fmt: skip
                 return again
-            if attempt_meshes is meshes:
+            if same_mesh and _max_error(first[1]) < before:
                 # The other family solves the given mesh, and its own family does not (or
                 # less accurately, as where controls oscillate between Radau or Lobatto nodes
                 # unseen by their quadrature): the refinement goes on in this family.
                 self._family = attempt_family
-                notes.append(f"the first solve ended {status}; rescued by " + "; ".join(tried)
+                notes.append(f"the first solve ended {status_text}; rescued by "
+                             + "; ".join(tried)
                              + f"; the solve continues on {attempt_family.__name__} points")
                 return first
-        notes.append(f"the first solve ended {status}; also tried " + "; ".join(tried))
+        notes.append(f"the first solve ended {status_text}; also tried " + "; ".join(tried))
         return None
 
     def _solve_mesh(self, problem: Problem, meshes: list[Mesh], totals: dict,
@@ -659,6 +672,15 @@ def _unwrap_angles(problem: Problem, transcription: Transcription, result: NLPRe
         block[rows] = values[rows] / phase_map.u_scale[rows, None]
         z[phase_map.u_slice] = block.ravel(order="F")
     result.z = z
+
+
+def _spurious(phases: list[PhaseAccuracy]) -> bool:
+    """Whether a solve's integrals are far off a finer rule while its dynamics are not: the
+    signature of controls that oscillate between the nodes to game the NLP's quadrature."""
+    kinds = [phase.by_kind() for phase in phases]
+    integral = max((k.get("integral", 0.0) for k in kinds), default=0.0)
+    dynamics = max((k.get("dynamics", 0.0) for k in kinds), default=0.0)
+    return integral > 1e-2 and integral > 100.0 * dynamics
 
 
 def _max_error(phases: list[PhaseAccuracy]) -> float:
