@@ -1,8 +1,9 @@
 """Sweep the conformance library over interesso's points, degrees and first meshes.
 
-Every problem of ``judo.problems`` (or those named) is solved with Radau, Lobatto and Gauss
-points of degrees 3 and 4 on first meshes of 10, 20 and 50 intervals (18 solves each; the
-problem's tolerance and options as in ``python -m judo.problems``). One line is printed per
+Every problem of ``judo.problems`` (or those named) is solved with RadauIIA, Radau, Lobatto and
+Gauss points of degrees 3 and 4 on first meshes of 10, 20 and 50 intervals (24 solves each; the
+problem's tolerance and options as in ``python -m judo.problems``, each NLP solve limited to 60 s
+of wall time). One line is printed per
 solve as it ends, then two tables: the FALSE CERTIFICATES (LOCALLY_SOLVED, tolerance met, the
 objective more than 10 tolerances off: the solver's worst defect) and the honest failures
 (FAIL or ERROR: the solver says it did not make it), and the totals per configuration.
@@ -22,7 +23,7 @@ from collections import Counter
 from judo.problems import PROBLEMS
 from judo.problems._runner import Row, format_table, select, solve_row
 
-POINTS = ("radau", "lobatto", "gauss")
+POINTS = ("radauiia", "radau", "lobatto", "gauss")
 DEGREES = (3, 4)
 INTERVALS = (10, 20, 50)
 
@@ -34,7 +35,7 @@ def sweep(problems: list, progress: bool = True) -> list[tuple[str, Row]]:
         problems, itertools.product(POINTS, DEGREES, INTERVALS)
     ):
         config = f"{points}({degree}) x {intervals}"
-        row = solve_row(problem, points, degree, intervals)
+        row = solve_row(problem, points, degree, intervals, max_wall_time=60.0)
         results.append((config, row))
         if progress:
             print(f"{row.name:28s} {config:16s} {row.verdict:18s} err {row.error:.1e} "

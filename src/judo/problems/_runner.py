@@ -27,7 +27,7 @@ from judo.problems._library import LibraryProblem
 __all__ = ["Row", "solve_row", "select", "optimizer_options", "format_table", "main", "VERDICTS"]
 
 VERDICTS = ("PASS", "FAIL", "FALSE CERTIFICATE", "ERROR")
-POINTS = ("radau", "lobatto", "gauss")
+POINTS = ("radauiia", "radau", "lobatto", "gauss")
 
 
 @dataclass(frozen=True)
@@ -46,6 +46,7 @@ class Row:
         seconds: the wall time of build and solve.
         verdict: one of :data:`VERDICTS`.
         message: the exception's last line for an ERROR, else empty.
+        iterations: the IPOPT iterations of all the solves.
 
     >>> Row("p", 1.0, 1.0, 0.0, 1e-6, 1e-8, True, "LOCALLY_SOLVED", 0.1, "PASS").passed
     True
@@ -62,6 +63,7 @@ class Row:
     seconds: float
     verdict: str
     message: str = ""
+    iterations: int = 0  # IPOPT iterations over every solve of the refinement
 
     @property
     def passed(self) -> bool:
@@ -83,28 +85,39 @@ def _verdict(status: str, met: bool | None, error: float, tolerance: float) -> s
 
 
 def optimizer_options(problem: LibraryProblem, points: str | None = None,
-                      degree: int | None = None, intervals: int | None = None) -> dict[str, Any]:
+                      degree: int | None = None, intervals: int | None = None,
+                      scaling: bool | None = None,
+                      max_wall_time: float | None = None) -> dict[str, Any]:  # fmt: skip
     """The ``interesso.Optimizer`` options of a run: the problem's tolerance and options, then
-    the points (degree 4 by default, the solver's own), degree and first mesh asked for.
+    the points (the solver's own family, RadauIIA, and degree 4 by default), degree, first
+    mesh, scaling and a wall-time limit per NLP solve asked for.
 
     >>> from judo.problems import problem
     >>> optimizer_options(problem("lqr_scalar"), "gauss", 3, 10)
     {'tolerance': 1e-06, 'points': Gauss(3), 'intervals': 10}
+    >>> optimizer_options(problem("lqr_scalar"), degree=3, scaling=False)
+    {'tolerance': 1e-06, 'points': RadauIIA(3), 'scaling': False}
     """
     from judo import interesso
 
     options: dict[str, Any] = {"tolerance": problem.tolerance, **problem.options}
     if points is not None or degree is not None:
-        family = {"radau": interesso.Radau, "lobatto": interesso.Lobatto,
-                  "gauss": interesso.Gauss}[points or "radau"]  # fmt: skip
+        family = {"radauiia": interesso.RadauIIA, "radau": interesso.Radau,
+                  "lobatto": interesso.Lobatto, "gauss": interesso.Gauss}[points or "radauiia"]
         options["points"] = family(4 if degree is None else degree)
     if intervals is not None:
         options["intervals"] = intervals
+    if scaling is not None:
+        options["scaling"] = scaling
+    if max_wall_time is not None:
+        options["solver_options"] = {**options.get("solver_options", {}),
+                                     "max_wall_time": float(max_wall_time)}  # fmt: skip
     return options
 
 
 def solve_row(problem: LibraryProblem, points: str | None = None, degree: int | None = None,
-              intervals: int | None = None) -> Row:
+              intervals: int | None = None, scaling: bool | None = None,
+              max_wall_time: float | None = None) -> Row:
     """Build a fresh model of ``problem``, solve it with ``interesso.Optimizer`` and judge it.
 
     Never raises for the problem's sake: an exception gives an ERROR row.
@@ -118,8 +131,8 @@ def solve_row(problem: LibraryProblem, points: str | None = None, degree: int | 
 
     start = time.perf_counter()
     try:
-        dop = problem.build(interesso.Optimizer(**optimizer_options(problem, points, degree,
-                                                                    intervals)))  # fmt: skip
+        options = optimizer_options(problem, points, degree, intervals, scaling, max_wall_time)
+        dop = problem.build(interesso.Optimizer(**options))
         dop.optimize()
         status = dop.termination_status().name
         summary = dop.summary()
@@ -130,6 +143,7 @@ def solve_row(problem: LibraryProblem, points: str | None = None, degree: int | 
         accuracy = summary.accuracy
         max_error = math.nan if accuracy is None else float(accuracy.max_error)
         met = None if accuracy is None else accuracy.met
+        iterations = int(summary.iterations)
     except Exception as error:  # noqa: BLE001  (one problem's failure must not stop the run)
         text = f"{type(error).__name__}: {error}".splitlines()[0][:200]
         return Row(problem.name, problem.optimum, math.nan, math.nan, problem.tolerance,
@@ -137,7 +151,7 @@ def solve_row(problem: LibraryProblem, points: str | None = None, degree: int | 
     error = problem.relative_error(objective) if math.isfinite(objective) else math.nan
     return Row(problem.name, problem.optimum, objective, error, problem.tolerance, max_error,
                met, status, time.perf_counter() - start,
-               _verdict(status, met, error, problem.tolerance))  # fmt: skip
+               _verdict(status, met, error, problem.tolerance), iterations=iterations)  # fmt: skip
 
 
 def select(problems: Iterable[LibraryProblem], fast: bool = False, held_out: bool = False,
@@ -176,19 +190,19 @@ def format_table(rows: Sequence[Row]) -> str:
 
     >>> print(format_table([Row("p", 1.0, 1.0, 0.0, 1e-6, 1e-8, True, "LOCALLY_SOLVED", 0.1,
     ...                         "PASS")]))  # doctest: +NORMALIZE_WHITESPACE
-    problem  optimum  objective  rel.error  accuracy  met  status  time  verdict
-    p  1  1  0.0e+00  1.0e-08  yes  LOCALLY_SOLVED  0.1s  PASS
+    problem  optimum  objective  rel.error  accuracy  met  status  NLP it  time  verdict
+    p  1  1  0.0e+00  1.0e-08  yes  LOCALLY_SOLVED  0  0.1s  PASS
     1 problems: 1 PASS, 0 FAIL, 0 FALSE CERTIFICATE, 0 ERROR in 0.1 s
     """
     header = ("problem", "optimum", "objective", "rel.error", "accuracy", "met", "status",
-              "time", "verdict")  # fmt: skip
+              "NLP it", "time", "verdict")  # fmt: skip
     lines = [header]
     for row in rows:
         met = {True: "yes", False: "no", None: "-"}[row.met]
         verdict = row.verdict + (f" ({row.message})" if row.message else "")
         lines.append((row.name, _number(row.optimum, ".10g"), _number(row.objective, ".10g"),
                       _number(row.error, ".1e"), _number(row.accuracy, ".1e"), met, row.status,
-                      f"{row.seconds:.1f}s", verdict))  # fmt: skip
+                      str(row.iterations), f"{row.seconds:.1f}s", verdict))  # fmt: skip
     widths = [max(len(line[i]) for line in lines) for i in range(len(header) - 1)]
     text = ["  ".join(cell.ljust(width) for cell, width in zip(line, widths)) + "  " + line[-1]
             for line in lines]  # fmt: skip
@@ -207,7 +221,11 @@ def _parser() -> argparse.ArgumentParser:
     group.add_argument("--held-out", action="store_true", help="only the held-out problems")
     group.add_argument("--tuning", action="store_true", help="only the not held-out problems")
     parser.add_argument("--only", nargs="+", metavar="NAME", help="only these problems")
-    parser.add_argument("--points", choices=POINTS, help="collocation points (default Radau)")
+    parser.add_argument("--points", choices=POINTS,
+                        help="collocation points (default radauiia, the solver's)")
+    parser.add_argument("--unscaled", action="store_true", help="solve with scaling=False")
+    parser.add_argument("--max-wall-time", type=float, metavar="SECONDS",
+                        help="IPOPT's wall-time limit per NLP solve")
     parser.add_argument("--degree", type=int, help="the points' degree (default 4)")
     parser.add_argument("--intervals", type=int, help="intervals of the first mesh")
     return parser
@@ -229,11 +247,12 @@ def main(argv: Sequence[str] | None = None) -> int:
                       arguments.only)  # fmt: skip
     rows = []
     for problem in problems:
-        rows.append(solve_row(problem, arguments.points, arguments.degree, arguments.intervals))
+        rows.append(solve_row(problem, arguments.points, arguments.degree, arguments.intervals,
+                              False if arguments.unscaled else None, arguments.max_wall_time))
         row = rows[-1]
         # One progress line per problem on stderr: a full run takes minutes.
         print(f"{row.name}: {row.verdict}, {row.status}, error {row.error:.1e}, "
-              f"{row.seconds:.1f} s", file=sys.stderr, flush=True)
+              f"{row.iterations} iterations, {row.seconds:.1f} s", file=sys.stderr, flush=True)
     print(format_table(rows))
     false = [row.name for row in rows if row.verdict == "FALSE CERTIFICATE"]
     if false:
