@@ -2,7 +2,8 @@
 
 On the linear-quadratic problem of test_optimizer (analytic optimum tanh(1)/2), the error of
 the objective of collocation of degree n falls like h^p with p the order at the mesh points of
-the collocation scheme: 2n - 1 for Radau IIA (LGR), 2n for Gauss-Legendre (LG) and 2n - 2 for
+the collocation scheme: 2n - 1 for Radau (LGR, collocating at each interval's left end) and
+RadauIIA (the flipped LGR points, at its right end), 2n for Gauss-Legendre (LG) and 2n - 2 for
 Lobatto IIIA (LGL). The tests assert the observed order is at least p - 0.5.
 """
 
@@ -11,7 +12,7 @@ import math
 import numpy as np
 import pytest
 
-from judo.interesso import Gauss, Lobatto, Optimizer, Radau
+from judo.interesso import Gauss, Lobatto, Optimizer, Radau, RadauIIA
 from tests.interesso.test_optimizer import lqr
 
 
@@ -42,7 +43,8 @@ def test_state_error_at_the_final_node_converges_at_the_radau_order() -> None:
 
 @pytest.mark.parametrize(
     "family, degree, order",
-    [(Gauss, 1, 2), (Gauss, 2, 4), (Lobatto, 2, 2), (Lobatto, 3, 4), (Radau, 3, 5)],
+    [(Gauss, 1, 2), (Gauss, 2, 4), (Lobatto, 2, 2), (Lobatto, 3, 4), (Radau, 3, 5),
+     (RadauIIA, 2, 3), (RadauIIA, 3, 5)],
 )
 def test_objective_and_final_state_converge_at_each_family_order(
     family: type, degree: int, order: int

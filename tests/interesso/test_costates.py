@@ -17,7 +17,7 @@ from judo import (
     integral,
     phase_final,
 )
-from judo.interesso import Gauss, IntegratedResiduals, Lobatto, Optimizer, Radau
+from judo.interesso import Gauss, IntegratedResiduals, Lobatto, Optimizer, Radau, RadauIIA
 from tests.interesso.test_optimizer import lqr
 
 
@@ -40,6 +40,7 @@ def test_lqr_costate_matches_the_closed_form_to_the_mesh_accuracy() -> None:
     "settings, accuracy",
     [
         ({"points": Radau(4)}, 1e-7),
+        ({"points": RadauIIA(4)}, 1e-7),
         ({"points": Gauss(4)}, 1e-7),
         # It lands about the tolerance off the optimum (observed tf 1.2e-7 relative off).
         ({"method": IntegratedResiduals("alternating")}, 1e-6),
@@ -72,7 +73,8 @@ def test_the_hamiltonian_of_a_free_final_time_problem_is_zero(settings, accuracy
     assert np.abs(hamiltonian).max() < 1e-6, np.abs(hamiltonian).max()
 
 
-@pytest.mark.parametrize("family, order", [(Radau, 3), (Gauss, 3), (Lobatto, 2)])
+@pytest.mark.parametrize("family, order",
+                         [(Radau, 3), (RadauIIA, 3), (Gauss, 3), (Lobatto, 2)])  # fmt: skip
 def test_costates_of_each_point_family_converge(family: type, order: int) -> None:
     times = np.linspace(0.0, 1.0, 41)
     exact = np.sinh(1 - times) / np.cosh(1)
