@@ -26,6 +26,8 @@ SETTINGS = [
 @pytest.mark.parametrize("points, degree, intervals", SETTINGS)
 @pytest.mark.parametrize("problem", FAST, ids=[problem.name for problem in FAST])
 def test_no_false_certificate(problem, points, degree, intervals) -> None:  # noqa: ANN001
-    row = solve_row(problem, points, degree, intervals)
+    # Each NLP solve is limited to 5 s of wall time (a TIME_LIMIT is an honest failure), so that
+    # a stiff problem on points that are not L-stable cannot hold CI for minutes.
+    row = solve_row(problem, points, degree, intervals, max_wall_time=5.0)
     assert row.verdict != "FALSE CERTIFICATE", row
     assert row.verdict != "ERROR", row

@@ -191,6 +191,7 @@ class Optimizer(AbstractOptimizer):
         """Transcribe, solve and read back ``problem``, refining the mesh to the tolerance."""
         meshes = [self.mesh_for(k, phase.name) for k, phase in enumerate(problem.phases)]
         self._family: type[Points] = type(self.points)  # a rescue may change it for this solve
+        self._tightened = 0  # times IPOPT's tol was tightened by 100 after a stall
         previous: list[Mesh | None] = [None] * len(meshes)
         start_problem = problem
         steps: list[RefinementStep] = []
@@ -227,6 +228,14 @@ class Optimizer(AbstractOptimizer):
             if self.tolerance is None:
                 break
             if _stalled(steps):
+                if self._tighten():
+                    # The error may be the NLP solver's, not the mesh's: with stiff dynamics a
+                    # defect left at IPOPT's tol is a residual many times larger. Solved again
+                    # on the same mesh with a tighter tol before the refinement gives up.
+                    notes.append(f"mesh refinement stalled at error {error:.1e}; IPOPT's tol "
+                                 f"tightened to {self._nlp_options()['tol']:.0e}")  # fmt: skip
+                    start_problem = _warm_started(problem, solution)
+                    continue
                 notes.append("mesh refinement stalled: the error did not fall in two refinements")
                 break
             if met:
@@ -248,6 +257,16 @@ class Optimizer(AbstractOptimizer):
             )
         final.summary.notes.extend(notes)
         return self._finish(problem, final, steps, totals)
+
+    def _tighten(self) -> bool:
+        """Tighten IPOPT's tol by 100 for the rest of this solve, if it is judo's to set and
+        not yet at 1e-12; return whether it was."""
+        if self.solver != "ipopt" or "tol" in self.solver_options:
+            return False
+        if self._nlp_options()["tol"] <= 1e-12:
+            return False
+        self._tightened += 1
+        return True
 
     def _refine(self, mesh: Mesh, errors: np.ndarray, before: Mesh | None) -> Mesh:
         """The next mesh of a phase. Where every interval meets the tolerance but the solve
@@ -453,7 +472,8 @@ class Optimizer(AbstractOptimizer):
         if self.verbose and self.solver == "ipopt":
             options = {"print_level": 5, "sb": "no", **options}
         if self.solver == "ipopt" and self.tolerance is not None and "tol" not in options:
-            options["tol"] = min(1e-8, 1e-2 * self.tolerance)
+            tightened = getattr(self, "_tightened", 0)
+            options["tol"] = max(min(1e-8, 1e-2 * self.tolerance) * 1e-2**tightened, 1e-13)
         if self.solver == "ipopt" and self.scaling:
             # Scaled variables are of order one: an iterate 1e10 times its scale is diverging,
             # which is how an unbounded objective shows (in a few dozen iterations, where

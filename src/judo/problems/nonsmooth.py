@@ -262,6 +262,6 @@ PROBLEMS: list[LibraryProblem] = [
         reference="casadi: benchmarks/references/catalyst_mixing.py (switches at 0.136299, "
         "0.725230; published -4.8055e-02 agrees)",
         features=frozenset({"singular", "bang-bang", "mayer"}),
-        fast=False,
+        fast=True,  # 0.4 s
     ),
 ]

@@ -368,7 +368,7 @@ PROBLEMS: list[LibraryProblem] = [
         source="COPS 3.0 (Dolan, More & Munson 2004) problem 4, the hanging chain, L = 4",
         reference="closed form: the catenary's constants by fsolve (smooth.catenary_optimum)",
         features=frozenset({"smooth", "integral-constraint", "lagrange"}),
-        fast=False,  # 4.9 s to ITERATION_LIMIT with today's default solver
+        fast=True,  # 1.3 s, rescued onto Gauss points (4.9 s to ITERATION_LIMIT before)
     ),
     LibraryProblem(
         name="dido",

@@ -194,7 +194,7 @@ PROBLEMS: list[LibraryProblem] = [
         "Troltzsch 2010, Optimal Control of PDEs, ch. 3, here with 30 nodes and an actuator)",
         reference="casadi: benchmarks/references/heat_boundary_control.py",
         features=frozenset({"stiff", "many-state", "lagrange"}),
-        fast=False,
+        fast=True,  # 1.6 s on RadauIIA (ALMOST 1.2 % off on left Radau, 12.8 s refined)
     ),
     LibraryProblem(
         name="hypersensitive_50",
@@ -243,7 +243,7 @@ PROBLEMS: list[LibraryProblem] = [
         "the slow step made Arrhenius in a temperature control",
         reference="casadi: benchmarks/references/robertson_temperature.py",
         features=frozenset({"stiff", "bolza"}),
-        fast=False,
+        fast=True,  # 1.6 s (183 iterations and J 7x off on left Radau)
     ),
     LibraryProblem(
         name="attitude_slew",
