@@ -12,3 +12,11 @@ def test_readme_tour_runs_and_reaches_the_reference(capsys) -> None:
     exec(compile(blocks[0], "README.md", "exec"), namespace)
     assert abs(namespace["dop"].objective_value() / 58.80767 - 1) < 1e-5
     assert "LOCALLY_SOLVED" in capsys.readouterr().out
+
+
+def test_readme_library_example_runs_and_reaches_the_catenary(capsys) -> None:
+    blocks = re.findall(r"```python\n(.*?)```", README.read_text(), re.S)
+    (block,) = [b for b in blocks if "judo.problems" in b]
+    namespace: dict = {}
+    exec(compile(block, "README.md", "exec"), namespace)
+    assert float(capsys.readouterr().out) < 1e-5
