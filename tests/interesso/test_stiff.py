@@ -20,8 +20,9 @@ from judo.problems import problem
     "name, handwritten",
     [("heat_boundary_control", 2), ("hypersensitive_50", 9), ("robertson_temperature", 15)],
 )
-def test_a_fixed_mesh_takes_the_iterations_of_handwritten_collocation(name: str,
-                                                                      handwritten: int) -> None:  # fmt: skip
+def test_a_fixed_mesh_takes_the_iterations_of_handwritten_collocation(
+    name: str, handwritten: int
+) -> None:
     # Observed on 20 x RadauIIA(4): 1, 9 and 14 iterations.
     library = problem(name)
     dop = library.build(Optimizer(tolerance=None))
