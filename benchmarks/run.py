@@ -63,6 +63,7 @@ class Tool:
 
 TOOLS = {
     "judo": Tool("judo_tool", fixed_mesh=False),
+    "judo-radauiia": Tool("judo_tool", {"points": "radauiia"}),
     "judo-radau": Tool("judo_tool", {"points": "radau"}),
     "judo-lobatto": Tool("judo_tool", {"points": "lobatto"}),
     "judo-gauss": Tool("judo_tool", {"points": "gauss"}),

@@ -11,7 +11,8 @@ from judo import interesso
 
 from ._run import Run
 
-POINTS = {"radau": interesso.Radau, "lobatto": interesso.Lobatto, "gauss": interesso.Gauss}
+POINTS = {"radauiia": interesso.RadauIIA, "radau": interesso.Radau, "lobatto": interesso.Lobatto,
+          "gauss": interesso.Gauss}
 
 
 def available() -> str | None:
