@@ -157,8 +157,9 @@ def plot_path(model: DynModel, x: Variable, y: Variable, z: Variable | None = No
 
 
 def plot_accuracy(model: DynModel, figure: Figure | None = None) -> Figure:
-    """Where the error lives: the assessed error of each interval and state against time (top),
-    and the mesh of every refinement iteration, its interval boundaries and degrees (bottom).
+    """Where the error lives: the assessed error of each interval against time (top), one line
+    per state's dynamics and per integral or path constraint measured between the nodes, and
+    the mesh of every refinement iteration, its interval boundaries and degrees (bottom).
 
     >>> from judo import DynModel, derivative, final, initial
     >>> from judo.interesso import Optimizer

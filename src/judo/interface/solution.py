@@ -205,7 +205,8 @@ class SolveSummary:
     refinement: list[RefinementStep] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
     violations: list = field(default_factory=list)  # the worst violated constraints, named
-    # phase name -> (interval boundaries in time, state names, errors (intervals x states))
+    # phase name -> (interval boundaries in time, the names of what was measured (states, then
+    # integrals and path constraints), errors (intervals x names))
     interval_errors: dict = field(default_factory=dict)
 
     def rows(self) -> list[tuple[str, str]]:
