@@ -5,8 +5,8 @@
 ('collocation', 'penalty')
 """
 
-from judo.interesso.methods.base import Method, PhaseDynamics
+from judo.interesso.methods.base import Imposed, Method, PhaseDynamics
 from judo.interesso.methods.collocation import Collocation
 from judo.interesso.methods.integrated_residuals import IntegratedResiduals
 
-__all__ = ["Collocation", "IntegratedResiduals", "Method", "PhaseDynamics"]
+__all__ = ["Collocation", "Imposed", "IntegratedResiduals", "Method", "PhaseDynamics"]

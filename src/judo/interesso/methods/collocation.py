@@ -12,7 +12,7 @@ import casadi
 import numpy as np
 
 from judo.interesso.grid import Grid
-from judo.interesso.methods.base import CostateNodes, Method, PhaseDynamics
+from judo.interesso.methods.base import CostateNodes, Imposed, Method, PhaseDynamics
 from judo.interesso.transcription.rows import Label
 
 __all__ = ["Collocation"]
@@ -31,7 +31,7 @@ class Collocation(Method):
 
     name = "collocation"
 
-    def impose(self, phase: PhaseDynamics, add_constraint, bounds=None) -> casadi.MX:  # noqa: ANN001
+    def impose(self, phase: PhaseDynamics, add_constraint, bounds=None) -> Imposed:  # noqa: ANN001
         # A x = duration * B f, with rows on each interval's reference span [-1, 1] (see
         # Grid.defects), and each state's rows divided by its scale (Zx is x / scale).
         A, B = (casadi.DM(matrix) for matrix in phase.grid.defects)
@@ -40,8 +40,8 @@ class Collocation(Method):
         zeros = np.zeros(defects.numel())
         names = phase.equations or tuple(f"the dynamics of {n}" for n in phase.state_names)
         label = Label(names, phase.grid.defect_tau, phase.phase, True)
-        phase.cache["dynamics_rows"] = add_constraint(defects, zeros, zeros, label)
-        return casadi.MX(0.0)
+        rows = add_constraint(defects, zeros, zeros, label)
+        return Imposed(casadi.MX(0.0), dynamics_rows=rows)
 
     def costates(self, grid: Grid, multipliers: np.ndarray, x_scale: np.ndarray) -> CostateNodes:
         """With the defects ``(A x - duration B f) / s`` (see ``Grid.defects``), the objective's

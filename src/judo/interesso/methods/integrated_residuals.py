@@ -15,19 +15,31 @@ IntegratedResiduals(mode='bounded', residual_points=2, weight=1000000.0, residua
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import casadi
 import numpy as np
 import scipy.sparse as sparse
 
-from judo.interesso.grid import Grid
-from judo.interesso.methods.base import CostateNodes, Method, PhaseDynamics
+from judo.interesso.grid import Assessment, Grid
+from judo.interesso.methods.base import CostateNodes, Imposed, Method, PhaseDynamics
 from judo.interesso.transcription.rows import Label
 from judo.interface.errors import InvalidOption
 
 __all__ = ["IntegratedResiduals", "MODES"]
 
 MODES = ("alternating", "feasibility", "bounded", "penalty")
+
+
+class _AtPoints(NamedTuple):
+    """A phase at the residual's Gauss points: the rule, the state and control polynomials
+    and path functions there, and the integrals by that rule."""
+
+    rule: Assessment
+    X: casadi.MX
+    U: casadi.MX
+    path: casadi.MX
+    integrals: casadi.MX
 
 
 @dataclass(frozen=True)
@@ -104,12 +116,13 @@ class IntegratedResiduals(Method):
                 f"IntegratedResiduals(weight=...): expected > 0, got {self.weight!r}"
             )
 
-    def weighted_residuals(self, phase: PhaseDynamics) -> tuple[casadi.MX, sparse.csr_matrix]:
+    def weighted_residuals(self, phase: PhaseDynamics
+                           ) -> tuple[casadi.MX, sparse.csr_matrix, _AtPoints]:  # fmt: skip
         """``q`` (states x points) with ``E_ki`` the sum of ``q_ij^2`` over interval k's points.
 
         ``q_ij = sqrt(h_k w_j) r_i(t_j) / s_i`` with ``w_j`` the Gauss weight (in time) of
         point j. Also returns the (points x intervals) 0/1 matrix of which point is in which
-        interval.
+        interval, and the phase's trajectories, path functions and integrals at the points.
         """
         grid = phase.grid
         rule = grid.gauss_rule(self.points)
@@ -122,10 +135,8 @@ class IntegratedResiduals(Method):
         T = phase.t0 + phase.duration * casadi.DM(rule.tau).T
         mapped = phase.functions.function.map(points, "serial")
         f, path, integrands = mapped(X, U, T, casadi.repmat(phase.statics, 1, points))
-        phase.cache["integrals"] = phase.duration * casadi.mtimes(
-            integrands, casadi.DM(rule.weights)
-        )
-        phase.cache["between"] = (rule, X, U, path)
+        integrals = phase.duration * casadi.mtimes(integrands, casadi.DM(rule.weights))
+        at_points = _AtPoints(rule, X, U, path, integrals)
         inverse = casadi.diag(casadi.DM(1.0 / phase.x_scale))
         # With dt = duration dtau: h_k w_j = duration^2 (width_k * weight_j on tau), and
         # r / s = (dx/dtau / duration - f) / s, so q = (dZx/dtau - duration f / s) * sqrt(...).
@@ -139,15 +150,15 @@ class IntegratedResiduals(Method):
             (np.ones(points), (np.arange(points), rule.interval)),
             shape=(points, grid.mesh.intervals),
         )
-        return q, owner
+        return q, owner, at_points
 
-    def impose(self, phase: PhaseDynamics, add_constraint, bounds=None) -> casadi.MX:  # noqa: ANN001
+    def impose(self, phase: PhaseDynamics, add_constraint, bounds=None) -> Imposed:  # noqa: ANN001
         # The weighted residuals are lifted into NLP variables rho (rho = q, rows like the
         # defects of collocation), so that the squares are taken of variables: a least-squares
         # objective, or quadratic bounds, whose derivatives are those of a sum of squares and
         # not products of the model's Jacobians with tiny residuals.
-        q, owner = self.weighted_residuals(phase)
-        self._limit_between_nodes(phase, add_constraint)
+        q, owner, at_points = self.weighted_residuals(phase)
+        self._limit_between_nodes(phase, add_constraint, at_points)
         # With bounds b_ki, the lifted variables are rho = q / sqrt(b), so that the bound is
         # sum of rho^2 <= 1 over each interval: order one whatever the bound.
         if bounds is None:
@@ -155,6 +166,7 @@ class IntegratedResiduals(Method):
         else:
             interval = owner.indices  # the interval of each point (one nonzero per row)
             root = casadi.DM(np.sqrt(np.asarray(bounds)[:, interval]))
+        rows = None
         if phase.add_variable is None:
             rho = q / root
         else:
@@ -162,7 +174,7 @@ class IntegratedResiduals(Method):
             names = tuple(f"the residual of {name}" for name in phase.state_names)
             label = Label(names, phase.grid.gauss_rule(self.points).tau, phase.phase, True)
             zeros = np.zeros(q.numel())
-            phase.cache["dynamics_rows"] = add_constraint(q - root * rho, zeros, zeros, label)
+            rows = add_constraint(q - root * rho, zeros, zeros, label)
         E = casadi.mtimes(rho**2, casadi.DM(owner))
         if bounds is not None:
             count = E.numel()
@@ -170,8 +182,12 @@ class IntegratedResiduals(Method):
             starts = np.asarray(phase.grid.mesh.boundaries[:-1])
             label = Label(names, starts, phase.phase, True)
             add_constraint(casadi.vec(E), np.full(count, -np.inf), np.ones(count), label)
-            return casadi.MX(0.0)
-        return casadi.sum1(casadi.sum2(E))  # the sum of E_ki / residual_scale
+            term = casadi.MX(0.0)
+        else:
+            term = casadi.sum1(casadi.sum2(E))  # the sum of E_ki / residual_scale
+        # The objective's integrals use the residual's Gauss rule: on the collocation nodes
+        # alone, controls free between them would be seen by the residual but not by the cost.
+        return Imposed(term, rows, at_points.integrals, at_points.rule.tau)
 
     @property
     def prices_objective(self) -> bool:
@@ -218,13 +234,14 @@ class IntegratedResiduals(Method):
         return self.residual_scale * (rho**2) @ owner
 
     @staticmethod
-    def _limit_between_nodes(phase: PhaseDynamics, add_constraint) -> None:  # noqa: ANN001
+    def _limit_between_nodes(phase: PhaseDynamics, add_constraint,  # noqa: ANN001
+                             at_points: _AtPoints) -> None:  # fmt: skip
         """Impose the bounds of states and controls and the path constraints at the residual's
         points too: the residual sees the trajectories between the nodes, and without this the
         controls there could leave their bounds to lower the residual or the objective."""
-        if phase.limits is None or "between" not in phase.cache:
+        if phase.limits is None:
             return
-        rule, X, U, path = phase.cache["between"]
+        rule, X, U, path = at_points.rule, at_points.X, at_points.U, at_points.path
         count = X.size2()
         for values, (lower, upper), scale, names in (
             (X, phase.limits.state, phase.x_scale, phase.state_names),
@@ -244,11 +261,6 @@ class IntegratedResiduals(Method):
             )  # fmt: skip
             label = Label(what, rule.tau, phase.phase, scale is not None)
             add_constraint(scaled, low.ravel(order="F"), high.ravel(order="F"), label)
-
-    def integrals(self, phase: PhaseDynamics) -> casadi.MX | None:
-        # The objective's integrals use the residual's Gauss rule: on the collocation nodes
-        # alone, controls free between them would be seen by the residual but not by the cost.
-        return phase.cache.get("integrals")
 
     def objective(self, user: casadi.MX, terms: casadi.MX) -> casadi.MX:
         if self.mode == "penalty":

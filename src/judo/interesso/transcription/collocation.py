@@ -213,6 +213,7 @@ class _Builder:
             t0_free, tf_free, (t0_scale, tf_scale), functions,
         )  # fmt: skip
         limits = self._limits(states, controls, functions.path)
+        imposed = None  # a phase without states has no dynamics to impose
         if states:
             first, variables = self.rows, self.count
             context = PhaseDynamics(grid, functions, Zx, X, U, t0, duration, p, x_scale, dynamics,
@@ -220,8 +221,11 @@ class _Builder:
                                     state_names, control_names,
                                     equations=self._equations(states), phase=phase)  # fmt: skip
             bounds = None if self.residual_bounds is None else self.residual_bounds[phase]
-            self.terms.append(self.method.impose(context, self._constrain, bounds))
-            phase_map.defect_rows = context.cache.get("dynamics_rows", slice(first, self.rows))
+            imposed = self.method.impose(context, self._constrain, bounds)
+            self.terms.append(imposed.objective)
+            phase_map.defect_rows = (
+                slice(first, self.rows) if imposed.dynamics_rows is None else imposed.dynamics_rows
+            )
             phase_map.method_variables = slice(variables, self.count)
         self._add_path_constraints(limits, path, nodes, grid, phase)
         self._add_end_constraints(phase, grid, functions, limits, X, t0, tf, p)
@@ -231,7 +235,7 @@ class _Builder:
                             Label((f"final({name}) - initial({name}) >= 0",)))  # fmt: skip
         self.maps.append(phase_map)
         weights = casadi.DM(grid.weights)
-        own = self.method.integrals(context) if states else None
+        own = imposed.integrals if imposed is not None else None
         integral_values = [
             duration * casadi.mtimes(integrands[k, :], weights) if own is None else own[k]
             for k in range(len(functions.integrals))
