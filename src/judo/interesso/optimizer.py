@@ -24,24 +24,20 @@ from judo.interesso.methods import Collocation, IntegratedResiduals, Method
 from judo.interesso.nlp import NLPResult, check_solver_options, solve_nlp
 from judo.interesso.periodic import periodic_controls, unwrap
 from judo.interesso.points import Gauss, Points, RadauIIA
+from judo.interesso.readback import read_costates, read_duals, read_solution
 from judo.interesso.refinement import PHRefinement, Refinement
-from judo.interesso.solution import PiecewisePolynomial
 from judo.interesso.transcription.collocation import (
     NLP,
     Transcription,
-    describe,
-    state_end,
     transcribe,
 )
 from judo.interface.errors import InvalidOption
 from judo.interface.optimizer import AbstractOptimizer
-from judo.interface.problem import ConstraintKind, ObjectiveSense, Problem
+from judo.interface.problem import ObjectiveSense, Problem
 from judo.interface.solution import (
     Accuracy,
     RefinementStep,
     Solution,
-    SolveSummary,
-    Trajectory,
 )
 from judo.interface.status import ResultStatus, TerminationStatus
 
@@ -438,9 +434,9 @@ class Optimizer(AbstractOptimizer):
         totals["build"] += (transcribed - started) + result.build_time
         totals["solve"] += result.solve_time
         totals["iterations"] += result.iterations
-        solution = _solution(problem, transcription, result)
-        solution.costates = _costates(transcription, result, method)
-        solution.duals = _duals(problem, transcription, result, method)
+        solution = read_solution(problem, transcription, result)
+        solution.costates = read_costates(transcription, result, method)
+        solution.duals = read_duals(problem, transcription, result, method)
         statics = np.array(list(transcription.static_values(result.z).values()))
         points, quadrature = method.assessment_points, _quadrature(method)
         phases = [assess_phase(problem, p, result.z, statics, points, quadrature)
@@ -512,115 +508,6 @@ class Optimizer(AbstractOptimizer):
             f"interesso.Optimizer(points={self.points!r}, {mesh}, tolerance={self.tolerance}, "
             f"solver={self.solver!r})"
         )
-
-
-def _solution(problem: Problem, transcription: Transcription, result: NLPResult) -> Solution:
-    z = result.z
-    trajectories: dict[int, Trajectory] = {}
-    initial, final = [], []
-    for phase_map in transcription.phases:
-        t0, tf = phase_map.times(z)
-        initial.append(t0)
-        final.append(tf)
-        states, controls = phase_map.state_values(z), phase_map.control_values(z)
-        for row, index in enumerate(phase_map.states):
-            trajectories[index] = PiecewisePolynomial.for_state(phase_map.grid, states[row], t0, tf)
-        for row, index in enumerate(phase_map.controls):
-            trajectories[index] = PiecewisePolynomial.for_control(
-                phase_map.grid, controls[row], t0, tf
-            )
-    has_point = result.primal_status is not ResultStatus.NO_SOLUTION
-    summary = SolveSummary(
-        status=result.status,
-        primal_status=result.primal_status,
-        objective=transcription.objective(result.f),
-        phase_times={p.name: (a, b) for p, a, b in zip(problem.phases, initial, final)},
-        iterations=result.iterations,
-        solver_message=result.message,
-    )
-    return Solution(
-        termination_status=result.status,
-        primal_status=result.primal_status,
-        objective_value=transcription.objective(result.f) if has_point else float("nan"),
-        phase_initial=initial,
-        phase_final=final,
-        trajectories=trajectories,
-        static_values=transcription.static_values(z),
-        summary=summary,
-    )
-
-
-def _costates(
-    transcription: Transcription, result: NLPResult, method: Method
-) -> dict[int, Trajectory]:
-    """Costate estimates from the multipliers of the method's dynamics rows (the collocation
-    defects, or the lifted residuals): see each method's ``costates``."""
-    costates: dict[int, Trajectory] = {}
-    for phase_map in transcription.phases:
-        if not phase_map.states:
-            continue
-        multipliers = result.lam_g[phase_map.defect_rows].reshape(
-            (len(phase_map.states), -1), order="F"
-        )
-        nodes = method.costates(phase_map.grid, multipliers, phase_map.x_scale)
-        if nodes is None:
-            continue
-        t0, tf = phase_map.times(result.z)
-        for row, index in enumerate(phase_map.states):
-            costates[index] = PiecewisePolynomial.on_nodes(
-                phase_map.grid, nodes.tau, nodes.slices, nodes.values[row], t0, tf
-            )
-    return costates
-
-
-def _duals(problem: Problem, transcription: Transcription, result: NLPResult,
-           method: Method) -> dict:  # fmt: skip
-    """The multipliers of the user's constraints, by name, for the objective as minimised
-    (IPOPT's sign: ``L = J + mu g``, so that ``dJ*/d(bound) = -mu``).
-
-    A boundary constraint's is a number; a path constraint's a trajectory, the density
-    ``nu(t_j) = mu_j / (h_k w_j / 2)`` of its node multipliers (``H = L + lambda f + nu c``),
-    after collocation only: the residual methods impose path constraints at their Gauss points
-    too, where the multipliers share the constraint with the nodes'. A feasibility solve
-    minimises no objective of the user's, so it has no duals.
-    """
-    duals: dict = {}
-    if not method.prices_objective:
-        return duals
-    spans = transcription.spans(result.z)
-    for constraint in problem.constraints:
-        text = describe(constraint)
-        if constraint.kind is ConstraintKind.PATH:
-            if not isinstance(method, Collocation):
-                continue
-            phase_map = transcription.phases[constraint.phase]
-            grid = phase_map.grid
-            for block in transcription.rows:
-                if text in block.names and block.taus is not None and block.taus.size > 1:
-                    row, count = block.names.index(text), len(block.names)
-                    mu = result.lam_g[block.start + row : block.stop : count]
-                    t0, tf = spans[constraint.phase]
-                    density = mu / ((tf - t0) * grid.weights)
-                    duals[constraint.name] = PiecewisePolynomial.for_control(grid, density, t0, tf)
-                    break
-            continue
-        end = state_end(constraint, problem)
-        if end is not None:
-            index, node = end
-            for phase_map in transcription.phases:
-                if index in phase_map.states:
-                    row = phase_map.states.index(index)
-                    nodes = np.arange(phase_map.x_slice.start, phase_map.x_slice.stop)
-                    columns = nodes.reshape((len(phase_map.states), -1), order="F")[row]
-                    duals[constraint.name] = float(
-                        result.lam_z[columns[node]] / phase_map.x_scale[row]
-                    )
-            continue
-        for block in transcription.rows:
-            if text in block.names and block.taus is None:
-                duals[constraint.name] = float(result.lam_g[block.start + block.names.index(text)])
-                break
-    return duals
 
 
 def _accuracy(phases: list[PhaseAccuracy], tolerance: float | None,
