@@ -45,6 +45,7 @@ True
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -54,8 +55,10 @@ import numpy as np
 from judo.interesso.grid import Assessment
 from judo.interesso.transcription.collocation import PhaseMap
 from judo.interface.problem import Problem
+from judo.interface.solution import Accuracy, Solution
 
-__all__ = ["PhaseAccuracy", "assess_phase"]
+__all__ = ["PhaseAccuracy", "advice", "assess_phase", "spurious", "summarise",
+           "with_objective_change"]
 
 
 @dataclass(frozen=True)
@@ -287,3 +290,63 @@ def _path_violation(bounds: tuple[float, float], values: np.ndarray, rule: Asses
     violations = np.zeros(intervals)
     np.maximum.at(violations, rule.interval, np.nan_to_num(excess, nan=np.inf))
     return violations
+
+
+def summarise(phases: list[PhaseAccuracy], tolerance: float | None,
+              estimate: float | None = None) -> Accuracy:  # fmt: skip
+    """The solve's accuracy: its largest error of every kind over the phases, and where."""
+    worst_phase = max(phases, key=lambda p: p.max_error, default=None)
+    where = ""
+    if worst_phase is not None and worst_phase.worst() is not None:
+        item, interval, (start, end) = worst_phase.worst()  # type: ignore[misc]
+        prefix = f"phase {worst_phase.phase}, " if len(phases) > 1 else ""
+        where = f"{prefix}{item}, interval {interval} [{start:.6g}, {end:.6g}]"
+    error = worst_phase.max_error if worst_phase is not None else 0.0
+    errors: dict[str, float] = {}
+    for phase in phases:
+        for kind, value in phase.by_kind().items():
+            errors[kind] = max(errors.get(kind, 0.0), value)
+    overshoot = {name: value for phase in phases for name, value in phase.overshoot.items()
+                 if value > 0.0}  # fmt: skip
+    return Accuracy(max_error=error, tolerance=tolerance, worst=where, errors=errors,
+                    objective_estimate=estimate, overshoot=overshoot)  # fmt: skip
+
+
+def with_objective_change(solution: Solution, previous: float | None) -> Accuracy:
+    """The solution's accuracy with the objective's relative change since the previous mesh
+    (an estimate of the objective's own error, part of what must meet the tolerance)."""
+    accuracy = solution.accuracy
+    assert accuracy is not None
+    objective = solution.objective_value
+    if previous is None or not (math.isfinite(previous) and math.isfinite(objective)):
+        return accuracy
+    change = abs(objective - previous) / max(1.0, abs(objective))
+    errors = {**accuracy.errors, "objective": change}
+    worst = accuracy.worst
+    if change > accuracy.max_error:
+        worst = "the objective's change since the previous mesh"
+    return dataclasses.replace(accuracy, max_error=max(accuracy.max_error, change), worst=worst,
+                               errors=errors, objective_change=change)  # fmt: skip
+
+
+def advice(accuracy: Accuracy) -> str:
+    """What to do about the errors that are over the tolerance."""
+    over = accuracy.over
+    if set(over) <= {"path"}:
+        return ("a path constraint is violated between the nodes, as where a constraint "
+                "becomes active inside an interval: raise max_refinements, or start from a "
+                "finer mesh")  # fmt: skip
+    if "integral" in over:
+        return ("the NLP's quadrature of an integral disagrees with a finer rule (controls that "
+                "oscillate between the nodes): try points=Gauss(n), a finer first mesh, or "
+                "raise max_refinements")  # fmt: skip
+    return "raise max_refinements or the refinement's max_degree, or loosen the tolerance"
+
+
+def spurious(phases: list[PhaseAccuracy]) -> bool:
+    """Whether a solve's integrals are far off a finer rule while its dynamics are not: the
+    signature of controls that oscillate between the nodes to game the NLP's quadrature."""
+    kinds = [phase.by_kind() for phase in phases]
+    integral = max((k.get("integral", 0.0) for k in kinds), default=0.0)
+    dynamics = max((k.get("dynamics", 0.0) for k in kinds), default=0.0)
+    return integral > 1e-2 and integral > 100.0 * dynamics

@@ -17,12 +17,19 @@ from typing import Any
 
 import numpy as np
 
-from judo.interesso.accuracy import PhaseAccuracy, assess_phase
+from judo.interesso.accuracy import (
+    PhaseAccuracy,
+    advice,
+    assess_phase,
+    spurious,
+    summarise,
+    with_objective_change,
+)
 from judo.interesso.diagnose import non_finite, worst_violations
 from judo.interesso.mesh import Mesh
 from judo.interesso.methods import Collocation, IntegratedResiduals, Method
 from judo.interesso.nlp import NLPResult, check_solver_options, solve_nlp
-from judo.interesso.periodic import periodic_controls, unwrap
+from judo.interesso.periodic import unwrap_angles
 from judo.interesso.points import Gauss, Points, RadauIIA
 from judo.interesso.readback import read_costates, read_duals, read_solution
 from judo.interesso.refinement import PHRefinement, Refinement
@@ -35,7 +42,6 @@ from judo.interface.errors import InvalidOption
 from judo.interface.optimizer import AbstractOptimizer
 from judo.interface.problem import ObjectiveSense, Problem
 from judo.interface.solution import (
-    Accuracy,
     RefinementStep,
     Solution,
 )
@@ -200,13 +206,13 @@ class Optimizer(AbstractOptimizer):
             solution, phases, size, *_ = self._solve_mesh(start_problem, meshes, totals,
                                                           warm=iteration > 0)  # fmt: skip
             if iteration == 0 and (not _usable(solution.termination_status)
-                                   or _spurious(phases)):  # fmt: skip
+                                   or spurious(phases)):  # fmt: skip
                 rescued = self._rescue(problem, meshes, totals, solution, phases, notes)
                 if rescued is not None:
                     solution, phases, size, *_ = rescued
             status = solution.termination_status
             if _usable(status):
-                solution.accuracy = _with_change(solution, last_objective)
+                solution.accuracy = with_objective_change(solution, last_objective)
             error = solution.accuracy.max_error
             steps.append(_step(iteration, meshes, error, solution, totals, size))
             step = steps[-1]
@@ -430,7 +436,7 @@ class Optimizer(AbstractOptimizer):
             # it instead of pushing it to the centre of the feasible set.
             options = {"mu_init": 1e-6, **options}
         result = solve_nlp(nlp, self.solver, options, self.expand)
-        _unwrap_angles(problem, transcription, result)
+        unwrap_angles(problem, transcription, result)
         totals["build"] += (transcribed - started) + result.build_time
         totals["solve"] += result.solve_time
         totals["iterations"] += result.iterations
@@ -454,7 +460,7 @@ class Optimizer(AbstractOptimizer):
         estimate = transcription.objective_with(
             result.z, {k: v[0] for p in phases for k, v in p.integrals.items()}
         )
-        solution.accuracy = _accuracy(phases, self.tolerance, estimate)
+        solution.accuracy = summarise(phases, self.tolerance, estimate)
         return solution, phases, (nlp.z.numel(), nlp.g.numel()), transcription, result.z
 
     def _nlp_options(self) -> dict[str, Any]:
@@ -497,7 +503,7 @@ class Optimizer(AbstractOptimizer):
             summary.notes.append(
                 f"the assessed accuracy {accuracy.max_error:.1e} does not meet the tolerance "
                 f"{self.tolerance:g} after {len(steps) - 1} refinements (over: {over}; largest "
-                f"for {accuracy.worst}); {_advice(accuracy)}"
+                f"for {accuracy.worst}); {advice(accuracy)}"
             )
         return solution
 
@@ -508,86 +514,6 @@ class Optimizer(AbstractOptimizer):
             f"interesso.Optimizer(points={self.points!r}, {mesh}, tolerance={self.tolerance}, "
             f"solver={self.solver!r})"
         )
-
-
-def _accuracy(phases: list[PhaseAccuracy], tolerance: float | None,
-              estimate: float | None = None) -> Accuracy:  # fmt: skip
-    """The solve's accuracy: its largest error of every kind over the phases, and where."""
-    worst_phase = max(phases, key=lambda p: p.max_error, default=None)
-    where = ""
-    if worst_phase is not None and worst_phase.worst() is not None:
-        item, interval, (start, end) = worst_phase.worst()  # type: ignore[misc]
-        prefix = f"phase {worst_phase.phase}, " if len(phases) > 1 else ""
-        where = f"{prefix}{item}, interval {interval} [{start:.6g}, {end:.6g}]"
-    error = worst_phase.max_error if worst_phase is not None else 0.0
-    errors: dict[str, float] = {}
-    for phase in phases:
-        for kind, value in phase.by_kind().items():
-            errors[kind] = max(errors.get(kind, 0.0), value)
-    overshoot = {name: value for phase in phases for name, value in phase.overshoot.items()
-                 if value > 0.0}  # fmt: skip
-    return Accuracy(max_error=error, tolerance=tolerance, worst=where, errors=errors,
-                    objective_estimate=estimate, overshoot=overshoot)  # fmt: skip
-
-
-def _with_change(solution: Solution, previous: float | None) -> Accuracy:
-    """The solution's accuracy with the objective's relative change since the previous mesh
-    (an estimate of the objective's own error, part of what must meet the tolerance)."""
-    accuracy = solution.accuracy
-    assert accuracy is not None
-    objective = solution.objective_value
-    if previous is None or not (math.isfinite(previous) and math.isfinite(objective)):
-        return accuracy
-    change = abs(objective - previous) / max(1.0, abs(objective))
-    errors = {**accuracy.errors, "objective": change}
-    worst = accuracy.worst
-    if change > accuracy.max_error:
-        worst = "the objective's change since the previous mesh"
-    return dataclasses.replace(accuracy, max_error=max(accuracy.max_error, change), worst=worst,
-                               errors=errors, objective_change=change)  # fmt: skip
-
-
-def _advice(accuracy: Accuracy) -> str:
-    """What to do about the errors that are over the tolerance."""
-    over = accuracy.over
-    if set(over) <= {"path"}:
-        return ("a path constraint is violated between the nodes, as where a constraint "
-                "becomes active inside an interval: raise max_refinements, or start from a "
-                "finer mesh")  # fmt: skip
-    if "integral" in over:
-        return ("the NLP's quadrature of an integral disagrees with a finer rule (controls that "
-                "oscillate between the nodes): try points=Gauss(n), a finer first mesh, or "
-                "raise max_refinements")  # fmt: skip
-    return "raise max_refinements or the refinement's max_degree, or loosen the tolerance"
-
-
-def _unwrap_angles(problem: Problem, transcription: Transcription, result: NLPResult) -> None:
-    """Move the node values of every angle control (one that enters the model only through
-    sin and cos) onto one branch along its phase: the same NLP point for the model, a smooth
-    control polynomial for the trajectories, the assessment and the next warm start."""
-    angles = periodic_controls(problem)
-    if not angles or result.z is None or not np.all(np.isfinite(result.z)):
-        return
-    z = np.array(result.z, dtype=float)
-    for phase_map in transcription.phases:
-        rows = [row for row, index in enumerate(phase_map.controls) if index in angles]
-        if not rows:
-            continue
-        values = phase_map.control_values(z)
-        values[rows] = unwrap(values[rows])
-        block = z[phase_map.u_slice].reshape(values.shape, order="F")
-        block[rows] = values[rows] / phase_map.u_scale[rows, None]
-        z[phase_map.u_slice] = block.ravel(order="F")
-    result.z = z
-
-
-def _spurious(phases: list[PhaseAccuracy]) -> bool:
-    """Whether a solve's integrals are far off a finer rule while its dynamics are not: the
-    signature of controls that oscillate between the nodes to game the NLP's quadrature."""
-    kinds = [phase.by_kind() for phase in phases]
-    integral = max((k.get("integral", 0.0) for k in kinds), default=0.0)
-    dynamics = max((k.get("dynamics", 0.0) for k in kinds), default=0.0)
-    return integral > 1e-2 and integral > 100.0 * dynamics
 
 
 def _max_error(phases: list[PhaseAccuracy]) -> float:

@@ -24,13 +24,18 @@ array([[0.4  , 0.483, 0.817]])
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from judo.interface.expressions import Binary, Expression, NamedRef, Unary, VariableRef
 from judo.interface.problem import Problem
 
-__all__ = ["periodic_controls", "unwrap"]
+if TYPE_CHECKING:
+    from judo.interesso.nlp import NLPResult
+    from judo.interesso.transcription.mapping import Transcription
+
+__all__ = ["periodic_controls", "unwrap", "unwrap_angles"]
 
 
 def periodic_controls(problem: Problem) -> set[int]:
@@ -82,3 +87,23 @@ def unwrap(values: np.ndarray) -> np.ndarray:
     """Node values (controls x nodes, in time order) moved by multiples of 2 pi so that
     consecutive nodes differ by at most pi, the first node kept."""
     return np.unwrap(values, axis=1)
+
+
+def unwrap_angles(problem: Problem, transcription: Transcription, result: NLPResult) -> None:
+    """Move the node values of every angle control (one that enters the model only through
+    sin and cos) onto one branch along its phase: the same NLP point for the model, a smooth
+    control polynomial for the trajectories, the assessment and the next warm start."""
+    angles = periodic_controls(problem)
+    if not angles or result.z is None or not np.all(np.isfinite(result.z)):
+        return
+    z = np.array(result.z, dtype=float)
+    for phase_map in transcription.phases:
+        rows = [row for row, index in enumerate(phase_map.controls) if index in angles]
+        if not rows:
+            continue
+        values = phase_map.control_values(z)
+        values[rows] = unwrap(values[rows])
+        block = z[phase_map.u_slice].reshape(values.shape, order="F")
+        block[rows] = values[rows] / phase_map.u_scale[rows, None]
+        z[phase_map.u_slice] = block.ravel(order="F")
+    result.z = z
