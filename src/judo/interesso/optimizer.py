@@ -297,9 +297,8 @@ class Optimizer(AbstractOptimizer):
         else:
             status_text = str(status)
         if status in (TerminationStatus.INTERRUPTED, TerminationStatus.TIME_LIMIT,
-                      TerminationStatus.INVALID_MODEL, TerminationStatus.INVALID_OPTION,
-                      TerminationStatus.NORM_LIMIT):  # fmt: skip
-            return None
+                      TerminationStatus.INVALID_MODEL, TerminationStatus.INVALID_OPTION):
+            return None  # nothing another start or family would change
         family = type(self.points)
         other = Gauss if family is not Gauss else RadauIIA
         coarse = [Mesh.uniform(max(2, m.intervals // 2), max(m.degrees)) for m in meshes]

@@ -51,7 +51,8 @@ class TerminationStatus(Enum):
     TIME_LIMIT = "The time limit was reached. Try increasing `max_wall_time` or `max_cpu_time`."
     NORM_LIMIT = (
         "The iterates diverged (their norm grew without bound): the objective is probably "
-        "unbounded. Bound the variables it drives, or check the objective's sense."
+        "unbounded (bound the variables it drives, or check the objective's sense), or the "
+        "solve diverged from its start (try a better warm start)."
     )
     SLOW_PROGRESS = "The solver stopped making progress."
     NUMERICAL_ERROR = (
