@@ -122,7 +122,8 @@ def test_an_unbounded_objective_ends_norm_limit_in_a_few_iterations() -> None:
     dop.constraint(initial(x) == 0)
     dop.objective("min", final(x))
     dop.optimize()
-    # Observed: 17 IPOPT iterations (3000, to -8e17 and ITERATION_LIMIT, before).
+    # Observed: 17 IPOPT iterations per attempt, 68 with the three rescues tried (3000, to
+    # -8e17 and ITERATION_LIMIT, before).
     assert dop.termination_status() is TerminationStatus.NORM_LIMIT
     assert dop.summary().iterations < 100
     assert "unbounded" in dop.termination_status().message
