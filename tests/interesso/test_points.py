@@ -24,6 +24,7 @@ from judo.interesso.points import (
     legendre_gauss_lobatto,
     legendre_gauss_radau,
 )
+from judo.interface.errors import InvalidOption
 
 # Each rule with its smallest n and the polynomial degree it integrates exactly.
 RULES = [
@@ -315,8 +316,9 @@ def test_radau_degree_one_is_the_backward_difference_on_one_interval() -> None:
     ],
 )
 def test_option_class_rejects_invalid_degree(family: type[Points], bad, minimum: int) -> None:
-    message = f"{family.__name__} degree must be an integer >= {minimum}"
-    with pytest.raises(ValueError, match=message):
+    # A judo error (InvalidOption, a ValueError) that names the call and a valid one.
+    message = rf"{family.__name__}\(.*\): the degree must be an integer >= {minimum}"
+    with pytest.raises(InvalidOption, match=message):
         family(bad)
 
 

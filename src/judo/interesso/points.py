@@ -15,6 +15,8 @@ from typing import ClassVar, NamedTuple
 import numpy as np
 from scipy.special import roots_jacobi, roots_legendre
 
+from judo.interface.errors import InvalidOption
+
 __all__ = [
     "Gauss", "Lobatto", "Points", "Radau", "RadauIIA",
     "barycentric_weights", "differentiation_matrix", "interpolation_matrix",
@@ -31,9 +33,12 @@ def _is_count(n: object, minimum: int) -> bool:
 
 
 def _check_count(n: object, minimum: int, name: str) -> int:
-    """Return n as an int, or raise ValueError if it is not an integer >= minimum."""
+    """Return n as an int, or raise InvalidOption (a ValueError) if it is not an integer >=
+    minimum."""
     if not _is_count(n, minimum):
-        raise ValueError(f"{name} needs an integer number of points n >= {minimum}, got {n!r}")
+        raise InvalidOption(
+            f"{name} needs an integer number of points n >= {minimum}, got {n!r}"
+        )
     return int(n)
 
 
@@ -262,7 +267,10 @@ class Points(ABC):
         """Check that degree is an integer within the family's allowed range."""
         if not _is_count(self.degree, self._minimum_degree):
             name, minimum = type(self).__name__, self._minimum_degree
-            raise ValueError(f"{name} degree must be an integer >= {minimum}, got {self.degree!r}")
+            raise InvalidOption(
+                f"{name}({self.degree!r}): the degree must be an integer >= {minimum}, "
+                f"e.g. {name}({max(minimum, 3)})"
+            )
 
     def __repr__(self) -> str:
         """Return a short form such as ``Radau(3)``."""
