@@ -330,7 +330,11 @@ def with_objective_change(solution: Solution, previous: float | None) -> Accurac
 
 
 def advice(accuracy: Accuracy) -> str:
-    """What to do about the errors that are over the tolerance."""
+    """What to do about the errors that are over the tolerance.
+
+    >>> advice(Accuracy(1e-3, 1e-6, errors={"path": 1e-3})).startswith("a path constraint")
+    True
+    """
     over = accuracy.over
     if set(over) <= {"path"}:
         return ("a path constraint is violated between the nodes, as where a constraint "
@@ -345,7 +349,14 @@ def advice(accuracy: Accuracy) -> str:
 
 def spurious(phases: list[PhaseAccuracy]) -> bool:
     """Whether a solve's integrals are far off a finer rule while its dynamics are not: the
-    signature of controls that oscillate between the nodes to game the NLP's quadrature."""
+    signature of controls that oscillate between the nodes to game the NLP's quadrature.
+
+    >>> chain = PhaseAccuracy("t", ("x",), np.array([0.0, 1.0]), np.array([[1e-15]]),
+    ...                       others=("integral(u)",), other_errors=np.array([[5.4]]),
+    ...                       kinds=("integral",))
+    >>> spurious([chain])
+    True
+    """
     kinds = [phase.by_kind() for phase in phases]
     integral = max((k.get("integral", 0.0) for k in kinds), default=0.0)
     dynamics = max((k.get("dynamics", 0.0) for k in kinds), default=0.0)

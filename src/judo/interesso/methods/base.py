@@ -83,6 +83,10 @@ class Imposed:
             at the collocation nodes.
         residual_points: the normalised times at which the method evaluates the dynamics
             between the nodes, or None.
+
+    >>> imposed = Imposed(casadi.MX(0.0), dynamics_rows=slice(0, 6))
+    >>> imposed.dynamics_rows, imposed.integrals is None
+    (slice(0, 6, None), True)
     """
 
     objective: casadi.MX
