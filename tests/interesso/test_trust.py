@@ -20,7 +20,6 @@ from judo import (
     final,
     initial,
     integral,
-    sqrt,
 )
 from judo.interesso import Gauss, Lobatto, Optimizer, Radau
 from judo.problems import problem
@@ -32,19 +31,9 @@ CATENARY = problem("hanging_chain").optimum  # 5.068480111, the catenary's close
 
 
 def hanging_chain(optimizer: Optimizer) -> DynModel:
-    """COPS' hanging chain with its literature guess (x = 4t^2 - 2t + 1, u = 8(t - 1/4))."""
-    dop = DynModel(optimizer)
-    t = dop.phase("t")
-    dop.constraint(initial(t) == 0)
-    dop.constraint(final(t) == 1)
-    x, u = dop.variable("x", defined_on=t), dop.variable("u", defined_on=t)
-    dop.constraint(derivative(x) == u)
-    dop.constraint(initial(x) == 1)
-    dop.constraint(final(x) == 3)
-    dop.constraint(integral(sqrt(1 + u**2)) == 4)
-    dop.objective("min", integral(x * sqrt(1 + u**2)))
-    dop.warmstart(x, lambda s: 4 * s**2 - 2 * s + 1)
-    dop.warmstart(u, lambda s: 8 * (s - 0.25))
+    """COPS' hanging chain with its literature guess (x = 4t^2 - 2t + 1, u = 8(t - 1/4)),
+    as the conformance library states it, solved."""
+    dop = problem("hanging_chain").build(optimizer)
     dop.optimize()
     return dop
 

@@ -84,7 +84,7 @@ class PhaseAccuracy:
     others: tuple[str, ...] = ()  # the other measured quantities, by name
     other_errors: np.ndarray | None = None  # (intervals, others)
     kinds: tuple[str, ...] = ()  # each other quantity's kind: "integral" or "path"
-    integrals: dict = field(default_factory=dict)  # id(Integral) -> (fine, NLP) values
+    integrals: dict = field(default_factory=dict)  # id(Integral) -> its value on the fine rule
     overshoot: dict = field(default_factory=dict)  # control name -> largest relative overshoot
 
     @property
@@ -190,7 +190,7 @@ def assess_phase(
         columns.append(np.abs(fine[:, k] - nlp[:, k]) / (share * max(1.0, total)))
         others.append(f"integral({node.argument})")
         kinds.append("integral")
-        integral_values[id(node)] = (float(fine[:, k].sum()), float(nlp[:, k].sum()))
+        integral_values[id(node)] = float(fine[:, k].sum())
     overshoot = {}
     if controls.size:
         control_scale = 1.0 + np.max(np.abs(controls), axis=1)

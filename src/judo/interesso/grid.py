@@ -85,7 +85,8 @@ def _interval(family: type[Points], degree: int) -> _Interval:
         collocation = np.delete(np.arange(degree + 1), gap + 1)
     else:
         support = np.asarray(points.state_nodes())
-        left = 1 if family in (Gauss, RadauIIA) else 0
+        # The support adds -1 before the collocation nodes unless they start there (Radau).
+        left = 0 if np.isclose(nodes[0], -1.0) else 1
         collocation = np.arange(left, left + degree)
     derivative = differentiation_matrix(support, support[collocation])
     return _Interval(support, collocation, weights, derivative)

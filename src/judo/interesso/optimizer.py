@@ -174,6 +174,10 @@ class Optimizer(AbstractOptimizer):
             check_solver_options(solver, self.solver_options)  # fails here, not at optimize()
         self.expand = expand
         self.verbose = verbose
+        # Per-solve state, reset by optimize(): the family a rescue moved to, and how many
+        # times IPOPT's tol was tightened by 100 after a stalled refinement.
+        self._family: type[Points] = type(self.points)
+        self._tightened = 0
 
     def mesh_for(self, phase: int, name: str | None = None) -> Mesh:
         """The first mesh of a phase (by index, and by name for a dict of meshes).
@@ -192,8 +196,7 @@ class Optimizer(AbstractOptimizer):
     def optimize(self, problem: Problem) -> Solution:
         """Transcribe, solve and read back ``problem``, refining the mesh to the tolerance."""
         meshes = [self.mesh_for(k, phase.name) for k, phase in enumerate(problem.phases)]
-        self._family: type[Points] = type(self.points)  # a rescue may change it for this solve
-        self._tightened = 0  # times IPOPT's tol was tightened by 100 after a stall
+        self._family, self._tightened = type(self.points), 0
         previous: list[Mesh | None] = [None] * len(meshes)
         start_problem = problem
         steps: list[RefinementStep] = []
@@ -224,10 +227,8 @@ class Optimizer(AbstractOptimizer):
             last_objective = solution.objective_value
             if best is None or _better(error, solution, best):
                 best = (error, solution)
-            met = self.tolerance is None or error <= self.tolerance
-            if met and status.is_success:
-                break
-            if self.tolerance is None:
+            met = solution.accuracy.met is not False  # None: no tolerance, one solve
+            if self.tolerance is None or (met and status.is_success):
                 break
             if _stalled(steps):
                 if self._tighten():
@@ -319,19 +320,17 @@ class Optimizer(AbstractOptimizer):
             again = self._solve_mesh(_warm_started(problem, first[0]), meshes, totals, warm=True)
             tried[-1] += f", then the given mesh from it: {again[0].termination_status}"
             same_mesh = attempt_meshes is meshes
+            rescued = f"the first solve ended {status_text}; rescued by " + "; ".join(tried)
             if (_usable(again[0].termination_status) and _max_error(again[1]) < before
                     and not (same_mesh and _max_error(first[1]) < _max_error(again[1]))):
-                notes.append(f"the first solve ended {status_text}; rescued by "
-                             + "; ".join(tried))  # fmt: skip
+                notes.append(rescued)
                 return again
             if same_mesh and _max_error(first[1]) < before:
                 # The other family solves the given mesh, and its own family does not (or
                 # less accurately, as where controls oscillate between Radau or Lobatto nodes
                 # unseen by their quadrature): the refinement goes on in this family.
                 self._family = attempt_family
-                notes.append(f"the first solve ended {status_text}; rescued by "
-                             + "; ".join(tried)
-                             + f"; the solve continues on {attempt_family.__name__} points")
+                notes.append(rescued + f"; the solve continues on {attempt_family.__name__} points")
                 return first
         notes.append(f"the first solve ended {status_text}; also tried " + "; ".join(tried))
         return None
@@ -424,7 +423,7 @@ class Optimizer(AbstractOptimizer):
                     warm: bool = False, family: type[Points] | None = None,
                     extra_options: Mapping[str, Any] | None = None):  # noqa: ANN202  # fmt: skip
         started = time.perf_counter()
-        family = getattr(self, "_family", type(self.points)) if family is None else family
+        family = self._family if family is None else family
         nlp, transcription = transcribe(
             problem, meshes, self.scaling, method, bounds, family, objective_bound
         )
@@ -457,7 +456,7 @@ class Optimizer(AbstractOptimizer):
             for accuracy in phases
         }
         estimate = transcription.objective_with(
-            result.z, {k: v[0] for p in phases for k, v in p.integrals.items()}
+            result.z, {key: value for phase in phases for key, value in phase.integrals.items()}
         )
         solution.accuracy = summarise(phases, self.tolerance, estimate)
         return solution, phases, (nlp.z.numel(), nlp.g.numel()), transcription, result.z
@@ -473,8 +472,7 @@ class Optimizer(AbstractOptimizer):
         if self.verbose and self.solver == "ipopt":
             options = {"print_level": 5, "sb": "no", **options}
         if self.solver == "ipopt" and self.tolerance is not None and "tol" not in options:
-            tightened = getattr(self, "_tightened", 0)
-            options["tol"] = max(min(1e-8, 1e-2 * self.tolerance) * 1e-2**tightened, 1e-13)
+            options["tol"] = max(min(1e-8, 1e-2 * self.tolerance) * 1e-2**self._tightened, 1e-13)
         if self.solver == "ipopt" and self.scaling:
             # Scaled variables are of order one: an iterate 1e10 times its scale is diverging,
             # which is how an unbounded objective shows (in a few dozen iterations, where
@@ -498,7 +496,7 @@ class Optimizer(AbstractOptimizer):
             # answer that must not look like a success.
             solution.termination_status = TerminationStatus.OTHER_LIMIT
             summary.status = TerminationStatus.OTHER_LIMIT
-            over = ", ".join(f"{name} {value:.1e}" for name, value in accuracy.over.items())
+            over = accuracy.describe_errors(over=True)
             summary.notes.append(
                 f"the assessed accuracy {accuracy.max_error:.1e} does not meet the tolerance "
                 f"{self.tolerance:g} after {len(steps) - 1} refinements (over: {over}; largest "

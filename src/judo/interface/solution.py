@@ -89,10 +89,10 @@ class Accuracy:
     """The accuracy a solver measured for its solution, and whether it met the tolerance.
 
     ``max_error`` is the largest of the solver's measures; ``errors`` gives each by name (for
-    Interesso: ``dynamics``, the integrated residual relative to each state's scale;
-    ``integral``, the integrals on a finer rule against the NLP's quadrature; ``bounds`` and
-    ``path``, bounds and path constraints between the nodes; ``objective``, the objective's
-    change since the previous mesh); ``worst`` says where the largest is.
+    Interesso: ``dynamics``, the integrated residual relative to each state's scale (with a
+    state's overshoot of its bounds); ``integral``, the integrals on a finer rule against the
+    NLP's quadrature; ``path``, the path constraints between the nodes; ``objective``, the
+    objective's change since the previous mesh); ``worst`` says where the largest is.
     ``objective_estimate`` is the objective with its integrals on the finer rule and
     ``objective_change`` its relative change since the previous mesh (None when unknown);
     ``overshoot`` how far each control leaves its bounds between the nodes, relative to its
@@ -130,21 +130,22 @@ class Accuracy:
             return {}
         return {name: value for name, value in self.errors.items() if not value <= self.tolerance}
 
-    def describe_errors(self) -> str:
-        """Each error by name, as one line.
+    def describe_errors(self, over: bool = False) -> str:
+        """Each error by name (only those over the tolerance with ``over``), as one line.
 
-        >>> Accuracy(2e-3, 1e-6, errors={"dynamics": 1e-9, "integral": 2e-3}).describe_errors()
-        'dynamics 1.0e-09, integral 2.0e-03'
+        >>> accuracy = Accuracy(2e-3, 1e-6, errors={"dynamics": 1e-9, "integral": 2e-3})
+        >>> accuracy.describe_errors(), accuracy.describe_errors(over=True)
+        ('dynamics 1.0e-09, integral 2.0e-03', 'integral 2.0e-03')
         """
-        return ", ".join(f"{name} {value:.1e}" for name, value in self.errors.items())
+        errors = self.over if over else self.errors
+        return ", ".join(f"{name} {value:.1e}" for name, value in errors.items())
 
     def __str__(self) -> str:
         text = f"{self.max_error:.1e}"
         if self.tolerance is not None:
             verdict = "met" if self.met else "NOT met"
-            over = self.over
-            if over:
-                verdict += ": " + ", ".join(f"{name} {value:.1e}" for name, value in over.items())
+            if self.over:
+                verdict += ": " + self.describe_errors(over=True)
             text += f" (tolerance {self.tolerance:g}: {verdict})"
         return text + (f", largest for {self.worst}" if self.worst else "")
 

@@ -95,7 +95,6 @@ def transcribe(
     inverse.objective_of_integrals = casadi.Function(
         "objective_of_integrals", [*builder.variables, free], [with_integrals]
     )
-    inverse.variable_sizes = [symbol.numel() for symbol in builder.variables]
     return nlp, inverse
 
 

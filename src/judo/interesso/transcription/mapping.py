@@ -159,8 +159,7 @@ class Transcription:
     rows: list[RowBlock] = field(default_factory=list)  # what each constraint row is
     columns: list[RowBlock] = field(default_factory=list)  # what each variable is
     integrals: list = field(default_factory=list)  # the problem's Integral nodes, in NLP order
-    objective_of_integrals: casadi.Function | None = None  # (variables..., I) -> objective
-    variable_sizes: list[int] = field(default_factory=list)
+    objective_of_integrals: casadi.Function | None = None  # (each column block, I) -> objective
 
     def objective_with(self, z: np.ndarray, values: dict[int, float]) -> float | None:
         """The user's objective at ``z`` with the integrals replaced by ``values`` (by the id
@@ -172,8 +171,8 @@ class Transcription:
         """
         if self.objective_of_integrals is None or any(id(n) not in values for n in self.integrals):
             return None
-        sizes = self.variable_sizes
-        parts = np.split(np.asarray(z, dtype=float), np.cumsum(sizes)[:-1]) if sizes else []
+        # The function's inputs are the NLP's variable blocks, the ones ``columns`` records.
+        parts = [np.asarray(z[block.start:block.stop], dtype=float) for block in self.columns]
         integrals = np.array([values[id(node)] for node in self.integrals])
         return float(self.objective_of_integrals(*parts, integrals))  # in the user's sense
 
