@@ -52,3 +52,25 @@ def test_interval_refined_for_the_first_time_is_raised_not_split() -> None:
     previous = Mesh((0.0, 1.0), (4,))
     refined = PHRefinement().refine(previous, np.array([1e-4]), 1e-6, previous)
     assert refined.degrees == (8,)
+
+
+def test_smooth_interval_at_the_largest_degree_is_halved_at_the_degree_its_rate_asks() -> None:
+    # The shuttle's last interval: 2.2e-3 at degree 4, 1.6e-6 at degree 10 (the largest), a
+    # fall of 1.2 per degree, near the log 4 predicted. Halves of degree 7 meet 1e-6 by that
+    # rate (1.6e-6 * e^3.6 / 2^7 = 4.6e-7); degree 6 would not (3.1e-6).
+    previous = Mesh((0.0, 0.5, 1.0), (4, 4))
+    current = Mesh((0.0, 0.5, 1.0), (4, 10))
+    errors_before = np.array([1e-9, 2.2e-3])
+    refined = PHRefinement().refine(current, np.array([1e-9, 1.6e-6]), 1e-6, previous,
+                                    errors_before)  # fmt: skip
+    assert refined.boundaries == (0.0, 0.5, 0.75, 1.0)
+    assert refined.degrees == (4, 7, 7)
+
+
+def test_interval_whose_error_fell_slowly_is_halved_at_its_earlier_degree() -> None:
+    # 1e-3 at degree 4, 1e-4 at degree 10: a fall of 0.38 per degree, under half of log 4,
+    # as a jump inside the interval gives.
+    previous = Mesh((0.0, 1.0), (4,))
+    current = Mesh((0.0, 1.0), (10,))
+    refined = PHRefinement().refine(current, np.array([1e-4]), 1e-6, previous, np.array([1e-3]))
+    assert refined.degrees == (4, 4)

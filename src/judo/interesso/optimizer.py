@@ -50,6 +50,10 @@ __all__ = ["Optimizer"]
 # Each refinement iteration is logged as one line here: logging.basicConfig(level="INFO").
 LOG = logging.getLogger("judo.interesso")
 
+# A phase's mesh of the solve before, with that solve's error of each interval (None, None
+# before the first).
+Assessed = tuple[Mesh | None, np.ndarray | None]
+
 
 class Optimizer(AbstractOptimizer):
     """Interesso: collocation on Legendre points on a mesh of intervals, with IPOPT through CasADi.
@@ -198,7 +202,8 @@ class Optimizer(AbstractOptimizer):
             meshes = list(reusable.meshes)
             method = reusable.method
         builds: dict[int, Built] = {}
-        previous: list[Mesh | None] = [None] * len(meshes)
+        # Each phase's mesh before, with its interval errors (for the smoothness test).
+        previous: list[Assessed] = [(None, None)] * len(meshes)
         start = problem
         steps: list[RefinementStep] = []
         best: Solution | None = None
@@ -285,7 +290,8 @@ class Optimizer(AbstractOptimizer):
                         problem, solved, meshes, previous, solver.tolerance, method, pinning, points
                     )
                 )
-                meshes, previous = refined, meshes  # type: ignore[assignment]
+                errors = [phase.interval_errors for phase in solved.accuracy]
+                meshes, previous = refined, list(zip(meshes, errors))  # type: ignore[arg-type]
             start = warm_started(problem, solution)
         final = solution if best is None else best
         if final is not solution:
@@ -310,7 +316,7 @@ class Optimizer(AbstractOptimizer):
         problem: Problem,
         solved: MeshSolve,
         meshes: list[Mesh],
-        previous: list[Mesh | None],
+        previous: list[Assessed],
         tolerance: Tolerance,
         method: Method,
         pinning: bool = True,
@@ -360,7 +366,7 @@ class Optimizer(AbstractOptimizer):
         self,
         mesh: Mesh,
         errors: np.ndarray,
-        before: Mesh | None,
+        before: Assessed,
         tolerance: Tolerance,
         switches: list[float] | None = None,
         kept: tuple[float, ...] = (),
@@ -381,8 +387,8 @@ class Optimizer(AbstractOptimizer):
                 kept,
             )
         if errors.size and float(np.max(errors)) > value:
-            return self.refinement.refine(mesh, errors, value, before)
-        refined = self.refinement.refine(mesh, errors, 0.1 * value, before)
+            return self.refinement.refine(mesh, errors, value, *before)
+        refined = self.refinement.refine(mesh, errors, 0.1 * value, *before)
         if refined != mesh:
             return refined
         return self.refinement.refine(mesh, np.full(mesh.intervals, np.inf), value)

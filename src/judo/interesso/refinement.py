@@ -32,9 +32,15 @@ class Refinement(ABC):
 
     @abstractmethod
     def refine(
-        self, mesh: Mesh, errors: np.ndarray, tolerance: float, previous: Mesh | None = None
+        self,
+        mesh: Mesh,
+        errors: np.ndarray,
+        tolerance: float,
+        previous: Mesh | None = None,
+        previous_errors: np.ndarray | None = None,
     ) -> Mesh:
-        """The next mesh, given the assessed error of each interval (and the mesh before)."""
+        """The next mesh, given the assessed error of each interval (and the mesh before, with
+        its errors)."""
 
 
 @dataclass(frozen=True)
@@ -47,9 +53,16 @@ class PHRefinement(Refinement):
     ``max(ceil((N + P) / min_degree), 2)`` equal intervals of degree ``min_degree``.
 
     The prediction assumes a smooth solution. An interval whose degree was raised in the
-    previous refinement (``previous``) and that still misses the tolerance is taken as not
-    smooth (a switch, a kink, a constraint junction) and is split in two instead, at its
-    earlier degree, as in the smoothness test of Liu, Hager and Rao (2015).
+    previous refinement (``previous``) and that still misses the tolerance is tested with the
+    rate its error fell at per degree (``previous_errors``):
+
+    - at least half the predicted rate (``log N`` per degree), and the degree that rate asks
+      for over ``max_degree``: the solution is smooth there, the degree capped. The interval
+      is halved, at the lowest degree at which that rate, and a half interval's error falling
+      like ``2^-degree``, meet the tolerance;
+    - otherwise the interval is taken as not smooth (a switch, a kink, a constraint junction,
+      or an error at a floor that a higher degree does not lower) and is halved at its
+      earlier degree, as in the smoothness test of Liu, Hager and Rao (2015).
 
     Args:
         min_degree: the degree of intervals made by splitting.
@@ -76,9 +89,14 @@ class PHRefinement(Refinement):
             )
 
     def refine(
-        self, mesh: Mesh, errors: np.ndarray, tolerance: float, previous: Mesh | None = None
+        self,
+        mesh: Mesh,
+        errors: np.ndarray,
+        tolerance: float,
+        previous: Mesh | None = None,
+        previous_errors: np.ndarray | None = None,
     ) -> Mesh:
-        earlier = _degrees_by_interval(previous)
+        earlier = _by_interval(previous, previous_errors)
         boundaries, degrees = [0.0], []
         for k, degree in enumerate(mesh.degrees):
             start, end = mesh.boundaries[k], mesh.boundaries[k + 1]
@@ -87,11 +105,19 @@ class PHRefinement(Refinement):
                 boundaries.append(end)
                 degrees.append(degree)
                 continue
-            before = earlier.get((start, end))
+            before, error_before = earlier.get((start, end), (None, math.nan))
             if before is not None and before < degree:
-                # Raising the degree did not deliver the predicted accuracy: not smooth here.
+                # Raising the degree did not deliver the predicted accuracy.
+                rate = math.log(error_before / error) / (degree - before) if error > 0 else 0.0
+                smooth = rate >= math.log(max(before, 2)) / 2  # (false for nan)
+                if smooth and degree + math.ceil(math.log(error / tolerance) / rate) > (
+                    self.max_degree
+                ):
+                    halves = self._halving_degree(error, degree, rate, tolerance)
+                else:
+                    halves = max(before, self.min_degree)
                 boundaries.extend([(start + end) / 2, end])
-                degrees.extend([max(before, self.min_degree)] * 2)
+                degrees.extend([halves] * 2)
                 continue
             rate = math.log(max(degree, 2))
             raise_by = (
@@ -108,10 +134,23 @@ class PHRefinement(Refinement):
         boundaries[-1] = 1.0
         return Mesh(tuple(boundaries), tuple(degrees))
 
+    def _halving_degree(self, error: float, degree: int, rate: float, tolerance: float) -> int:
+        """The lowest degree at which each half of an interval of ``degree`` and ``error``
+        meets ``tolerance``: the error changing by ``exp(-rate)`` per degree, and halving the
+        interval dividing it by ``2^degree``."""
+        for halves in range(self.min_degree, self.max_degree):
+            if error * math.exp(rate * (degree - halves)) * 2.0**-halves <= tolerance:
+                return halves
+        return self.max_degree
 
-def _degrees_by_interval(mesh: Mesh | None) -> dict[tuple[float, float], int]:
-    """The degree of each interval of a mesh, keyed by its (start, end)."""
+
+def _by_interval(
+    mesh: Mesh | None, errors: np.ndarray | None
+) -> dict[tuple[float, float], tuple[int, float]]:
+    """The degree and error (nan where unknown) of each interval of a mesh, keyed by its
+    (start, end)."""
     if mesh is None:
         return {}
     edges = mesh.boundaries
-    return {(edges[k], edges[k + 1]): d for k, d in enumerate(mesh.degrees)}
+    known = np.full(mesh.intervals, np.nan) if errors is None else np.asarray(errors, float)
+    return {(edges[k], edges[k + 1]): (d, float(known[k])) for k, d in enumerate(mesh.degrees)}
