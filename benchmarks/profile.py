@@ -4,6 +4,7 @@ timers: objective, constraints, gradient, Jacobian, Hessian of the Lagrangian) a
 of each IPOPT solve (its own work and MUMPS'), per IPOPT iteration.
 
     PYTHONPATH=src python benchmarks/profile.py
+    PYTHONPATH=src python benchmarks/profile.py --expand    # the NLP expanded to SX
 
 The measured profile is in benchmarks/README.md (issue 19: speed).
 """
@@ -25,8 +26,9 @@ import space_shuttle  # noqa: E402
 EVALUATIONS = ("nlp_f", "nlp_g", "nlp_grad_f", "nlp_jac_g", "nlp_hess_l")
 
 
-def profile(name: str, build) -> None:  # noqa: ANN001
-    """One default solve of ``build``'s model, and a line per NLP solve."""
+def profile(name: str, build, **options: object) -> None:  # noqa: ANN001
+    """One default solve of ``build``'s model (``Optimizer(**options)``), and a line per NLP
+    solve."""
     solves = []
     original = meshsolve.solve_nlp
 
@@ -40,7 +42,7 @@ def profile(name: str, build) -> None:  # noqa: ANN001
     meshsolve.solve_nlp = timed
     try:
         started = time.perf_counter()
-        dop, _ = build(interesso.Optimizer())
+        dop, _ = build(interesso.Optimizer(**options))
         dop.optimize()
         wall = time.perf_counter() - started
     finally:
@@ -66,8 +68,9 @@ def profile(name: str, build) -> None:  # noqa: ANN001
 
 
 def main() -> None:
-    profile("space_shuttle", space_shuttle.build)
-    profile("cart_pole", cart_pole.build)
+    options = {"expand": True} if "--expand" in sys.argv[1:] else {}
+    profile("space_shuttle", space_shuttle.build, **options)
+    profile("cart_pole", cart_pole.build, **options)
 
 
 if __name__ == "__main__":
