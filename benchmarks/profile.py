@@ -10,12 +10,15 @@ The measured profile is in benchmarks/README.md (issue 19: speed).
 
 from __future__ import annotations
 
+import contextlib
 import sys
 import time
+from collections.abc import Iterator
 from pathlib import Path
 
 from judo import interesso
 from judo.interesso import meshsolve
+from judo.interesso.nlp import NLPResult
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "examples"))
 
@@ -25,9 +28,11 @@ import space_shuttle  # noqa: E402
 EVALUATIONS = ("nlp_f", "nlp_g", "nlp_grad_f", "nlp_jac_g", "nlp_hess_l")
 
 
-def profile(name: str, build) -> None:  # noqa: ANN001
-    """One default solve of ``build``'s model, and a line per NLP solve."""
-    solves = []
+@contextlib.contextmanager
+def recording() -> Iterator[list[tuple[int, NLPResult, dict[str, float]]]]:
+    """Within it, every NLP solve appended to the list it gives: the NLP's number of
+    variables, the solve's result, and CasADi's wall time in each evaluation (EVALUATIONS)."""
+    solves: list[tuple[int, NLPResult, dict[str, float]]] = []
     original = meshsolve.solve_nlp
 
     def timed(*args, **kwargs):  # noqa: ANN002, ANN003, ANN202
@@ -39,12 +44,18 @@ def profile(name: str, build) -> None:  # noqa: ANN001
 
     meshsolve.solve_nlp = timed
     try:
+        yield solves
+    finally:
+        meshsolve.solve_nlp = original
+
+
+def profile(name: str, build) -> None:  # noqa: ANN001
+    """One default solve of ``build``'s model, and a line per NLP solve."""
+    with recording() as solves:
         started = time.perf_counter()
         dop, _ = build(interesso.Optimizer())
         dop.optimize()
         wall = time.perf_counter() - started
-    finally:
-        meshsolve.solve_nlp = original
     summary = dop.summary()
     rest = wall - summary.build_time - summary.solve_time
     print(

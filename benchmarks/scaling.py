@@ -330,21 +330,32 @@ def old_rule() -> Iterator[None]:
 
 HEAT_N = 30
 DZ = 1.0 / (HEAT_N + 1)
-HEAT_TARGET = [0.5 * math.sin(math.pi * (i + 1) * DZ) for i in range(HEAT_N)]
 
 
-def heat_dynamics(x, u, ops):  # noqa: ANN001, ANN201
-    """x_i' = (x_{i-1} - 2 x_i + x_{i+1}) / dz^2, x_0 = u (boundary control), x_{N+1} = 0."""
-    rates = []
-    for i in range(HEAT_N):
-        left = u[0] if i == 0 else x[i - 1]
-        right = 0 if i == HEAT_N - 1 else x[i + 1]
-        rates.append((left - 2 * x[i] + right) / DZ**2)
-    return rates
+def heat(n: int = HEAT_N) -> Spec:
+    """The heat equation u_t = u_zz on (0, 1) by the method of lines: ``n`` interior nodes
+    (the states, from zero), the left end's value the control, the right end held at zero;
+    tracking 0.5 sin(pi z) with a small control cost, over [0, 1]."""
+    dz = 1.0 / (n + 1)
+    target = [0.5 * math.sin(math.pi * (i + 1) * dz) for i in range(n)]
 
+    def dynamics(x, u, ops):  # noqa: ANN001, ANN202
+        """x_i' = (x_{i-1} - 2 x_i + x_{i+1}) / dz^2, x_0 = u (boundary control), x_{n+1} = 0."""
+        rates = []
+        for i in range(n):
+            left = u[0] if i == 0 else x[i - 1]
+            right = 0 if i == n - 1 else x[i + 1]
+            rates.append((left - 2 * x[i] + right) / dz**2)
+        return rates
 
-def heat_cost(x, u, ops):  # noqa: ANN001, ANN201
-    return sum((x[i] - HEAT_TARGET[i]) ** 2 for i in range(HEAT_N)) * DZ + 1e-3 * u[0] ** 2
+    def cost(x, u, ops):  # noqa: ANN001, ANN202
+        return sum((x[i] - target[i]) ** 2 for i in range(n)) * dz + 1e-3 * u[0] ** 2
+
+    return Spec(
+        f"heat equation, {n} states", tuple(Var(f"x{i}", initial=0.0) for i in range(n)),
+        (Var("u"),), dynamics, 1.0, lagrange=cost, stiff=True,
+        note=f"eigenvalues to -{4 / dz**2:.0f}; h = 0.05",
+    )  # fmt: skip
 
 
 def reactor_dynamics(x, u, ops):  # noqa: ANN001, ANN201
@@ -422,11 +433,7 @@ def graded(tf: float, layer: float = 0.25, count: int = 14) -> tuple[float, ...]
 
 
 PROBLEMS: dict[str, Spec] = {
-    "heat": Spec(
-        "heat equation, 30 states", tuple(Var(f"x{i}", initial=0.0) for i in range(HEAT_N)),
-        (Var("u"),), heat_dynamics, 1.0, lagrange=heat_cost, stiff=True,
-        note="eigenvalues to -3800; h = 0.05",
-    ),
+    "heat": heat(),
     "reactor": Spec(
         "batch reactor, fast A<->D",
         (Var("a", lower=0.0, initial=1.0), Var("b", lower=0.0, initial=0.0),
