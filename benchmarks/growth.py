@@ -13,6 +13,11 @@ timers, and the rest: IPOPT's and MUMPS' work), against
     PYTHONPATH=src python benchmarks/growth.py intervals       # the intervals only
     PYTHONPATH=src python benchmarks/growth.py states          # the states only
     PYTHONPATH=src python benchmarks/growth.py intervals --sizes 100 1000
+    PYTHONPATH=src python benchmarks/growth.py cause           # why the shuttle's build is not
+
+``cause`` times what CasADi's ``nlpsol`` does for the Hessian of the Lagrangian (its sparsity
+and its star colouring) on the cart-pole's and the shuttle's NLPs, and, in plain CasADi, the
+build with one free duration in every node's rates against a copy of it per node.
 
 Every solve is capped at ``max_wall_time`` (120 s). Each table ends with the slope of log time
 against log size (1 is linear), over every size and over the larger half, where the fixed

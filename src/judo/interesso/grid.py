@@ -312,8 +312,9 @@ class Grid:
         owners: list[Any] = []
         blocks: dict[str, list[Any]] = {"state": [], "derivative": [], "control": []}
         row = 0
+        rules = {degree: legendre_gauss(points(degree)) for degree in set(self.mesh.degrees)}
         for k, degree in enumerate(self.mesh.degrees):
-            nodes, rule = legendre_gauss(points(degree))
+            nodes, rule = rules[degree]
             tau = edges[k] + widths[k] * (nodes + 1.0) / 2.0
             taus.append(tau)
             weights.append(rule * widths[k] / 2.0)
