@@ -81,6 +81,10 @@ TOOLS = {
     "pyomo-backward": Tool("pyomo_peer", {"method": "finite_difference"}),
     "gekko": Tool("gekko_peer"),
     "dymos-radau": Tool("dymos_peer"),
+    "yapss-lgr": Tool("yapss_peer"),
+    "yapss-lgr-10": Tool("yapss_peer", {"points": 10}),
+    "opty-backward": Tool("opty_peer", {"method": "backward"}),
+    "opty-midpoint": Tool("opty_peer", {"method": "midpoint"}),
 }
 
 
