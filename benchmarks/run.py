@@ -3,7 +3,9 @@
 Each problem of ``problems.py`` is solved by judo's default solve (refinement to its default
 tolerance) and, on a sweep of fixed meshes, by judo on each point family and by the peers
 (``peers/``): hand-written CasADi Opti (trapezoidal, Hermite-Simpson, Radau), rockit, Pyomo.DAE
-GEKKO and dymos. A peer that is not installed, or cannot run here, is skipped with the reason.
+GEKKO, dymos, pycollo and mpopt; a peer's own mesh refinement to its own tolerance
+(``pycollo-refine``) runs, like judo's default, once per round. A peer that is not installed,
+or cannot run here, is skipped with the reason.
 
 At each mesh all tools still sweeping run in turn (A B C A B C ...), ``--repeat`` times, with
 judo's default solve in every round; times are medians of wall time from the first model
@@ -81,6 +83,10 @@ TOOLS = {
     "pyomo-backward": Tool("pyomo_peer", {"method": "finite_difference"}),
     "gekko": Tool("gekko_peer"),
     "dymos-radau": Tool("dymos_peer"),
+    "pycollo": Tool("pycollo_peer"),
+    "pycollo-refine": Tool("pycollo_peer", {"refine": True}, fixed_mesh=False),
+    "mpopt": Tool("mpopt_peer"),
+    "mpopt-h-adaptive": Tool("mpopt_peer", {"adaptive": True}),
 }
 
 
@@ -113,13 +119,18 @@ def sweep(problem: Problem, tools: list[str], meshes: tuple[int, ...], repeat: i
           cap: float, log=print) -> list[Row]:  # noqa: ANN001  # fmt: skip
     """Solve one problem with every tool, interleaved, mesh by mesh (see the module)."""
     default = Row(problem.name, "judo", None) if "judo" in tools else None
+    refining = [Row(problem.name, name, None) for name in tools
+                if name != "judo" and not TOOLS[name].fixed_mesh]  # fmt: skip
     sweeping = [name for name in tools if TOOLS[name].fixed_mesh]
-    rows = [default] if default else []
+    rows = ([default] if default else []) + refining
     for intervals in meshes if sweeping else (None,):
         level = [Row(problem.name, name, intervals) for name in sweeping]
         for _ in range(repeat):
             if default is not None:
                 default.runs.append(TOOLS["judo"].solve(problem, None, cap))
+            for row in refining:  # each solve refines its own mesh: one per round, up to repeat
+                if len(row.runs) < repeat and (not row.runs or row.runs[0].time <= cap):
+                    row.runs.append(TOOLS[row.tool].solve(problem, None, cap))
             for row in level:
                 if not row.runs or row.runs[0].time <= cap:  # one over-long solve is enough
                     row.runs.append(TOOLS[row.tool].solve(problem, intervals, cap))
