@@ -291,7 +291,7 @@ class Optimizer(AbstractOptimizer):
                     )
                 )
                 errors = [phase.interval_errors for phase in solved.accuracy]
-                meshes, previous = refined, list(zip(meshes, errors))  # type: ignore[arg-type]
+                meshes, previous = refined, list(zip(meshes, errors))
             start = warm_started(problem, solution)
         final = solution if best is None else best
         if final is not solution:
