@@ -149,7 +149,7 @@ def _as_support(support: np.ndarray) -> np.ndarray:
     support = np.asarray(support, dtype=np.float64)
     if support.ndim != 1 or support.size == 0:
         raise ValueError("support must be a non-empty 1-D array of points")
-    if np.unique(support).size != support.size:
+    if len(set(support.tolist())) != support.size:  # (a set: np.unique is slow on few points)
         raise ValueError("support points must be distinct")
     return support
 
