@@ -74,3 +74,10 @@ def test_interval_whose_error_fell_slowly_is_halved_at_its_earlier_degree() -> N
     current = Mesh((0.0, 1.0), (10,))
     refined = PHRefinement().refine(current, np.array([1e-4]), 1e-6, previous, np.array([1e-3]))
     assert refined.degrees == (4, 4)
+
+
+def test_a_raised_interval_with_a_non_finite_error_is_halved_at_its_earlier_degree() -> None:
+    previous = Mesh((0.0, 1.0), (4,))
+    current = Mesh((0.0, 1.0), (10,))
+    refined = PHRefinement().refine(current, np.array([np.inf]), 1e-6, previous, np.array([1e-3]))
+    assert refined.degrees == (4, 4)

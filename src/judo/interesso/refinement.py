@@ -108,22 +108,16 @@ class PHRefinement(Refinement):
             before, error_before = earlier.get((start, end), (None, math.nan))
             if before is not None and before < degree:
                 # Raising the degree did not deliver the predicted accuracy.
-                rate = math.log(error_before / error) / (degree - before) if error > 0 else 0.0
+                rate = _fall_rate(error_before, error, degree - before)
                 smooth = rate >= math.log(max(before, 2)) / 2  # (false for nan)
-                if smooth and degree + math.ceil(math.log(error / tolerance) / rate) > (
-                    self.max_degree
-                ):
+                if smooth and degree + _raise_by(error, tolerance, rate) > self.max_degree:
                     halves = self._halving_degree(error, degree, rate, tolerance)
                 else:
                     halves = max(before, self.min_degree)
                 boundaries.extend([(start + end) / 2, end])
                 degrees.extend([halves] * 2)
                 continue
-            rate = math.log(max(degree, 2))
-            raise_by = (
-                1 if not math.isfinite(error) else math.ceil(math.log(error / tolerance) / rate)
-            )
-            raise_by = max(raise_by, 1)
+            raise_by = _raise_by(error, tolerance, math.log(max(degree, 2)))
             if degree + raise_by <= self.max_degree:
                 boundaries.append(end)
                 degrees.append(degree + raise_by)
@@ -142,6 +136,27 @@ class PHRefinement(Refinement):
             if error * math.exp(rate * (degree - halves)) * 2.0**-halves <= tolerance:
                 return halves
         return self.max_degree
+
+
+def _raise_by(error: float, tolerance: float, rate: float) -> int:
+    """How many degrees bring ``error`` to ``tolerance`` when it falls by ``exp(-rate)`` per
+    degree: at least one, and one for a non-finite error."""
+    if not math.isfinite(error):
+        return 1
+    return max(math.ceil(math.log(error / tolerance) / rate), 1)
+
+
+def _fall_rate(before: float, after: float, degrees: int) -> float:
+    """The rate an interval's error fell at per degree, ``log(before / after) / degrees``;
+    nan unless both errors are finite and positive.
+
+    >>> from judo.interesso.refinement import _fall_rate
+    >>> round(_fall_rate(1e-3, 1e-5, 2), 4), _fall_rate(1e-3, float("inf"), 2)
+    (2.3026, nan)
+    """
+    if not (0 < before < math.inf and 0 < after < math.inf):
+        return math.nan
+    return math.log(before / after) / degrees
 
 
 def _by_interval(
