@@ -53,9 +53,14 @@ class State:
             fixed = self.initial if self.initial is not None else self.final
             start = end = 0.0 if fixed is None else fixed
         values = start + (end - start) * tau
-        lower = -np.inf if self.lower is None else self.lower
-        upper = np.inf if self.upper is None else self.upper
-        return np.clip(values, lower, upper)
+        return np.clip(values, *limits(self))
+
+
+def limits(variable: State | Control) -> tuple[float, float]:
+    """A state's or control's bounds, infinite where it has none."""
+    lower = -math.inf if variable.lower is None else variable.lower
+    upper = math.inf if variable.upper is None else variable.upper
+    return lower, upper
 
 
 @dataclass(frozen=True)

@@ -49,7 +49,6 @@ from __future__ import annotations
 
 import contextlib
 import io
-import math
 import time
 
 from . import _venv
@@ -72,14 +71,11 @@ def solve(problem, intervals: int, cap: float = 60.0, adaptive: bool = False) ->
     return _venv.solve_in(VENV, "mpopt_peer", problem, intervals, cap, adaptive=adaptive)
 
 
-def _bound(value: float | None, infinite: float) -> float:
-    return infinite if value is None else value
-
-
 def solve_here(problem, intervals: int, cap: float = 60.0, adaptive: bool = False) -> Run:  # noqa: ANN001
     """In mpopt's environment: state and solve ``problem`` (see the module)."""
     import casadi as ca
     from mpopt import mp
+    from problems import limits
 
     mp.mpopt._MUTE_ = True
     started = time.perf_counter()
@@ -109,10 +105,8 @@ def solve_here(problem, intervals: int, cap: float = 60.0, adaptive: bool = Fals
     ocp.x00[0] = [state.initial for state in states]
     ocp.xf0[0] = [float(state.guess_at(1.0)) for state in states]
     ocp.u00[0] = ocp.uf0[0] = [control.guess for control in controls]
-    ocp.lbx[0] = [_bound(state.lower, -math.inf) for state in states]
-    ocp.ubx[0] = [_bound(state.upper, math.inf) for state in states]
-    ocp.lbu[0] = [_bound(control.lower, -math.inf) for control in controls]
-    ocp.ubu[0] = [_bound(control.upper, math.inf) for control in controls]
+    ocp.lbx[0], ocp.ubx[0] = (list(side) for side in zip(*map(limits, states)))
+    ocp.lbu[0], ocp.ubu[0] = (list(side) for side in zip(*map(limits, controls)))
     ocp.scale_x = [1.0 / state.nominal for state in states]
     ocp.scale_u = [1.0 / control.nominal for control in controls]
     if problem.free_time:

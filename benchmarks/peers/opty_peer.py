@@ -38,7 +38,6 @@ A C compiler is needed (gcc); the compilation of each problem is part of the mea
 
 from __future__ import annotations
 
-import math
 import time
 
 from . import _venv
@@ -68,6 +67,7 @@ def solve_here(problem, intervals: int, cap: float = 60.0, method: str = "backwa
     import sympy as sm
     from opty import Problem
     from opty.utils import create_objective_function
+    from problems import limits
 
     started = time.perf_counter()
     nodes = intervals + 1
@@ -100,9 +100,8 @@ def solve_here(problem, intervals: int, cap: float = 60.0, method: str = "backwa
     bounds = dict(interval_bounds)
     for v, bounded, n in [*zip(x, problem.states, x_nom), *zip(u, problem.controls, u_nom)]:
         if bounded.lower is not None or bounded.upper is not None:
-            lower = -math.inf if bounded.lower is None else bounded.lower / n
-            upper = math.inf if bounded.upper is None else bounded.upper / n
-            bounds[v] = (lower, upper)
+            lower, upper = limits(bounded)
+            bounds[v] = (lower / n, upper / n)
 
     sign = 1.0 if problem.sense == "min" else -1.0
     integral = None

@@ -62,6 +62,7 @@ def solve_here(problem, intervals: int, cap: float = 60.0, points: int = 3) -> R
     of ``points`` collocation points each."""
     import numpy as np
     import yapss
+    from problems import limits
     from yapss import math as ymath
 
     class Counted(yapss.Problem):
@@ -103,13 +104,13 @@ def solve_here(problem, intervals: int, cap: float = 60.0, points: int = 3) -> R
     else:
         bounds.final_time.lower = bounds.final_time.upper = problem.t_final
     for i, state in enumerate(states):
-        bounds.state.lower[i], bounds.state.upper[i] = _limits(state)
+        bounds.state.lower[i], bounds.state.upper[i] = limits(state)
         if state.initial is not None:
             bounds.initial_state.lower[i] = bounds.initial_state.upper[i] = state.initial
         if state.final is not None:
             bounds.final_state.lower[i] = bounds.final_state.upper[i] = state.final
     for i, control in enumerate(controls):
-        bounds.control.lower[i], bounds.control.upper[i] = _limits(control)
+        bounds.control.lower[i], bounds.control.upper[i] = limits(control)
 
     guess = ocp.guess.phase[0]
     guess.time = (0.0, problem.tf_guess)
@@ -149,8 +150,3 @@ def solve_here(problem, intervals: int, cap: float = 60.0, points: int = 3) -> R
     )
 
 
-def _limits(variable) -> tuple[float, float]:  # noqa: ANN001
-    """A state's or control's bounds, infinite where it has none."""
-    lower = -math.inf if variable.lower is None else variable.lower
-    upper = math.inf if variable.upper is None else variable.upper
-    return lower, upper
