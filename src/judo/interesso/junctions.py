@@ -42,23 +42,18 @@ def switches_of(problem, solution) -> list[Switch]:  # noqa: ANN001
     [('bang-bang', 0.22)]
     """
     found: list[Switch] = []
-    for phase in range(len(problem.phases)):
-        for index in problem.controls(phase):
-            variable = problem.variables[index]
-            trajectory = solution.trajectories.get(index)
-            if trajectory is None or not hasattr(trajectory, "supports"):
-                continue
-            found.extend(
-                find_switches(
-                    trajectory.edges,
-                    trajectory.supports,
-                    trajectory.node_values,
-                    variable.lower,
-                    variable.upper,
-                    variable.name,
-                    phase,
-                )
+    for phase, variable, trajectory in _on_nodes(problem, solution, problem.controls):
+        found.extend(
+            find_switches(
+                trajectory.edges,
+                trajectory.supports,
+                trajectory.node_values,
+                variable.lower,
+                variable.upper,
+                variable.name,
+                phase,
             )
+        )
     found.extend(_path_junctions(problem, solution))
     found.extend(_state_arcs(problem, solution))
     return sorted(found, key=lambda s: (s.phase, s.time))
@@ -85,22 +80,27 @@ def _state_arcs(problem, solution) -> list[Switch]:  # noqa: ANN001
     least one whole interval (a state constraint's junctions, where the control kinks), each
     at its run's first or last node (the free boundary put there finds the junction)."""
     found: list[Switch] = []
-    for phase in range(len(problem.phases)):
-        for index in problem.states(phase):
-            variable = problem.variables[index]
-            trajectory = solution.trajectories.get(index)
-            if trajectory is None or not hasattr(trajectory, "supports"):
+    for phase, variable, trajectory in _on_nodes(problem, solution, problem.states):
+        supports, node_values = trajectory.supports, trajectory.node_values
+        times = np.concatenate([t[:-1] for t in supports] + [supports[-1][-1:]])
+        values = np.concatenate([v[:-1] for v in node_values] + [node_values[-1][-1:]])
+        scale = 1.0 + float(np.max(np.abs(values)))
+        for bound in (variable.lower, variable.upper):
+            if not math.isfinite(bound):
                 continue
-            supports, node_values = trajectory.supports, trajectory.node_values
-            times = np.concatenate([t[:-1] for t in supports] + [supports[-1][-1:]])
-            values = np.concatenate([v[:-1] for v in node_values] + [node_values[-1][-1:]])
-            scale = 1.0 + float(np.max(np.abs(values)))
-            for bound in (variable.lower, variable.upper):
-                if not math.isfinite(bound):
-                    continue
-                on = on_bound(values, bound, scale)
-                found.extend(_arcs(on, times, trajectory.edges, variable.name, bound, phase))
+            on = on_bound(values, bound, scale)
+            found.extend(_arcs(on, times, trajectory.edges, variable.name, bound, phase))
     return found
+
+
+def _on_nodes(problem, solution, indices):  # noqa: ANN001, ANN202
+    """``(phase, variable, trajectory)`` of each variable of ``indices(phase)`` (the phase's
+    states or controls) whose trajectory is a polynomial on nodes."""
+    for phase in range(len(problem.phases)):
+        for index in indices(phase):
+            trajectory = solution.trajectories.get(index)
+            if trajectory is not None and hasattr(trajectory, "supports"):
+                yield phase, problem.variables[index], trajectory
 
 
 def _arcs(
