@@ -17,7 +17,7 @@ mesh and the point family only, not on the model.
 from __future__ import annotations
 
 from collections.abc import Callable
-from functools import cached_property
+from functools import cache, cached_property
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -312,25 +312,24 @@ class Grid:
         owners: list[Any] = []
         blocks: dict[str, list[Any]] = {"state": [], "derivative": [], "control": []}
         row = 0
-        rules = {degree: legendre_gauss(points(degree)) for degree in set(self.mesh.degrees)}
+        # The matrices are those of the reference interval [-1, 1], one set per degree: the
+        # Lagrange basis is invariant under the affine map onto an interval, and d/dtau is
+        # d/dx times 2 / width.
+        rules = {
+            degree: _reference_rule(self.family, degree, points(degree))
+            for degree in set(self.mesh.degrees)
+        }
         for k, degree in enumerate(self.mesh.degrees):
-            nodes, rule = rules[degree]
+            nodes, rule, state, derivative, control = rules[degree]
             tau = edges[k] + widths[k] * (nodes + 1.0) / 2.0
             taus.append(tau)
             weights.append(rule * widths[k] / 2.0)
             owners.append(np.full(tau.size, k))
-            state_support = self.state_tau[slice(*self.state_slices[k])]
-            control_support = self.collocation_tau[slice(*self.collocation_slices[k])]
-            for name, matrix, start in (
-                ("state", interpolation_matrix(state_support, tau), self.state_slices[k][0]),
-                ("derivative", differentiation_matrix(state_support, tau), self.state_slices[k][0]),
-                (
-                    "control",
-                    interpolation_matrix(control_support, tau),
-                    self.collocation_slices[k][0],
-                ),
-            ):
-                blocks[name].append((matrix, row, start))
+            blocks["state"].append((state, row, self.state_slices[k][0]))
+            blocks["derivative"].append(
+                (derivative * (2.0 / widths[k]), row, self.state_slices[k][0])
+            )
+            blocks["control"].append((control, row, self.collocation_slices[k][0]))
             row += tau.size
         shapes = {
             "state": self.state_count,
@@ -341,6 +340,32 @@ class Grid:
         return GaussRule(
             np.concatenate(taus), np.concatenate(weights), np.concatenate(owners), **matrices
         )
+
+
+@cache
+def _reference_rule(family: type[Points], degree: int, count: int) -> tuple[np.ndarray, ...]:
+    """``count`` Gauss nodes and weights on [-1, 1], and at them the state interpolation,
+    its d/dx and the control interpolation of one interval of ``family(degree)``.
+
+    >>> from judo.interesso.grid import _reference_rule
+    >>> from judo.interesso.points import Radau
+    >>> [array.shape for array in _reference_rule(Radau, 3, 5)]
+    [(5,), (5,), (5, 4), (5, 4), (5, 3)]
+    """
+    points = family(degree)
+    nodes, weights = legendre_gauss(count)
+    support = points.state_nodes()
+    control = support[points.collocation_positions()]
+    arrays = (
+        nodes,
+        weights,
+        interpolation_matrix(support, nodes),
+        differentiation_matrix(support, nodes),
+        interpolation_matrix(control, nodes),
+    )
+    for array in arrays:
+        array.flags.writeable = False
+    return arrays
 
 
 def _stack(blocks: list[tuple[np.ndarray, int, int]], rows: int, cols: int) -> sparse.csr_matrix:

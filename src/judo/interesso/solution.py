@@ -42,7 +42,8 @@ class PiecewisePolynomial(Trajectory):
         self.edges = np.asarray(edges, dtype=float)
         self.supports = [np.asarray(s, dtype=float) for s in supports]
         self.node_values = [np.asarray(v, dtype=float) for v in values]
-        self.weights = [barycentric_weights(s) if s.size > 1 else np.ones(1) for s in self.supports]
+        # Each interval's barycentric weights, computed when the interval is first evaluated.
+        self._weights: list[np.ndarray | None] = [None] * len(self.supports)
         self.t_initial = float(self.edges[0])
         self.t_final = float(self.edges[-1])
 
@@ -127,9 +128,17 @@ class PiecewisePolynomial(Trajectory):
         for k in np.unique(interval):
             mask = interval == k
             result[mask] = _barycentric(
-                self.supports[k], self.weights[k], self.node_values[k], t[mask]
+                self.supports[k], self._weights_of(k), self.node_values[k], t[mask]
             )
         return result
+
+    def _weights_of(self, k: int) -> np.ndarray:
+        weights = self._weights[k]
+        if weights is None:
+            support = self.supports[k]
+            weights = barycentric_weights(support) if support.size > 1 else np.ones(1)
+            self._weights[k] = weights
+        return weights
 
 
 def _barycentric(
