@@ -156,6 +156,53 @@ def _create(
         ) from error
 
 
+def _derivative_options(nlp: NLP) -> dict[str, casadi.Function]:
+    """IPOPT's constraint Jacobian ``(x, p) -> (g, jac_g_x)`` and Hessian of the Lagrangian
+    ``(x, p, lam_f, lam_g) -> triu_hess_gamma_x_x``, where the rows are split into a linear
+    part and the rest (``NLP.linear``): the linear part's Jacobian evaluated once, as a
+    constant, plus CasADi's Jacobian of the rest; the Hessian of the rest alone (the linear
+    part has none). Empty when there is no split.
+
+    CasADi colours the Jacobian's columns and pushes one direction per colour through the
+    whole graph. The collocation defects' differentiation matrix couples every node of an
+    interval, which takes as many colours as an interval has node values (62 on the refined
+    shuttle) through the mapped model functions; without it, each node's own values and the
+    free times (nine there).
+
+    >>> import casadi
+    >>> import numpy as np
+    >>> from judo.interesso.nlp import _derivative_options
+    >>> from judo.interesso.transcription.mapping import NLP
+    >>> z = casadi.MX.sym("z", 2); ones = np.ones(2)
+    >>> nlp = NLP(z, z[0], z[1] ** 2 + 3 * z[0], -ones, ones, -ones[:1], ones[:1], z0=ones,
+    ...           linear=(3 * z[0], z[1] ** 2))
+    >>> options = _derivative_options(nlp)
+    >>> print(options["jac_g"](np.array([1.0, 2.0]), np.zeros(0))[1])
+    [[3, 4]]
+    """
+    if nlp.linear is None:
+        return {}
+    linear, rest = nlp.linear
+    z, p = nlp.z, casadi.MX.sym("p", 0, 1)
+    constant = casadi.Function("linear_jacobian", [z], [casadi.jacobian(linear, z)])
+    jacobian = casadi.jacobian(rest, z) + constant(np.zeros(z.numel()))
+    lam_f, lam_g = casadi.MX.sym("lam_f"), casadi.MX.sym("lam_g", nlp.g.numel())
+    lagrangian = lam_f * casadi.densify(nlp.f) + casadi.dot(lam_g, rest)
+    hessian = casadi.triu(casadi.hessian(lagrangian, z)[0])
+    return {
+        "jac_g": casadi.Function(
+            "nlp_jac_g", [z, p], [nlp.g, jacobian], ["x", "p"], ["g", "jac_g_x"]
+        ),
+        "hess_lag": casadi.Function(
+            "nlp_hess_l",
+            [z, p, lam_f, lam_g],
+            [hessian],
+            ["x", "p", "lam_f", "lam_g"],
+            ["triu_hess_gamma_x_x"],
+        ),
+    }
+
+
 def check_solver_options(solver: str, options: dict[str, Any]) -> None:
     """Raise InvalidOption now if CasADi cannot create ``solver`` with ``options``.
 
@@ -224,10 +271,11 @@ def solve_nlp(
     # plugins refuse ("Expected a dense 'f'"): make it dense.
     objective = casadi.densify(nlp.f)
     if function is None:
+        derivatives = _derivative_options(nlp) if solver == "ipopt" and not expand else {}
         function = _create(
             solver,
             {"x": nlp.z, "f": objective, "g": nlp.g},
-            {**plugin_options, **reporting},
+            {**plugin_options, **reporting, **derivatives},
             options,
         )
     built = time.perf_counter()

@@ -41,10 +41,14 @@ class AddConstraint(Protocol):
     """How a method adds NLP rows: ``lower <= expression <= upper`` (flattened column-major),
     named by ``label`` in diagnostics; returns the rows' slice of the NLP's constraints.
 
+    ``linear``, if given, is a part of the rows linear in the NLP variables, of the shape of
+    ``expression``: the rows are then ``expression + linear``. Its Jacobian is taken once, as
+    a constant, which is cheaper where it couples many variables (a differentiation matrix).
+
     >>> import casadi
     >>> import numpy as np
     >>> rows = []
-    >>> def add_constraint(expression, lower, upper, label=None):
+    >>> def add_constraint(expression, lower, upper, label=None, linear=None):
     ...     rows.append(expression); return slice(0, expression.numel())
     >>> add_constraint(casadi.MX.sym("d", 3), np.zeros(3), np.zeros(3))
     slice(0, 3, None)
@@ -56,6 +60,7 @@ class AddConstraint(Protocol):
         lower: np.ndarray,
         upper: np.ndarray,
         label: Label | None = None,
+        linear: casadi.MX | None = None,
     ) -> slice: ...
 
 

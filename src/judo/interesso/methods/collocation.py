@@ -40,11 +40,13 @@ class Collocation(Method):
         # Grid.defects), and each state's rows divided by its scale (Zx is x / scale).
         A, B = (casadi.DM(matrix) for matrix in phase.grid.defects)
         inverse = casadi.diag(casadi.DM(1.0 / phase.x_scale))
-        defects = casadi.mtimes(phase.Zx, A.T) - phase.duration * inverse @ phase.dynamics @ B.T
-        zeros = np.zeros(defects.numel())
+        rates = -phase.duration * inverse @ phase.dynamics @ B.T
+        zeros = np.zeros(rates.numel())
         names = phase.equations or tuple(f"the dynamics of {n}" for n in phase.state_names)
         label = Label(names, phase.grid.defect_tau, phase.phase, True)
-        rows = add_constraint(defects, zeros, zeros, label)
+        # A x is linear, and couples every node of an interval: apart, its Jacobian is a
+        # constant, and that of the rest couples only each node's own values.
+        rows = add_constraint(rates, zeros, zeros, label, linear=casadi.mtimes(phase.Zx, A.T))
         return Imposed(casadi.MX(0.0), dynamics_rows=rows)
 
     @property

@@ -51,6 +51,9 @@ class NLP:
     ubg: np.ndarray
     z0: np.ndarray
     user_objective: casadi.MX | None = None  # the user's objective (signed), when f differs
+    # g split as (L, N) with g = L + N and L linear in z: the Jacobian of g is then that of
+    # N plus the constant one of L, which is cheaper (fewer colours) than CasADi's of g.
+    linear: tuple[casadi.MX, casadi.MX] | None = None
 
 
 @dataclass

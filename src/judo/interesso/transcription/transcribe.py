@@ -129,6 +129,8 @@ class _Builder:
         self.count = 0
         self.bounds = _Bounds()
         self.constraints: list[casadi.MX] = []
+        self.nonlinear: list[casadi.MX] = []  # each block of rows less its linear part
+        self.linear: dict[int, casadi.MX] = {}  # a block's linear part, by block
         self.constraint_bounds = _Bounds()
         self.rows = 0
         self.maps: list[PhaseMap] = []
@@ -183,7 +185,14 @@ class _Builder:
         lower: np.ndarray,
         upper: np.ndarray,
         label: Label | None = None,
+        linear: casadi.MX | None = None,
     ) -> slice:
+        # The rows are expression + linear; a linear part's Jacobian is taken once, as a
+        # constant (see NLP.linear).
+        self.nonlinear.append(casadi.vec(expression))
+        if linear is not None:
+            self.linear[len(self.constraints)] = casadi.vec(linear)
+            expression = expression + linear
         self.constraints.append(casadi.vec(expression))
         self.constraint_bounds.add(lower, upper)
         rows = slice(self.rows, self.rows + expression.numel())
@@ -522,6 +531,13 @@ class _Builder:
     def finish(self, objective: casadi.MX) -> NLP:
         lbz, ubz, z0 = self.bounds.arrays()
         lbg, ubg = self.constraint_bounds.arrays()[:2]
+        linear = None
+        if self.linear:
+            parts = [
+                self.linear.get(k, casadi.MX(block.numel(), 1))
+                for k, block in enumerate(self.constraints)
+            ]
+            linear = (casadi.vertcat(*parts), casadi.vertcat(*self.nonlinear))
         return NLP(
             casadi.vertcat(*self.variables),
             objective,
@@ -531,6 +547,7 @@ class _Builder:
             lbg,
             ubg,
             z0,
+            linear=linear,
         )
 
     def transcription(self) -> Transcription:
