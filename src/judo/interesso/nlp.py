@@ -188,7 +188,7 @@ def _derivative_options(nlp: NLP) -> dict[str, casadi.Function]:
     jacobian = casadi.jacobian(rest, z) + constant(np.zeros(z.numel()))
     lam_f, lam_g = casadi.MX.sym("lam_f"), casadi.MX.sym("lam_g", nlp.g.numel())
     lagrangian = lam_f * casadi.densify(nlp.f) + casadi.dot(lam_g, rest)
-    hessian = casadi.triu(casadi.hessian(lagrangian, z)[0])
+    hessian = casadi.triu(_hessian(lagrangian, z, nlp.blocks))
     return {
         "jac_g": casadi.Function(
             "nlp_jac_g", [z, p], [nlp.g, jacobian], ["x", "p"], ["g", "jac_g_x"]
@@ -201,6 +201,48 @@ def _derivative_options(nlp: NLP) -> dict[str, casadi.Function]:
             ["triu_hess_gamma_x_x"],
         ),
     }
+
+
+def _hessian(
+    lagrangian: casadi.MX, z: casadi.MX, blocks: list[tuple[casadi.MX, bool]] | None
+) -> casadi.MX:
+    """The Hessian of ``lagrangian`` in ``z``, in blocks: local variables w against w
+    (star-coloured: each couples its neighbours only), against the global ones d (a few
+    forward directions), and d against d.
+
+    A free final time multiplies every node's rates, so taken whole the Hessian has a dense
+    row and column, and CasADi's sparsity sweeps and star colouring of it grow as the square
+    of the variables (10.6 s of the shuttle's solver build on 2000 intervals).
+
+    >>> import casadi
+    >>> import numpy as np
+    >>> from judo.interesso.nlp import _hessian
+    >>> x, d, y = casadi.MX.sym("x"), casadi.MX.sym("d"), casadi.MX.sym("y")
+    >>> z, blocks = casadi.vertcat(x, d, y), [(x, True), (d, False), (y, True)]
+    >>> H = _hessian(d * (x**2 + y**2), z, blocks)  # at (x, d, y) = (1, 2, 3):
+    >>> print(np.array(casadi.evalf(casadi.substitute(H, z, casadi.DM([1, 2, 3])))))
+    [[4. 2. 0.]
+     [2. 0. 6.]
+     [0. 6. 4.]]
+    """
+    if blocks is None or all(local for _, local in blocks) or not any(l for _, l in blocks):
+        return casadi.hessian(lagrangian, z)[0]
+    w = casadi.vertcat(*[symbol for symbol, local in blocks if local])
+    d = casadi.vertcat(*[symbol for symbol, local in blocks if not local])
+    gradient = casadi.gradient(lagrangian, w)
+    ww = casadi.jacobian(gradient, w, {"symmetric": True})
+    wd = casadi.jacobian(gradient, d)
+    dd = casadi.hessian(lagrangian, d)[0]
+    whole = casadi.blockcat([[ww, wd], [wd.T, dd]])  # in the order (w, d)
+    # Each variable's place in (w, d), in z's order.
+    starts = np.cumsum([0] + [symbol.numel() for symbol, _ in blocks])
+    order = np.concatenate(
+        [np.arange(starts[k], starts[k + 1]) for k, (_, local) in enumerate(blocks) if local]
+        + [np.arange(starts[k], starts[k + 1]) for k, (_, local) in enumerate(blocks) if not local]
+    )
+    place = np.empty(order.size, dtype=int)
+    place[order] = np.arange(order.size)
+    return whole[place.tolist(), place.tolist()]
 
 
 def check_solver_options(solver: str, options: dict[str, Any]) -> None:

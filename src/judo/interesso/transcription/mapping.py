@@ -54,6 +54,11 @@ class NLP:
     # g split as (L, N) with g = L + N and L linear in z: the Jacobian of g is then that of
     # N plus the constant one of L, which is cheaper (fewer colours) than CasADi's of g.
     linear: tuple[casadi.MX, casadi.MX] | None = None
+    # z's symbols in order, each with whether it is local (node or interval values, coupled
+    # to their neighbours only) or global (the free times, statics and mesh boundaries, which
+    # can couple every node): the Hessian is taken in blocks, so that a global variable's
+    # dense row does not make its colouring quadratic.
+    blocks: list[tuple[casadi.MX, bool]] | None = None
 
 
 @dataclass

@@ -126,6 +126,7 @@ class _Builder:
         self.residual_bounds = residual_bounds
         self.terms: list[casadi.MX] = []
         self.variables: list[casadi.MX] = []
+        self.local: list[bool] = []  # whether each block of variables is local (see _new)
         self.count = 0
         self.bounds = _Bounds()
         self.constraints: list[casadi.MX] = []
@@ -140,10 +141,17 @@ class _Builder:
         self.columns: list[RowBlock] = []
 
     def _new(
-        self, name: str, shape: tuple[int, int], label: Label | None = None
+        self,
+        name: str,
+        shape: tuple[int, int],
+        label: Label | None = None,
+        local: bool = False,
     ) -> tuple[casadi.MX, slice]:
+        """A block of NLP variables; ``local``: node (or interval) values, each coupled to its
+        neighbours only, unlike the times, statics and mesh boundaries (see NLP.local)."""
         symbol = casadi.MX.sym(name, shape[0] * shape[1])
         self.variables.append(symbol)
+        self.local.append(local)
         block = slice(self.count, self.count + symbol.numel())
         self.count += symbol.numel()
         label = Label((name,)) if label is None else label
@@ -175,7 +183,7 @@ class _Builder:
 
     def _free_variables(self, name: str, count: int) -> casadi.MX:
         """``count`` unbounded NLP variables that start at zero (a method's own variables)."""
-        symbol, _ = self._new(name, (count, 1))
+        symbol, _ = self._new(name, (count, 1), local=True)
         self.bounds.add(np.full(count, -np.inf), np.full(count, np.inf), np.zeros(count))
         return symbol
 
@@ -226,8 +234,10 @@ class _Builder:
         control_names = tuple(problem.variables[i].name for i in controls)
         x_label = Label(state_names, grid.state_tau, phase, True)
         u_label = Label(control_names, grid.collocation_tau, phase, True)
-        Zx, x_slice = self._new(f"X_{phase}", (len(states), grid.state_count), x_label)
-        Zu, u_slice = self._new(f"U_{phase}", (len(controls), grid.collocation_count), u_label)
+        Zx, x_slice = self._new(f"X_{phase}", (len(states), grid.state_count), x_label, True)
+        Zu, u_slice = self._new(
+            f"U_{phase}", (len(controls), grid.collocation_count), u_label, True
+        )
         self._add_node_bounds(phase, states, state_times, x_scale, span, boundary=True)
         self._add_node_bounds(
             phase,
@@ -548,6 +558,7 @@ class _Builder:
             ubg,
             z0,
             linear=linear,
+            blocks=list(zip(self.variables, self.local)),
         )
 
     def transcription(self) -> Transcription:
