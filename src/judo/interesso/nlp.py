@@ -225,7 +225,10 @@ def _hessian(
      [2. 0. 6.]
      [0. 6. 4.]]
     """
-    if blocks is None or all(local for _, local in blocks) or not any(l for _, l in blocks):
+    if blocks is None:
+        return casadi.hessian(lagrangian, z)[0]
+    sizes = [(symbol.numel(), local) for symbol, local in blocks]
+    if not any(n and local for n, local in sizes) or not any(n and not l for n, l in sizes):
         return casadi.hessian(lagrangian, z)[0]
     w = casadi.vertcat(*[symbol for symbol, local in blocks if local])
     d = casadi.vertcat(*[symbol for symbol, local in blocks if not local])
@@ -235,7 +238,7 @@ def _hessian(
     dd = casadi.hessian(lagrangian, d)[0]
     whole = casadi.blockcat([[ww, wd], [wd.T, dd]])  # in the order (w, d)
     # Each variable's place in (w, d), in z's order.
-    starts = np.cumsum([0] + [symbol.numel() for symbol, _ in blocks])
+    starts = np.cumsum([0] + [n for n, _ in sizes])
     order = np.concatenate(
         [np.arange(starts[k], starts[k + 1]) for k, (_, local) in enumerate(blocks) if local]
         + [np.arange(starts[k], starts[k + 1]) for k, (_, local) in enumerate(blocks) if not local]

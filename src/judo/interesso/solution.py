@@ -44,6 +44,7 @@ class PiecewisePolynomial(Trajectory):
         self.node_values = [np.asarray(v, dtype=float) for v in values]
         # Each interval's barycentric weights, computed when the interval is first evaluated.
         self._weights: list[np.ndarray | None] = [None] * len(self.supports)
+        self._grouped: dict[int, tuple[np.ndarray, ...]] | None = None
         self.t_initial = float(self.edges[0])
         self.t_final = float(self.edges[-1])
 
@@ -125,11 +126,13 @@ class PiecewisePolynomial(Trajectory):
             np.searchsorted(self.edges, t, side="right") - 1, 0, len(self.supports) - 1
         )
         result = np.empty(t.shape)
-        for k in np.unique(interval):
-            mask = interval == k
-            result[mask] = _barycentric(
-                self.supports[k], self._weights_of(k), self.node_values[k], t[mask]
-            )
+        # The intervals with as many nodes as each other at once, as arrays (one row each).
+        for rows, supports, weights, values in self._groups().values():
+            mask = rows[interval] >= 0
+            if not mask.any():
+                continue
+            row = rows[interval[mask]]
+            result[mask] = _barycentric_rows(supports[row], weights[row], values[row], t[mask])
         return result
 
     def _weights_of(self, k: int) -> np.ndarray:
@@ -140,18 +143,37 @@ class PiecewisePolynomial(Trajectory):
             self._weights[k] = weights
         return weights
 
+    def _groups(self) -> dict[int, tuple[np.ndarray, ...]]:
+        """Per number of nodes: each interval's row in the arrays (-1 if it has another
+        number), and the arrays of those intervals' nodes, barycentric weights and values."""
+        if self._grouped is None:
+            sizes = np.array([s.size for s in self.supports])
+            self._grouped = {}
+            for size in np.unique(sizes):
+                members = np.flatnonzero(sizes == size)
+                rows = np.full(sizes.size, -1)
+                rows[members] = np.arange(members.size)
+                self._grouped[int(size)] = (
+                    rows,
+                    np.array([self.supports[k] for k in members]),
+                    np.array([self._weights_of(int(k)) for k in members]),
+                    np.array([self.node_values[k] for k in members]),
+                )
+        return self._grouped
 
-def _barycentric(
-    support: np.ndarray, weights: np.ndarray, values: np.ndarray, t: np.ndarray
+
+def _barycentric_rows(
+    supports: np.ndarray, weights: np.ndarray, values: np.ndarray, t: np.ndarray
 ) -> np.ndarray:
-    """The second barycentric formula, exact at the support nodes."""
-    if support.size == 1:
-        return np.full(t.shape, values[0])
-    difference = t[:, None] - support[None, :]
+    """The second barycentric formula at each t[i] on its own row of nodes, weights and values
+    (``supports[i]`` and so on), exact at the nodes."""
+    if supports.shape[1] == 1:
+        return values[:, 0].copy()
+    difference = t[:, None] - supports
     exact = difference == 0.0
     with np.errstate(divide="ignore", invalid="ignore"):
         terms = weights / difference
-        result = (terms @ values) / terms.sum(axis=1)
+        result = (terms * values).sum(axis=1) / terms.sum(axis=1)
     hit_rows, hit_cols = np.nonzero(exact)
-    result[hit_rows] = values[hit_cols]
+    result[hit_rows] = values[hit_rows, hit_cols]
     return result
