@@ -184,7 +184,13 @@ def _derivative_options(nlp: NLP) -> dict[str, casadi.Function]:
         return {}
     linear, rest = nlp.linear
     z, p = nlp.z, casadi.MX.sym("p", 0, 1)
-    constant = casadi.Function("linear_jacobian", [z], [casadi.jacobian(linear, z)])
+    linear_jacobian = casadi.jacobian(linear, z)
+    if casadi.depends_on(linear_jacobian, z):
+        raise ValueError(
+            "a method's add_constraint(..., linear=...) part is not linear in the NLP's "
+            "variables: pass it in the expression instead"
+        )
+    constant = casadi.Function("linear_jacobian", [z], [linear_jacobian])
     jacobian = casadi.jacobian(rest, z) + constant(np.zeros(z.numel()))
     lam_f, lam_g = casadi.MX.sym("lam_f"), casadi.MX.sym("lam_g", nlp.g.numel())
     lagrangian = lam_f * casadi.densify(nlp.f) + casadi.dot(lam_g, rest)

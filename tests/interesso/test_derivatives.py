@@ -1,0 +1,92 @@
+"""The derivatives judo gives IPOPT (the defects' linear part apart, the Hessian in blocks) are
+CasADi's own derivatives of the same NLP, to rounding, wherever the transcription can put them.
+"""
+
+import casadi
+import numpy as np
+import pytest
+
+from judo import DynModel, derivative, final, initial, integral, interesso, sin
+from judo.interesso.mesh import Mesh
+from judo.interesso.nlp import _derivative_options
+from judo.interesso.points import Gauss, Lobatto, Radau, RadauIIA
+from judo.interesso.transcription.transcribe import transcribe
+from judo.interface.testing import MockOptimizer
+
+
+def model():
+    """A free final time, a static, a path constraint, an integral and a nonlinear rate: every
+    kind of variable the Hessian's blocks sort, and rows beside the defects."""
+    dop = DynModel(MockOptimizer)
+    t = dop.phase("t")
+    dop.constraint(initial(t) == 0)
+    dop.constraint(final(t) <= 10)
+    x = dop.variable("x", defined_on=t, lower=-100, upper=100)
+    v = dop.variable("v", defined_on=t)
+    u = dop.variable("u", defined_on=t, lower=-2, upper=2)
+    p = dop.variable("p", lower=0, upper=4, start=1.0)
+    dop.constraint(derivative(x) == v)
+    dop.constraint(derivative(v) == p * u - 0.1 * v * v + sin(x))
+    dop.constraint(initial(x) == 3)
+    dop.constraint(final(x) == 0)
+    dop.constraint(u**2 + v**2 <= 4)
+    dop.constraint(final(t) + p >= 1)
+    dop.objective("min", integral(u**2 * x) + final(t) * p)
+    return dop.problem
+
+
+def own_derivatives(nlp):  # noqa: ANN001, ANN201
+    """CasADi's Jacobian of g and Hessian of the Lagrangian (upper triangle), as functions."""
+    lam_f, lam_g = casadi.MX.sym("lam_f"), casadi.MX.sym("lam_g", nlp.g.numel())
+    jacobian = casadi.Function("J", [nlp.z], [casadi.jacobian(nlp.g, nlp.z)])
+    lagrangian = lam_f * nlp.f + casadi.dot(lam_g, nlp.g)
+    hessian = casadi.Function(
+        "H", [nlp.z, lam_f, lam_g], [casadi.triu(casadi.hessian(lagrangian, nlp.z)[0])]
+    )
+    return jacobian, hessian
+
+
+@pytest.mark.parametrize("family", [RadauIIA, Radau, Lobatto, Gauss])
+@pytest.mark.parametrize("free", [(), (2,)])
+def test_jacobian_and_hessian_equal_casadis_own(family, free) -> None:  # noqa: ANN001
+    mesh = Mesh((0.0, 0.2, 0.5, 0.7, 1.0), (3, 4, 5, 3), free=free)
+    nlp, _ = transcribe(model(), [mesh], scaling=True, family=family)
+    assert nlp.linear is not None and nlp.blocks is not None
+    assert any(not local for _, local in nlp.blocks)  # the final time, the static, the knots
+    options = _derivative_options(nlp)
+    jacobian, hessian = own_derivatives(nlp)
+    rng = np.random.default_rng(4)
+    for _ in range(3):
+        z = nlp.z0 + rng.normal(scale=0.3, size=nlp.z.numel())
+        lam_f, lam_g = rng.normal(), rng.normal(size=nlp.g.numel())
+        g, ours = options["jac_g"](z, np.zeros(0))
+        assert np.allclose(np.asarray(g).ravel(), np.asarray(casadi.Function(
+            "g", [nlp.z], [nlp.g])(z)).ravel(), rtol=1e-12, atol=1e-12)  # fmt: skip
+        theirs = jacobian(z)
+        assert np.allclose(ours.full(), theirs.full(), rtol=1e-10, atol=1e-10)
+        ours_h = options["hess_lag"](z, np.zeros(0), lam_f, lam_g)
+        theirs_h = hessian(z, lam_f, lam_g)
+        assert np.allclose(ours_h.full(), theirs_h.full(), rtol=1e-10, atol=1e-10)
+        # The structure IPOPT is told covers every nonzero of CasADi's own.
+        pattern = set(zip(*ours.sparsity().get_triplet()))
+        assert set(zip(*theirs.sparsity().get_triplet())) <= pattern
+
+
+def test_linear_part_is_constant_in_z() -> None:
+    nlp, _ = transcribe(model(), [Mesh.uniform(3, 4)], scaling=True)
+    linear, _ = nlp.linear
+    assert not casadi.depends_on(casadi.jacobian(linear, nlp.z), nlp.z)
+
+
+def test_integrated_residuals_keep_casadis_derivatives() -> None:
+    method = interesso.IntegratedResiduals()
+    nlp, _ = transcribe(model(), [Mesh.uniform(3, 4)], scaling=True, method=method)
+    assert nlp.linear is None and _derivative_options(nlp) == {}
+
+
+def test_a_linear_part_that_is_not_linear_is_refused() -> None:
+    nlp, _ = transcribe(model(), [Mesh.uniform(3, 4)], scaling=True)
+    linear, rest = nlp.linear
+    nlp.linear = (linear * linear, rest)
+    with pytest.raises(ValueError, match="not linear"):
+        _derivative_options(nlp)
