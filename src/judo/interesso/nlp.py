@@ -231,11 +231,10 @@ def _hessian(
      [2. 0. 6.]
      [0. 6. 4.]]
     """
-    if blocks is None:
-        return casadi.hessian(lagrangian, z)[0]
+    blocks = blocks or []
     sizes = [(symbol.numel(), local) for symbol, local in blocks]
     if not any(n and local for n, local in sizes) or not any(n and not l for n, l in sizes):
-        return casadi.hessian(lagrangian, z)[0]
+        return casadi.hessian(lagrangian, z)[0]  # one kind of variables only: nothing to split
     w = casadi.vertcat(*[symbol for symbol, local in blocks if local])
     d = casadi.vertcat(*[symbol for symbol, local in blocks if not local])
     gradient = casadi.gradient(lagrangian, w)

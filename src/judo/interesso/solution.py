@@ -42,9 +42,9 @@ class PiecewisePolynomial(Trajectory):
         self.edges = np.asarray(edges, dtype=float)
         self.supports = [np.asarray(s, dtype=float) for s in supports]
         self.node_values = [np.asarray(v, dtype=float) for v in values]
-        # Each interval's barycentric weights, computed when the interval is first evaluated.
-        self._weights: list[np.ndarray | None] = [None] * len(self.supports)
-        self._grouped: dict[int, tuple[np.ndarray, ...]] | None = None
+        # The intervals grouped by number of nodes, with their barycentric weights: made at
+        # the first evaluation (see _groups).
+        self._grouped: list[tuple[np.ndarray, ...]] | None = None
         self.t_initial = float(self.edges[0])
         self.t_final = float(self.edges[-1])
 
@@ -127,7 +127,7 @@ class PiecewisePolynomial(Trajectory):
         )
         result = np.empty(t.shape)
         # The intervals with as many nodes as each other at once, as arrays (one row each).
-        for rows, supports, weights, values in self._groups().values():
+        for rows, supports, weights, values in self._groups():
             mask = rows[interval] >= 0
             if not mask.any():
                 continue
@@ -135,30 +135,24 @@ class PiecewisePolynomial(Trajectory):
             result[mask] = _barycentric_rows(supports[row], weights[row], values[row], t[mask])
         return result
 
-    def _weights_of(self, k: int) -> np.ndarray:
-        weights = self._weights[k]
-        if weights is None:
-            support = self.supports[k]
-            weights = barycentric_weights(support) if support.size > 1 else np.ones(1)
-            self._weights[k] = weights
-        return weights
-
-    def _groups(self) -> dict[int, tuple[np.ndarray, ...]]:
+    def _groups(self) -> list[tuple[np.ndarray, ...]]:
         """Per number of nodes: each interval's row in the arrays (-1 if it has another
         number), and the arrays of those intervals' nodes, barycentric weights and values."""
         if self._grouped is None:
             sizes = np.array([s.size for s in self.supports])
-            self._grouped = {}
+            self._grouped = []
             for size in np.unique(sizes):
                 members = np.flatnonzero(sizes == size)
                 rows = np.full(sizes.size, -1)
                 rows[members] = np.arange(members.size)
-                self._grouped[int(size)] = (
-                    rows,
-                    np.array([self.supports[k] for k in members]),
-                    np.array([self._weights_of(int(k)) for k in members]),
-                    np.array([self.node_values[k] for k in members]),
+                supports = np.array([self.supports[k] for k in members])
+                weights = (
+                    np.array([barycentric_weights(s) for s in supports])
+                    if size > 1
+                    else np.ones((members.size, 1))
                 )
+                values = np.array([self.node_values[k] for k in members])
+                self._grouped.append((rows, supports, weights, values))
         return self._grouped
 
 

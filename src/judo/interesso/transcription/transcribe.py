@@ -129,8 +129,7 @@ class _Builder:
         self.local: list[bool] = []  # whether each block of variables is local (see _new)
         self.count = 0
         self.bounds = _Bounds()
-        self.constraints: list[casadi.MX] = []
-        self.nonlinear: list[casadi.MX] = []  # each block of rows less its linear part
+        self.constraints: list[casadi.MX] = []  # each block of rows less its linear part
         self.linear: dict[int, casadi.MX] = {}  # a block's linear part, by block
         self.constraint_bounds = _Bounds()
         self.rows = 0
@@ -148,7 +147,7 @@ class _Builder:
         local: bool = False,
     ) -> tuple[casadi.MX, slice]:
         """A block of NLP variables; ``local``: node (or interval) values, each coupled to its
-        neighbours only, unlike the times, statics and mesh boundaries (see NLP.local)."""
+        neighbours only, unlike the times, statics and mesh boundaries (see NLP.blocks)."""
         symbol = casadi.MX.sym(name, shape[0] * shape[1])
         self.variables.append(symbol)
         self.local.append(local)
@@ -197,10 +196,8 @@ class _Builder:
     ) -> slice:
         # The rows are expression + linear; a linear part's Jacobian is taken once, as a
         # constant (see NLP.linear).
-        self.nonlinear.append(casadi.vec(expression))
         if linear is not None:
             self.linear[len(self.constraints)] = casadi.vec(linear)
-            expression = expression + linear
         self.constraints.append(casadi.vec(expression))
         self.constraint_bounds.add(lower, upper)
         rows = slice(self.rows, self.rows + expression.numel())
@@ -541,17 +538,21 @@ class _Builder:
     def finish(self, objective: casadi.MX) -> NLP:
         lbz, ubz, z0 = self.bounds.arrays()
         lbg, ubg = self.constraint_bounds.arrays()[:2]
+        rows = [
+            block + self.linear[k] if k in self.linear else block
+            for k, block in enumerate(self.constraints)
+        ]
         linear = None
         if self.linear:
             parts = [
                 self.linear.get(k, casadi.MX(block.numel(), 1))
                 for k, block in enumerate(self.constraints)
             ]
-            linear = (casadi.vertcat(*parts), casadi.vertcat(*self.nonlinear))
+            linear = (casadi.vertcat(*parts), casadi.vertcat(*self.constraints))
         return NLP(
             casadi.vertcat(*self.variables),
             objective,
-            casadi.vertcat(*self.constraints),
+            casadi.vertcat(*rows),
             lbz,
             ubz,
             lbg,
