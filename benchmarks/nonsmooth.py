@@ -20,7 +20,9 @@ import argparse
 import time
 
 from judo.interesso import Optimizer
-from judo.interesso import optimizer as optimizer_module
+from judo.interesso import smoothing as smoothing_module
+from judo.interesso.refinement import meshes as meshes_module
+from judo.interesso.refinement import policies as policies_module
 from judo.interesso.smoothing import chattering_controls
 from judo.problems import problem
 from judo.problems.nonsmooth import KNOWN_SWITCHES
@@ -100,9 +102,11 @@ def main() -> None:
     parser.add_argument("--only", nargs="+", default=NAMES)
     arguments = parser.parse_args()
     if arguments.before:
-        optimizer_module.switches_of = lambda problem, solution: []  # type: ignore[assignment]
-        optimizer_module.chattering_controls = lambda problem, solution: []  # type: ignore[assignment]
-        optimizer_module.guarded = lambda mesh, *rest: mesh  # type: ignore[assignment]
+        meshes_module.switches_of = lambda problem, solution: []  # type: ignore[assignment]
+        policies_module.remedied = lambda problem, solution, method, user, shares=(): (  # type: ignore[assignment]
+            smoothing_module.Remedy(method, (0.0, 0.0))
+        )
+        meshes_module.guarded = lambda mesh, *rest: mesh  # type: ignore[assignment]
     header = (
         "problem",
         "verdict",

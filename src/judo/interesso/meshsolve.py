@@ -1,10 +1,10 @@
 """One solve on one mesh: transcribe, solve the NLP, read back and assess, as a named result.
 
-:class:`MeshSolver` holds what the solves of one ``optimize`` call share (the solver and its
-options, the point family, the resolved :class:`~judo.interesso.tolerance.Tolerance`, the
-running totals); :meth:`MeshSolver.on` binds it to the meshes of one refinement iteration, and a
-method's :meth:`~judo.interesso.methods.Method.solve_on_mesh` calls that as often as its scheme
-needs, each call returning a :class:`MeshSolve`.
+:class:`MeshSolver` holds what the solves of one ``optimize`` call share (the NLP solver and its
+options) and nothing that changes; :meth:`MeshSolver.on` binds it to one refinement iteration's
+meshes, point family and resolved :class:`~judo.interesso.tolerance.Tolerance`, and a method's
+:class:`~judo.interesso.methods.scheme.Scheme` calls that as often as it needs, each call
+returning a :class:`MeshSolve` with its own :class:`Cost`.
 
 >>> from judo.interesso.meshsolve import MeshSolver, SolverSettings
 >>> from judo.interface.problem import Objective, ObjectiveSense, Problem
@@ -17,8 +17,8 @@ needs, each call returning a :class:`MeshSolve`.
 >>> problem = Problem(); _ = problem.add_phase("t", EqualTo(0.0), EqualTo(1.0))
 >>> x = problem.add_variable("x", 0); problem.add_dynamics(x, 0.0 * x + 1.0)
 >>> problem.objective = Objective(ObjectiveSense.MIN, Final(x * x, 0))
->>> solver = MeshSolver(SolverSettings(), Tolerance(1e-6), Radau)
->>> solved = solver.on([Mesh.uniform(2, 2)])(problem, Collocation())
+>>> solver = MeshSolver(SolverSettings())
+>>> solved = solver.on([Mesh.uniform(2, 2)], Tolerance(1e-6), Radau)(problem, Collocation())
 >>> solved.status.name, solved.size, round(solved.max_error, 12)
 ('LOCALLY_SOLVED', (5, 4), 0.0)
 """
@@ -47,9 +47,28 @@ from judo.interface.solution import IntervalErrors, Solution
 from judo.interface.status import TerminationStatus
 
 if TYPE_CHECKING:
-    from judo.interesso.methods.base import Method
+    from judo.interesso.methods.discretisation import Discretisation
 
-__all__ = ["MeshSolve", "MeshSolver", "OnMesh", "SolverSettings", "Totals", "usable"]
+__all__ = ["Cost", "MeshSolve", "MeshSolver", "OnMesh", "SolverSettings", "usable"]
+
+
+@dataclass(frozen=True)
+class Cost:
+    """What NLP solves cost: build and solve seconds, and the solver's iterations.
+
+    >>> from judo.interesso.meshsolve import Cost
+    >>> (Cost(1.0, 2.0, 3) + Cost(0.5, 0.5, 1)).iterations
+    4
+    """
+
+    build: float = 0.0
+    solve: float = 0.0
+    iterations: int = 0
+
+    def __add__(self, other: Cost) -> Cost:
+        return Cost(
+            self.build + other.build, self.solve + other.solve, self.iterations + other.iterations
+        )
 
 
 @dataclass(frozen=True)
@@ -65,6 +84,9 @@ class MeshSolve:
         meshes: each phase's mesh, with its free boundaries where the NLP moved them.
         lam_z: the multipliers of the NLP variables' bounds (positive where an upper bound
             is active), or None.
+        built: the NLP and its solver, to solve again with new parameters (a plain solve's).
+        cost: what this NLP solve cost.
+        family: the point family it was solved on.
 
     See the module's example; what a solve on a mesh returns:
 
@@ -82,6 +104,8 @@ class MeshSolve:
     meshes: list[Mesh] = field(default_factory=list)
     lam_z: np.ndarray | None = None
     built: Built | None = None  # the NLP and its solver, to solve again with new parameters
+    cost: Cost = field(default_factory=lambda: Cost())  # of this NLP solve alone
+    family: type[Points] | None = None  # the point family it was solved on
 
     @property
     def status(self) -> TerminationStatus:
@@ -127,46 +151,37 @@ class SolverSettings:
     verbose: bool = False
 
 
-@dataclass
-class Totals:
-    """The running totals of a solve's NLPs.
-
-    >>> from judo.interesso.meshsolve import Totals
-    >>> Totals().iterations
-    0
-    """
-
-    build: float = 0.0
-    solve: float = 0.0
-    iterations: int = 0
-
-
-@dataclass
+@dataclass(frozen=True)
 class MeshSolver:
-    """What the NLP solves of one ``optimize`` call share, and the one way they are made.
-
-    ``family`` is the point family (a rescue may move it); ``tolerance`` the resolved
-    tolerance (a stalled refinement may tighten the NLP's).
+    """The one way the NLP solves of an ``optimize`` call are made, from settings that do not
+    change during it (the family, tolerance and meshes of each solve are its arguments).
 
     >>> from judo.interesso.meshsolve import MeshSolver, SolverSettings
-    >>> from judo.interesso.points import Radau
     >>> from judo.interesso.tolerance import Tolerance
-    >>> solver = MeshSolver(SolverSettings(), Tolerance(1e-6), Radau)
-    >>> solver.nlp_options()["tol"], solver.tighten(), solver.nlp_options()["tol"]
-    (1e-08, True, 1e-10)
+    >>> solver = MeshSolver(SolverSettings())
+    >>> tighter = solver.tightened(Tolerance(1e-6))
+    >>> solver.nlp_options(Tolerance(1e-6))["tol"], solver.nlp_options(tighter)["tol"]
+    (1e-08, 1e-10)
     """
 
     settings: SolverSettings
-    tolerance: Tolerance
-    family: type[Points]
-    totals: Totals = field(default_factory=Totals)
-    reusable: Built | None = None  # for the first solve, if the same NLP: see Built
 
-    def on(self, meshes: list[Mesh]) -> OnMesh:
-        """The solves on ``meshes``, as a method's ``solve_on_mesh`` calls them."""
-        return OnMesh(self, meshes)
+    def on(
+        self,
+        meshes: list[Mesh],
+        tolerance: Tolerance,
+        family: type[Points],
+        reuse: Built | None = None,
+        options: Mapping[str, Any] | None = None,
+    ) -> OnMesh:
+        """The solves on ``meshes``, as a method's scheme calls them; ``reuse``: an NLP built
+        before, for the first of them if it is the same; ``options``: solver options for
+        these solves beyond the optimizer's."""
+        return OnMesh(
+            self, list(meshes), tolerance, family, dict(options or {}), [], [reuse] if reuse else []
+        )
 
-    def nlp_options(self) -> dict[str, Any]:
+    def nlp_options(self, tolerance: Tolerance) -> dict[str, Any]:
         """The solver options: the user's, with IPOPT's ``tol`` from the tolerance (unless
         given) and, with scaling, ``diverging_iterates_tol`` 1e10.
 
@@ -180,60 +195,54 @@ class MeshSolver:
             return options
         if settings.verbose:
             options = {"print_level": 5, "sb": "no", **options}
-        tol = self.tolerance.nlp_tol()
+        tol = tolerance.nlp_tol()
         if tol is not None:
             options.setdefault("tol", tol)
         if settings.scaling:
             options.setdefault("diverging_iterates_tol", 1e10)
         return options
 
-    def tighten(self) -> bool:
-        """Tighten IPOPT's tol by 100 for the rest of this solve, if it is judo's to set and
-        not yet at 1e-12; return whether it was."""
+    def tightened(self, tolerance: Tolerance) -> Tolerance | None:
+        """``tolerance`` with IPOPT's tol 100 times tighter, if it is judo's to set and not yet
+        at 1e-12; else None."""
         if self.settings.solver != "ipopt" or "tol" in self.settings.options:
-            return False
-        tighter = self.tolerance.tighter()
-        if tighter is None:
-            return False
-        self.tolerance = tighter
-        return True
+            return None
+        return tolerance.tighter()
 
     def solve(
         self,
         problem: Problem,
         meshes: list[Mesh],
-        method: Method,
+        method: Discretisation,
         *,
-        bounds: list[np.ndarray] | None = None,
-        objective_bound: float | None = None,
+        tolerance: Tolerance,
+        family: type[Points],
+        data: object = None,
         warm: bool = False,
-        family: type[Points] | None = None,
         extra_options: Mapping[str, Any] | None = None,
+        reuse: Built | None = None,
     ) -> MeshSolve:
         """Transcribe ``problem`` on ``meshes`` with ``method``, solve, read back and assess.
 
         ``warm``: the guesses are a solution on an earlier mesh, and IPOPT starts with a small
         barrier (keeping it near that point instead of pushing it to the centre of the
-        feasible set).
+        feasible set). ``data`` is the method's scheme's, for the method alone. ``reuse``: an
+        NLP built before, solved again if it is this one, from its last point.
         """
         started = time.perf_counter()
-        family = self.family if family is None else family
         scaling = self.settings.scaling
-        plain = bounds is None and objective_bound is None  # a residual method's are not
-        reused, self.reusable = self.reusable, None  # for the first solve of the optimize only
-        if reused is not None and plain and reused.matches(method, family, meshes):
-            nlp, transcription, function = reused.nlp, reused.transcription, reused.function
-            nlp.z0 = np.array(reused.z, dtype=float)
+        plain = data is None  # a step with data (residual bounds) is not solved again
+        if reuse is not None and plain and reuse.matches(method, family, meshes):
+            nlp, transcription, function = reuse.nlp, reuse.transcription, reuse.function
+            nlp.z0 = np.array(reuse.z, dtype=float)
             for index, column in transcription.parameter_columns(problem).items():
                 value = problem.variables[index].lower
                 nlp.lbz[column] = nlp.ubz[column] = nlp.z0[column] = value
         else:
-            nlp, transcription = transcribe(
-                problem, meshes, scaling, method, bounds, family, objective_bound
-            )
+            nlp, transcription = transcribe(problem, meshes, scaling, method, data, family)
             function = None
         transcribed = time.perf_counter()
-        options = {**self.nlp_options(), **(extra_options or {})}
+        options = {**self.nlp_options(tolerance), **(extra_options or {})}
         if warm and self.settings.solver == "ipopt":
             options = {"mu_init": 1e-6, **options}
         result = solve_nlp(
@@ -249,13 +258,10 @@ class MeshSolver:
             if mesh is not phase.grid.mesh:  # the NLP moved its free boundaries
                 phase.grid = Grid(mesh, family)
         unwrap_angles(problem, transcription, result)
-        self.totals.build += (transcribed - started) + result.build_time
-        self.totals.solve += result.solve_time
-        self.totals.iterations += result.iterations
-        solution = read_solution(problem, transcription, result)
-        solution.costates = read_costates(transcription, result, method)
-        solution.duals = read_duals(problem, transcription, result, method)
-        accuracy = _assess(problem, transcription, result.z, method)
+        cost = Cost(
+            (transcribed - started) + result.build_time, result.solve_time, result.iterations
+        )
+        solution, accuracy = _read(problem, transcription, result, method, tolerance)
         summary = solution.summary
         summary.mesh = {
             data.name: mesh.describe() for data, mesh in zip(problem.phases, solved_meshes)
@@ -263,13 +269,6 @@ class MeshSolver:
         summary.variables, summary.constraints = nlp.z.numel(), nlp.g.numel()
         if not result.status.is_success or result.status is TerminationStatus.ALMOST_LOCALLY_SOLVED:
             _diagnose(solution, nlp, transcription, result)
-        summary.interval_errors = {
-            phase.phase: IntervalErrors(phase.edges, phase.names, phase.table) for phase in accuracy
-        }
-        estimate = transcription.objective_with(
-            result.z, {key: value for phase in accuracy for key, value in phase.integrals.items()}
-        )
-        solution.accuracy = summarise(accuracy, self.tolerance.value, estimate)
         size = (nlp.z.numel(), nlp.g.numel())
         lam_z = None if result.lam_z is None else np.asarray(result.lam_z, dtype=float)
         built = (
@@ -278,8 +277,40 @@ class MeshSolver:
             else None
         )
         return MeshSolve(
-            solution, accuracy, transcription, result.z, size, solved_meshes, lam_z, built
+            solution,
+            accuracy,
+            transcription,
+            result.z,
+            size,
+            solved_meshes,
+            lam_z,
+            built,
+            cost,
+            family,
         )
+
+
+def _read(
+    problem: Problem,
+    transcription: Transcription,
+    result: NLPResult,
+    method: Discretisation,
+    tolerance: Tolerance,
+) -> tuple[Solution, list[PhaseAccuracy]]:
+    """The results read back from the NLP's point, with their costates, duals and assessed
+    accuracy, and each phase's assessed errors."""
+    solution = read_solution(problem, transcription, result)
+    solution.costates = read_costates(transcription, result, method)
+    solution.duals = read_duals(problem, transcription, result, method)
+    accuracy = _assess(problem, transcription, result.z, method)
+    solution.summary.interval_errors = {
+        phase.phase: IntervalErrors(phase.edges, phase.names, phase.table) for phase in accuracy
+    }
+    estimate = transcription.objective_with(
+        result.z, {key: value for phase in accuracy for key, value in phase.integrals.items()}
+    )
+    solution.accuracy = summarise(accuracy, tolerance.value, estimate)
+    return solution, accuracy
 
 
 @dataclass
@@ -293,7 +324,7 @@ class Built:
     True
     """
 
-    method: Method  # the method the NLP was transcribed with
+    method: Discretisation  # the method the NLP was transcribed with
     family: type[Points]
     meshes: list[Mesh]  # the meshes it was transcribed on (free boundaries where they started)
     nlp: NLP
@@ -301,50 +332,66 @@ class Built:
     function: Any
     z: np.ndarray
 
-    def matches(self, method: Method, family: type[Points], meshes: list[Mesh]) -> bool:
+    def matches(self, method: Discretisation, family: type[Points], meshes: list[Mesh]) -> bool:
         """Whether a solve with ``method`` and ``family`` on ``meshes`` is this NLP's."""
         return self.method == method and self.family is family and self.meshes == list(meshes)
 
 
 @dataclass(frozen=True)
 class OnMesh:
-    """The solves on one refinement iteration's meshes: what a method's ``solve_on_mesh``
-    calls, once or several times, for its scheme.
+    """The solves on one refinement iteration's meshes, family and tolerance: what a method's
+    scheme calls, once or several times. Each solve's cost is added to ``costs``, which the
+    refinement sums; ``reuse`` holds an NLP built before, offered to the first solve only.
 
     >>> from judo.interesso.mesh import Mesh
     >>> from judo.interesso.meshsolve import MeshSolver, SolverSettings
     >>> from judo.interesso.points import Radau
     >>> from judo.interesso.tolerance import Tolerance
-    >>> on = MeshSolver(SolverSettings(), Tolerance(1e-6), Radau).on([Mesh.uniform(2, 2)])
+    >>> on = MeshSolver(SolverSettings()).on([Mesh.uniform(2, 2)], Tolerance(1e-6), Radau)
     >>> on.tolerance.value, on.meshes[0].intervals
     (1e-06, 2)
     """
 
     solver: MeshSolver
     meshes: list[Mesh]
+    tolerance: Tolerance
+    family: type[Points]
+    options: Mapping[str, Any] = field(default_factory=dict)
+    costs: list[Cost] = field(default_factory=list)
+    reuse: list[Built] = field(default_factory=list)
 
     @property
-    def tolerance(self) -> Tolerance:
-        """The solve's resolved tolerance."""
-        return self.solver.tolerance
+    def cost(self) -> Cost:
+        """What the solves made so far cost."""
+        return sum(self.costs, Cost())
 
     def __call__(
         self,
         problem: Problem,
-        method: Method,
+        method: Discretisation,
         *,
-        bounds: list[np.ndarray] | None = None,
-        objective_bound: float | None = None,
+        data: object = None,
         warm: bool = False,
     ) -> MeshSolve:
         """One solve of ``problem`` on these meshes (see :meth:`MeshSolver.solve`)."""
-        return self.solver.solve(
-            problem, self.meshes, method, bounds=bounds, objective_bound=objective_bound, warm=warm
+        reuse = self.reuse.pop() if self.reuse else None
+        solved = self.solver.solve(
+            problem,
+            self.meshes,
+            method,
+            tolerance=self.tolerance,
+            family=self.family,
+            data=data,
+            warm=warm,
+            extra_options=self.options,
+            reuse=reuse,
         )
+        self.costs.append(solved.cost)
+        return solved
 
 
 def _assess(
-    problem: Problem, transcription: Transcription, z: np.ndarray, method: Method
+    problem: Problem, transcription: Transcription, z: np.ndarray, method: Discretisation
 ) -> list[PhaseAccuracy]:
     """Each phase's errors on the method's finer Gauss rule, against its own quadrature."""
     statics = np.array(list(transcription.static_values(z).values()))

@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from judo.interesso.methods.base import Method
+from judo.interesso.methods.discretisation import Discretisation as Method
 from judo.interesso.nlp import NLPResult
 from judo.interesso.solution import PiecewisePolynomial
 from judo.interesso.transcription.ends import state_end

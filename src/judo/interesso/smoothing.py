@@ -35,19 +35,38 @@ The objective reported is the user's, without the penalty.
 
 from __future__ import annotations
 
+import dataclasses
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import casadi
 import numpy as np
 
-from judo.interesso.methods import Collocation, Method
-from judo.interesso.methods.base import Imposed, PhaseDynamics
+from judo.interesso.methods.base import Method
+from judo.interesso.methods.collocation import Collocation
+from judo.interesso.methods.discretisation import (
+    AddConstraint,
+    CostateNodes,
+    Discretisation,
+    Imposed,
+    PhaseDynamics,
+)
+from judo.interesso.methods.scheme import Scheme, SolveOnMesh
 from judo.interesso.switches import chattering
+
+if TYPE_CHECKING:
+    from judo.interesso.grid import Grid
+    from judo.interesso.tolerance import Tolerance
+    from judo.interface.problem import Problem
 
 __all__ = [
     "CEILING",
+    "Remedy",
+    "Smoothed",
     "SmoothedCollocation",
+    "SmoothedScheme",
     "WEIGHT",
     "chattering_controls",
     "chattering_share",
@@ -60,57 +79,161 @@ CEILING = 1e-3  # its largest, likewise
 
 
 @dataclass(frozen=True)
-class SmoothedCollocation(Collocation):
-    """Collocation with ``weight`` times the squared control steps within each interval added
-    to the objective (see the module).
+class Smoothed(Method):
+    """``method`` with ``weight`` times the squared control steps within each interval added
+    to the NLP objective (see the module), a wrapper that applies to any method: every solve
+    of its scheme (a residual method's collocation step too) is made with the penalty.
 
-    >>> from judo.interesso import Optimizer
-    >>> from judo.interesso.smoothing import SmoothedCollocation
-    >>> Optimizer(method=SmoothedCollocation(weight=1e-6)).method.weight
+    >>> from judo.interesso import IntegratedResiduals, Optimizer
+    >>> from judo.interesso.smoothing import Smoothed
+    >>> Optimizer(method=Smoothed(IntegratedResiduals("penalty"), 1e-6)).method.describe()
+    'integrated residuals (penalty), its control steps penalised (weight 1.0e-06)'
+    """
+
+    method: Method
+    weight: float = WEIGHT
+
+    @property
+    def name(self) -> str:  # type: ignore[override]
+        """The wrapped method's name."""
+        return self.method.name
+
+    def describe(self) -> str:
+        return f"{self.method.describe()}, its control steps penalised (weight {self.weight:.1e})"
+
+    def impose(
+        self, phase: PhaseDynamics, add_constraint: AddConstraint, data: object = None
+    ) -> Imposed:
+        imposed = self.method.impose(phase, add_constraint, data)
+        term = _control_steps(phase)
+        if term is None or not self.weight > 0:
+            return imposed
+        penalty = self.weight * term
+        if imposed.penalty is not None:
+            penalty = penalty + imposed.penalty
+        return dataclasses.replace(imposed, penalty=penalty)
+
+    def nlp_objective(
+        self, user: casadi.MX, terms: casadi.MX, add_constraint: AddConstraint, data: object = None
+    ) -> casadi.MX:
+        return self.method.nlp_objective(user, terms, add_constraint, data)
+
+    def objective(self, user: casadi.MX, terms: casadi.MX) -> casadi.MX:
+        return self.method.objective(user, terms)
+
+    @property
+    def scheme(self) -> Scheme:
+        """The wrapped method's scheme, each of its solves made with the penalty."""
+        return SmoothedScheme(self.method.scheme, self.weight)
+
+    def check(self, tolerance: Tolerance) -> None:
+        self.method.check(tolerance)
+
+    @property
+    def moves_knots(self) -> bool:
+        return self.method.moves_knots
+
+    @property
+    def path_duals_at_nodes(self) -> bool:
+        return self.method.path_duals_at_nodes
+
+    @property
+    def prices_objective(self) -> bool:
+        return self.method.prices_objective
+
+    def costates(
+        self, grid: Grid, multipliers: np.ndarray, x_scale: np.ndarray
+    ) -> CostateNodes | None:
+        return self.method.costates(grid, multipliers, x_scale)
+
+    def quadrature_points(self, degree: int) -> int | None:
+        return self.method.quadrature_points(degree)
+
+    def assessment_points(self, degree: int) -> int:
+        return self.method.assessment_points(degree)
+
+
+@dataclass(frozen=True)
+class SmoothedScheme(Scheme):
+    """A scheme whose every solve is made with the control-step penalty of ``weight``: the
+    wrapped ``scheme`` runs with a ``solve`` that wraps each discretisation it is given.
+
+    >>> from judo.interesso.methods.scheme import OneSolve
+    >>> from judo.interesso.smoothing import SmoothedScheme
+    >>> SmoothedScheme(OneSolve(), 1e-6).weight
     1e-06
     """
 
-    weight: float = WEIGHT
+    scheme: Scheme
+    weight: float
 
-    def impose(self, phase: PhaseDynamics, add_constraint, bounds=None) -> Imposed:  # noqa: ANN001
-        imposed = super().impose(phase, add_constraint, bounds)
-        controls = phase.U
-        if controls.numel() == 0 or not self.weight > 0:
-            return imposed
-        scale = np.ones(controls.shape[0])
-        if phase.limits is not None:
-            lower, upper = (np.asarray(v, dtype=float).reshape(-1) for v in phase.limits.control)
-            if lower.size == scale.size:
-                span = upper - lower
-                scale = np.where(np.isfinite(span) & (span > 0), span, 1.0)
-        inverse = casadi.diag(casadi.DM(1.0 / scale))
-        term = casadi.MX(0.0)
-        for start, stop in phase.grid.collocation_slices:
-            if stop - start > 1:
-                steps = inverse @ (controls[:, start + 1 : stop] - controls[:, start : stop - 1])
-                term += casadi.sumsqr(steps)
-        return Imposed(
-            imposed.objective + self.weight * term,
-            imposed.dynamics_rows,
-            imposed.integrals,
-            imposed.residual_points,
-        )
+    def solve_on_mesh(
+        self, problem: Problem, method: Discretisation, solve: SolveOnMesh, warm: bool = False
+    ) -> Any:
+        inner = method.method if isinstance(method, Smoothed) else method
+        return self.scheme.solve_on_mesh(problem, inner, _SmoothedSolve(solve, self.weight), warm)
 
-    def objective(self, user: casadi.MX, terms: casadi.MX) -> casadi.MX:
-        return user + terms
+
+@dataclass(frozen=True)
+class _SmoothedSolve:
+    """A scheme's ``solve`` whose discretisations are all smoothed."""
+
+    solve: SolveOnMesh
+    weight: float
+
+    @property
+    def tolerance(self) -> Tolerance:
+        return self.solve.tolerance
+
+    def __call__(
+        self, problem: Problem, method: Discretisation, *, data: object = None, warm: bool = False
+    ) -> Any:
+        wrapped = method if isinstance(method, Smoothed) else Smoothed(method, self.weight)  # type: ignore[arg-type]
+        return self.solve(problem, wrapped, data=data, warm=warm)
+
+
+def SmoothedCollocation(weight: float = WEIGHT) -> Smoothed:  # noqa: N802 (the former class)
+    """Collocation with the penalty of ``weight``: ``Smoothed(Collocation(), weight)``.
+
+    >>> from judo.interesso.smoothing import SmoothedCollocation
+    >>> SmoothedCollocation(1e-6).method
+    Collocation()
+    """
+    return Smoothed(Collocation(), weight)
+
+
+def _control_steps(phase: PhaseDynamics) -> casadi.MX | None:
+    """The squared steps between consecutive control nodes of each interval, each control
+    divided by its bounds' range (or 1), summed; None without controls."""
+    controls = phase.U
+    if controls.numel() == 0:
+        return None
+    scale = np.ones(controls.shape[0])
+    if phase.limits is not None:
+        lower, upper = (np.asarray(v, dtype=float).reshape(-1) for v in phase.limits.control)
+        if lower.size == scale.size:
+            span = upper - lower
+            scale = np.where(np.isfinite(span) & (span > 0), span, 1.0)
+    inverse = casadi.diag(casadi.DM(1.0 / scale))
+    term = casadi.MX(0.0)
+    for start, stop in phase.grid.collocation_slices:
+        if stop - start > 1:
+            steps = inverse @ (controls[:, start + 1 : stop] - controls[:, start : stop - 1])
+            term += casadi.sumsqr(steps)
+    return term
 
 
 def smoothed(method: Method, weight: float) -> Method:
-    """``method`` with the penalty of weight ``weight`` if it is plain collocation (and the
-    weight positive); any other method unchanged.
+    """``method`` with the penalty of weight ``weight`` (if positive), else unchanged.
 
     >>> from judo.interesso.methods.collocation import Collocation
     >>> from judo.interesso.smoothing import smoothed
     >>> smoothed(Collocation(), 0.0), smoothed(Collocation(), 1e-6)
-    (Collocation(), SmoothedCollocation(weight=1e-06))
+    (Collocation(), Smoothed(method=Collocation(), weight=1e-06))
     """
-    if weight > 0 and type(method) is Collocation:
-        return SmoothedCollocation(weight=weight)
+    if weight > 0:
+        inner = method.method if isinstance(method, Smoothed) else method
+        return Smoothed(inner, weight)
     return method
 
 
@@ -182,62 +305,74 @@ def chattering_share(problem, solution) -> float:  # noqa: ANN001
     return _share(_chattering_pairs(problem, solution))
 
 
+class Remedy(NamedTuple):
+    """The chattering remedy's decision after a solve: the method of the next solves, this
+    solve's chattering share and error, and a note of what changed (None for nothing).
+
+    >>> from judo.interesso.smoothing import Remedy
+    >>> Remedy._fields
+    ('method', 'share', 'note')
+    """
+
+    method: Method
+    share: tuple[float, float]
+    note: str | None = None
+
+
 def remedied(
     problem,  # noqa: ANN001
     solution,  # noqa: ANN001
     method: Method,
     user_method: Method,
-    notes: list[str],
-    shares: list[tuple[float, float]],
-) -> Method:
+    shares: Sequence[tuple[float, float]] = (),
+) -> Remedy:
     """The method of the solves after ``solution``: if a bounded control chatters from node to
-    node (a singular arc), collocation with a small penalty on the control's steps
-    (:class:`SmoothedCollocation`, weight ``WEIGHT max(1, |J|)``), ten times stronger after
-    each solve on which it still chatters over at least half the share of the phase it did on
-    the solve before, or the error fell less than by half (to ``CEILING`` times the
-    objective); else ``method`` unchanged. ``user_method`` is the optimizer's own (the
-    penalty applies to plain collocation only); ``shares`` records each solve's chattering
-    share and error, and ``notes`` what was done. (A coarse mesh's ringing, which refinement
-    removes, falls faster: on robertson_temperature the share went 23 %, 1.6 %, 0.4 % and the
-    error 27, 3, 0.08, and the stronger penalty had cost its tolerance on Gauss points; the
-    one-phase Goddard rocket's singular arc went 16 %, 12 %; catalyst_mixing on Radau(3) x 10
-    47 %, 20 % with its error at 3e-3 both times.)
+    node (a singular arc), the method with a small penalty on the control's steps
+    (:class:`Smoothed`, weight ``WEIGHT max(1, |J|)``), ten times stronger after each solve on
+    which it still chatters over at least half the share of the phase it did on the solve
+    before, or the error fell less than by half (to ``CEILING`` times the objective); else
+    ``method`` unchanged. ``user_method`` is the optimizer's own; ``shares`` are the earlier
+    solves' chattering shares and errors. (A coarse mesh's ringing, which refinement removes,
+    falls faster: on robertson_temperature the share went 23 %, 1.6 %, 0.4 % and the error 27,
+    3, 0.08, and the stronger penalty had cost its tolerance on Gauss points; the one-phase
+    Goddard rocket's singular arc went 16 %, 12 %; catalyst_mixing on Radau(3) x 10 47 %, 20 %
+    with its error at 3e-3 both times.)
 
     >>> from judo.interesso import Optimizer
     >>> from judo.interesso.methods import Collocation
     >>> from judo.interesso.smoothing import remedied
     >>> from judo.problems import problem
     >>> dop = problem("singular_arc").build(Optimizer(tolerance=None)); dop.optimize()
-    >>> method, notes = Collocation(), []
-    >>> remedied(dop.problem, dop.solution, method, method, notes, [])
-    SmoothedCollocation(weight=1e-06)
+    >>> method = Collocation()
+    >>> remedied(dop.problem, dop.solution, method, method).method
+    Smoothed(method=Collocation(), weight=1e-06)
     """
     counts = _chattering_pairs(problem, solution)  # once, for both readings
     chatter = _chattering_names(counts, 1)
     error = solution.accuracy.max_error if solution.accuracy is not None else math.inf
-    shares.append((_share(counts), error))
+    share = (_share(counts), error)
     scale = max(1.0, abs(solution.objective_value))
-    if method is not user_method and isinstance(method, SmoothedCollocation):
+    if method is not user_method and isinstance(method, Smoothed):
         # Stronger while the control still chatters as much, or the error stalls.
         lasting = False
-        if len(shares) > 1:
-            (share_before, error_before), (share_now, error_now) = shares[-2:]
+        if shares:
+            (share_before, error_before), (share_now, error_now) = shares[-1], share
             lasting = share_now > 0.5 * share_before or error_now > 0.5 * error_before
         weight = (
             min(method.weight * 10.0, CEILING * scale) if chatter and lasting else method.weight
         )
         if weight != method.weight:
-            notes.append(
+            note = (
                 f"{', '.join(chatter)} still chattered: the penalty's weight "
                 f"{method.weight:.1e} -> {weight:.1e}"
             )
-            return SmoothedCollocation(weight=weight)
-        return method
+            return Remedy(Smoothed(method.method, weight), share, note)
+        return Remedy(method, share)
     weight = WEIGHT * scale
-    remedy = smoothed(method, weight) if chatter else method
-    if remedy is not method:
-        notes.append(
-            f"{', '.join(chatter)} chattered between the nodes; the later solves penalise "
-            f"the control steps (weight {weight:.1e})"
-        )
-    return remedy
+    if not chatter:
+        return Remedy(method, share)
+    note = (
+        f"{', '.join(chatter)} chattered between the nodes; the later solves penalise "
+        f"the control steps (weight {weight:.1e})"
+    )
+    return Remedy(smoothed(method, weight), share, note)

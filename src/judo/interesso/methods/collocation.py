@@ -34,7 +34,7 @@ class Collocation(Method):
     name = "collocation"
 
     def impose(
-        self, phase: PhaseDynamics, add_constraint: AddConstraint, bounds: np.ndarray | None = None
+        self, phase: PhaseDynamics, add_constraint: AddConstraint, data: object = None
     ) -> Imposed:
         # A x = duration * B f, with rows on each interval's reference span [-1, 1] (see
         # Grid.defects), and each state's rows divided by its scale (Zx is x / scale).

@@ -24,7 +24,7 @@ True
 from __future__ import annotations
 
 from dataclasses import dataclass, fields
-from typing import TYPE_CHECKING, Any, ClassVar, NamedTuple
+from typing import TYPE_CHECKING, Any, ClassVar, NamedTuple, cast
 
 import casadi
 import numpy as np
@@ -40,22 +40,72 @@ from judo.interesso.methods.base import (
     PhaseDynamics,
 )
 from judo.interesso.methods.collocation import Collocation
+from judo.interesso.methods.scheme import OneSolve, Scheme
 from judo.interesso.starts import warm_started
 from judo.interesso.transcription.rows import Label
 from judo.interface.errors import InvalidOption
 from judo.interface.status import ResultStatus, TerminationStatus
 
 if TYPE_CHECKING:
-    from judo.interesso.meshsolve import MeshSolve, OnMesh
+    from judo.interesso.meshsolve import MeshSolve
+    from judo.interesso.methods.discretisation import Discretisation
+    from judo.interesso.methods.scheme import SolveOnMesh
     from judo.interesso.tolerance import Tolerance
     from judo.interface.problem import Problem
 
-__all__ = ["IntegratedResiduals", "MODES", "ResidualPoints"]
+__all__ = ["FromCollocation", "IntegratedResiduals", "MODES", "ResidualData", "ResidualPoints"]
 
 MODES = ("alternating", "feasibility", "bounded", "penalty")
 
 # The class of each mode, filled in as the classes are defined (IntegratedResiduals(mode)).
 _MODE_CLASSES: dict[str, type[IntegratedResiduals]] = {}
+
+
+class ResidualData(NamedTuple):
+    """What a residual method's scheme hands its solve (opaque to the transcription): the
+    residual bounds of each phase (states x intervals) of a bounded step, and the bound on the
+    objective (in the sense minimised) of the alternating method's residual step.
+
+    >>> from judo.interesso.methods.integrated_residuals import ResidualData
+    >>> ResidualData(objective_bound=2.0).bounds is None
+    True
+    """
+
+    bounds: list[np.ndarray] | None = None
+    objective_bound: float | None = None
+
+
+@dataclass(frozen=True, repr=False)
+class FromCollocation(Scheme):
+    """A collocation solve, then the method's own solve started from it (with a small initial
+    barrier) if it found a point, else from the user's guesses; the method's
+    :meth:`IntegratedResiduals.after_collocation` makes the solves after the first.
+
+    >>> from judo.interesso.methods.integrated_residuals import FromCollocation
+    >>> FromCollocation()
+    FromCollocation()
+    """
+
+    def solve_on_mesh(
+        self, problem: Problem, method: Discretisation, solve: SolveOnMesh, warm: bool = False
+    ) -> MeshSolve:
+        first = OneSolve().solve_on_mesh(problem, Collocation(), solve, warm)
+        if first.status is TerminationStatus.INTERRUPTED:
+            return first
+        return self.after_collocation(problem, method, first, solve)
+
+    def after_collocation(
+        self, problem: Problem, method: Discretisation, first: MeshSolve, solve: SolveOnMesh
+    ) -> MeshSolve:
+        """The method's solve after the collocation solve ``first``: from it if it found a
+        point, with the method's residual bounds (:meth:`IntegratedResiduals.bounds`)."""
+        feasible = first.solution.primal_status in (
+            ResultStatus.FEASIBLE_POINT,
+            ResultStatus.NEARLY_FEASIBLE_POINT,
+        )
+        start = warm_started(problem, first.solution) if feasible else problem
+        data = ResidualData(cast(IntegratedResiduals, method).bounds(first, solve.tolerance))
+        return solve(start, method, data=data, warm=feasible)
 
 
 class ResidualPoints(NamedTuple):
@@ -169,23 +219,10 @@ class IntegratedResiduals(Method):
         """
         return f"{self.name} ({self.mode})"
 
-    def solve_on_mesh(self, problem: Problem, solve: OnMesh, warm: bool = False) -> MeshSolve:
-        """A collocation solve, then this mode's solve started from it (with a small initial
-        barrier) if it found a point, else from the user's guesses."""
-        first = Collocation().solve_on_mesh(problem, solve, warm)
-        if first.status is TerminationStatus.INTERRUPTED:
-            return first
-        return self.after_collocation(problem, first, solve)
-
-    def after_collocation(self, problem: Problem, first: MeshSolve, solve: OnMesh) -> MeshSolve:
-        """This mode's solve after the collocation solve ``first``."""
-        feasible = first.solution.primal_status in (
-            ResultStatus.FEASIBLE_POINT,
-            ResultStatus.NEARLY_FEASIBLE_POINT,
-        )
-        start = warm_started(problem, first.solution) if feasible else problem
-        bounds = self.bounds(first, solve.tolerance)
-        return solve(start, self, bounds=bounds, warm=feasible)
+    @property
+    def scheme(self) -> Scheme:
+        """A collocation solve, then this mode's (:class:`FromCollocation`)."""
+        return FromCollocation()
 
     def bounds(self, first: MeshSolve, tolerance: Tolerance) -> list[np.ndarray] | None:
         """The residual bounds (per phase, states x intervals) of this mode's solve, or None."""
@@ -229,12 +266,14 @@ class IntegratedResiduals(Method):
         return q, owner, at_points
 
     def impose(
-        self, phase: PhaseDynamics, add_constraint: AddConstraint, bounds: np.ndarray | None = None
+        self, phase: PhaseDynamics, add_constraint: AddConstraint, data: object = None
     ) -> Imposed:
         # The weighted residuals are lifted into NLP variables rho (rho = q, rows like the
         # defects of collocation), so that the squares are taken of variables: a least-squares
         # objective, or quadratic bounds, whose derivatives are those of a sum of squares and
         # not products of the model's Jacobians with tiny residuals.
+        every = data.bounds if isinstance(data, ResidualData) else None
+        bounds = None if every is None else every[phase.phase]
         q, owner, at_points = self.weighted_residuals(phase)
         self._limit_between_nodes(phase, add_constraint, at_points)
         # With bounds b_ki, the lifted variables are rho = q / sqrt(b), so that the bound is
@@ -266,6 +305,19 @@ class IntegratedResiduals(Method):
         # The objective's integrals use the residual's Gauss rule: on the collocation nodes
         # alone, controls free between them would be seen by the residual but not by the cost.
         return Imposed(term, rows, at_points.integrals, at_points.rule.tau)
+
+    def nlp_objective(
+        self, user: casadi.MX, terms: casadi.MX, add_constraint: AddConstraint, data: object = None
+    ) -> casadi.MX:
+        """The objective of :meth:`objective`; with an objective bound in ``data`` (the
+        alternating method's residual step), the row that the user's objective (in the sense
+        minimised) is at most the bound."""
+        bound = data.objective_bound if isinstance(data, ResidualData) else None
+        if bound is not None:
+            scale = max(1.0, abs(bound))
+            label = Label(("the objective bound of the residual step",))
+            add_constraint((user - bound) / scale, np.full(1, -np.inf), np.zeros(1), label)
+        return self.objective(user, terms)
 
     def costates(
         self, grid: Grid, multipliers: np.ndarray, x_scale: np.ndarray

@@ -11,23 +11,30 @@ True
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, ClassVar
+from typing import TYPE_CHECKING, ClassVar, cast
 
 import casadi
 import numpy as np
 
-from judo.interesso.methods.integrated_residuals import IntegratedResiduals
+from judo.interesso.methods.integrated_residuals import (
+    FromCollocation,
+    IntegratedResiduals,
+    ResidualData,
+)
+from judo.interesso.methods.scheme import Scheme
 from judo.interesso.starts import warm_started
 from judo.interface.errors import InvalidOption
 from judo.interface.problem import ObjectiveSense
 from judo.interface.status import TerminationStatus
 
 if TYPE_CHECKING:
-    from judo.interesso.meshsolve import MeshSolve, OnMesh
+    from judo.interesso.meshsolve import MeshSolve
+    from judo.interesso.methods.discretisation import Discretisation
+    from judo.interesso.methods.scheme import SolveOnMesh
     from judo.interesso.tolerance import Tolerance
     from judo.interface.problem import Problem
 
-__all__ = ["Alternating", "Bounded", "Feasibility", "Penalty"]
+__all__ = ["Alternate", "Alternating", "Bounded", "Feasibility", "Penalty"]
 
 
 @dataclass(frozen=True, repr=False)
@@ -115,21 +122,42 @@ class Alternating(IntegratedResiduals):
     mode: str = "alternating"
     MODE: ClassVar[str] = "alternating"
 
-    def after_collocation(self, problem: Problem, first: MeshSolve, solve: OnMesh) -> MeshSolve:
+    @property
+    def scheme(self) -> Scheme:
+        """Collocation, the residual step, then the objective step (:class:`Alternate`)."""
+        return Alternate()
+
+
+@dataclass(frozen=True, repr=False)
+class Alternate(FromCollocation):
+    """The alternating method's solves on a mesh: collocation, then the least sum of E_ki with
+    the objective at most collocation's, then the least objective with the residuals bounded
+    by twice what that reached; a step that fails leaves the results of the one before it,
+    with a note.
+
+    >>> from judo.interesso.methods import Alternating
+    >>> Alternating().scheme
+    Alternate()
+    """
+
+    def after_collocation(
+        self, problem: Problem, method: Discretisation, first: MeshSolve, solve: SolveOnMesh
+    ) -> MeshSolve:
         """The residual step, then the objective step, each from the one before; a step that
         fails leaves the results of the one before it, with a note."""
+        residual = cast(IntegratedResiduals, method)
         if not first.status.is_success:
             return first
         sign = -1.0 if problem.objective.sense is ObjectiveSense.MAX else 1.0
         reached = sign * first.solution.objective_value
         # The residual step's sum of E_ki is divided by collocation's, to be of order one.
         feasibility = Feasibility(
-            residual_points=self.residual_points, residual_scale=_mean_residual(first)
+            residual_points=residual.residual_points, residual_scale=_mean_residual(first)
         )
         second = solve(
             warm_started(problem, first.solution),
             feasibility,
-            objective_bound=reached + solve.tolerance.objective_slack(reached),
+            data=ResidualData(objective_bound=reached + solve.tolerance.objective_slack(reached)),
             warm=True,
         )
         if second.status is TerminationStatus.INTERRUPTED:
@@ -142,11 +170,13 @@ class Alternating(IntegratedResiduals):
             return first
         bounds = _relaxed_bounds(feasibility, second, solve.tolerance)
         bounded = Bounded(
-            residual_points=self.residual_points,
-            weight=self.weight,
-            residual_scale=self.residual_scale,
+            residual_points=residual.residual_points,
+            weight=residual.weight,
+            residual_scale=residual.residual_scale,
         )
-        third = solve(warm_started(problem, second.solution), bounded, bounds=bounds, warm=True)
+        third = solve(
+            warm_started(problem, second.solution), bounded, data=ResidualData(bounds), warm=True
+        )
         if third.status.is_success or third.status is TerminationStatus.INTERRUPTED:
             return third
         second.solution.summary.notes.append(

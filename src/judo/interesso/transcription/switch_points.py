@@ -27,7 +27,7 @@ from judo.interesso.grid import Grid
 from judo.interesso.transcription.rows import Label
 
 if TYPE_CHECKING:
-    from judo.interesso.methods import Method
+    from judo.interesso.methods.discretisation import Discretisation as Method
 
 __all__ = [
     "control_joins",

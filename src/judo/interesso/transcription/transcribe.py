@@ -25,8 +25,8 @@ from judo.interesso.compile import (
 )
 from judo.interesso.grid import Grid
 from judo.interesso.mesh import Mesh
-from judo.interesso.methods import Collocation, Method, PhaseDynamics
-from judo.interesso.methods.base import PhaseLimits
+from judo.interesso.methods.collocation import Collocation
+from judo.interesso.methods.discretisation import Discretisation, PhaseDynamics, PhaseLimits
 from judo.interesso.points import Points, Radau
 from judo.interesso.starts import node_guess, phase_time_guess, time_scale, variable_scale
 from judo.interesso.transcription.ends import ends, state_end, values_at
@@ -51,10 +51,9 @@ def transcribe(
     problem: Problem,
     meshes: list[Mesh],
     scaling: bool = True,
-    method: Method | None = None,
-    residual_bounds: list[np.ndarray] | None = None,
+    method: Discretisation | None = None,
+    data: object = None,
     family: type[Points] = Radau,
-    objective_bound: float | None = None,
 ) -> tuple[NLP, Transcription]:
     """Transcribe ``problem`` on one mesh per phase into an NLP and its inverse mapping.
 
@@ -67,16 +66,14 @@ def transcribe(
     >>> nlp.z.numel(), nlp.g.numel()  # 7 state nodes; 6 defects
     (7, 6)
 
-    ``method`` imposes the dynamics (collocation by default); ``residual_bounds`` gives, per
-    phase, the bounds (states x intervals) of a bounded integrated residual method; ``family``
-    is the point family (``Radau``, ``Lobatto`` or ``Gauss``); ``objective_bound`` adds the
-    constraint that the objective (in the sense minimised: negated for a maximisation) is at
-    most the bound, for the residual-minimising step of the alternating method.
+    ``method`` imposes the dynamics (collocation by default); ``data`` is what the method's
+    scheme handed this solve, passed to the method's ``impose`` and ``nlp_objective`` and read
+    by nothing here; ``family`` is the point family (``Radau``, ``Lobatto`` or ``Gauss``).
     """
     method = Collocation() if method is None else method
     integrals = collect_integrals(problem)
     boundary = compile_boundary(problem, integrals)
-    builder = _Builder(problem, scaling, method, residual_bounds)
+    builder = _Builder(problem, scaling, method, data)
     statics = builder.add_statics()  # first, so that every phase function can use them
     boundary_args: list[casadi.MX] = []
     integral_values: dict[int, casadi.MX] = {}
@@ -90,13 +87,13 @@ def transcribe(
     objective, constraints = boundary.function(*boundary_args, statics, integral_vector)
     builder.add_boundary_constraints(boundary.constraints, constraints)
     sign = -1.0 if problem.objective.sense is ObjectiveSense.MAX else 1.0
-    if objective_bound is not None:
-        scale = max(1.0, abs(objective_bound))
-        builder.add_objective_bound((sign * objective - objective_bound) / scale)
     terms = casadi.MX(0.0)
     for term in builder.terms:
         terms = terms + term
-    nlp = builder.finish(method.objective(sign * objective, terms))
+    nlp_objective = method.nlp_objective(sign * objective, terms, builder._constrain, data)
+    for penalty in builder.penalties:
+        nlp_objective = nlp_objective + penalty
+    nlp = builder.finish(nlp_objective)
     nlp.user_objective = sign * objective
     inverse = builder.transcription()
     # The objective as a function of the NLP point and of its integrals' values, so that the
@@ -117,14 +114,15 @@ class _Builder:
         self,
         problem: Problem,
         scaling: bool,
-        method: Method,
-        residual_bounds: list[np.ndarray] | None,
+        method: Discretisation,
+        data: object,
     ) -> None:
         self.problem = problem
         self.scaling = scaling
         self.method = method
-        self.residual_bounds = residual_bounds
+        self.data = data  # the method's, opaque here
         self.terms: list[casadi.MX] = []
+        self.penalties: list[casadi.MX] = []
         self.variables: list[casadi.MX] = []
         self.local: list[bool] = []  # whether each block of variables is local (see _new)
         self.count = 0
@@ -299,9 +297,10 @@ class _Builder:
                 equations=self._equations(states),
                 phase=phase,
             )
-            bounds = None if self.residual_bounds is None else self.residual_bounds[phase]
-            imposed = self.method.impose(context, self._constrain, bounds)
+            imposed = self.method.impose(context, self._constrain, self.data)
             self.terms.append(imposed.objective)
+            if imposed.penalty is not None:
+                self.penalties.append(imposed.penalty)
             phase_map.defect_rows = (
                 slice(first, self.rows) if imposed.dynamics_rows is None else imposed.dynamics_rows
             )
@@ -525,15 +524,6 @@ class _Builder:
                 constraint_label(self.problem.constraints[positions[row]]) for row in keep
             )
             self._constrain(values[keep], np.array(lower), np.array(upper), Label(names))
-
-    def add_objective_bound(self, excess: casadi.MX) -> None:
-        """Constrain the (scaled) excess of the objective over a bound to be at most zero."""
-        self._constrain(
-            excess,
-            np.full(1, -np.inf),
-            np.zeros(1),
-            Label(("the objective bound of the residual step",)),
-        )
 
     def finish(self, objective: casadi.MX) -> NLP:
         lbz, ubz, z0 = self.bounds.arrays()

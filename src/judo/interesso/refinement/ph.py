@@ -150,7 +150,7 @@ def _fall_rate(before: float, after: float, degrees: int) -> float:
     """The rate an interval's error fell at per degree, ``log(before / after) / degrees``;
     nan unless both errors are finite and positive.
 
-    >>> from judo.interesso.refinement import _fall_rate
+    >>> from judo.interesso.refinement.ph import _fall_rate
     >>> round(_fall_rate(1e-3, 1e-5, 2), 4), _fall_rate(1e-3, float("inf"), 2)
     (2.3026, nan)
     """

@@ -1,0 +1,81 @@
+"""What every policy of the refinement loop reads and does not change: the problem, the NLP
+solver, the user's method and refinement strategy; and the one way the loop solves.
+
+>>> from judo.interesso.refinement.context import Loop
+>>> [name for name in Loop.__dataclass_fields__][:3]
+['problem', 'solver', 'user_method']
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+from judo.interesso import progress
+from judo.interesso.mesh import Mesh
+from judo.interesso.meshsolve import Built, Cost, MeshSolve, MeshSolver
+from judo.interesso.methods.base import Method
+from judo.interesso.points import Points
+from judo.interesso.refinement.ph import Refinement
+from judo.interesso.refinement.state import LoopState
+from judo.interface.problem import Problem
+
+__all__ = ["Loop"]
+
+
+@dataclass(frozen=True)
+class Loop:
+    """The refinement loop's fixed context.
+
+    Attributes:
+        problem: the user's problem (with the user's guesses).
+        solver: the NLP solves' maker.
+        user_method: the optimizer's method, as the user gave it.
+        refinement: where a next mesh is split or raised.
+        max_refinements: the largest number of refined solves.
+        points: the times (normalised) of ``x.at`` terms, by phase: boundaries on every mesh.
+        user_points: the user's point family and degree, as the summary names it.
+    """
+
+    problem: Problem
+    solver: MeshSolver
+    user_method: Method
+    refinement: Refinement
+    max_refinements: int
+    points: Mapping[int, tuple[float, ...]] = field(default_factory=dict)
+    user_points: Points | None = None
+
+    def solve(
+        self,
+        state: LoopState,
+        *,
+        meshes: list[Mesh] | tuple[Mesh, ...] | None = None,
+        family: type[Points] | None = None,
+        method: Method | None = None,
+        start: Problem | None = None,
+        warm: bool | None = None,
+        options: Mapping[str, Any] | None = None,
+        reuse: Built | None = None,
+    ) -> tuple[MeshSolve, Cost]:
+        """The method's solve(s) on the state's meshes (or those given), with what they cost."""
+        on = self.solver.on(
+            list(state.meshes if meshes is None else meshes),
+            state.tolerance,
+            state.family if family is None else family,
+            reuse,
+            options,
+        )
+        method = state.method if method is None else method
+        solved = method.scheme.solve_on_mesh(
+            state.start if start is None else start,
+            method,
+            on,
+            state.warm if warm is None else warm,
+        )
+        return solved, on.cost
+
+    def step(self, state: LoopState) -> None:
+        """Show the refinement iteration about to be solved on the progress line."""
+        intervals = sum(len(mesh.degrees) for mesh in state.meshes)
+        progress.step(f"refinement {state.iteration}: {intervals} intervals")

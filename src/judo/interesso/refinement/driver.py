@@ -1,0 +1,126 @@
+"""The refinement loop: solve, ask the policies, move to the state they decide, until one stops.
+
+>>> from judo.interesso.refinement.driver import refine
+>>> refine.__name__
+'refine'
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from judo.interesso.accuracy import with_objective_change
+from judo.interesso.mesh import Mesh
+from judo.interesso.meshsolve import Built, Cost, MeshSolve
+from judo.interesso.refinement.context import Loop
+from judo.interesso.refinement.policies import NEXT, SETTLE, Policy
+from judo.interesso.refinement.state import Entry, LoopState
+from judo.interface.solution import MeshRecord, RefinementStep
+
+__all__ = ["Record", "refine"]
+
+# Each refinement iteration is logged as one line here: logging.basicConfig(level="INFO").
+LOG = logging.getLogger("judo.interesso")
+
+
+@dataclass(frozen=True)
+class Record:
+    """What the loop did: every solve in order (:class:`~judo.interesso.refinement.state.
+    Entry`), its notes, what all its NLP solves cost, and the state it ended in.
+
+    >>> from judo.interesso.meshsolve import Cost
+    >>> from judo.interesso.refinement.driver import Record
+    >>> Record((), (), Cost(), None).cost.iterations
+    0
+    """
+
+    entries: tuple[Entry, ...]
+    notes: tuple[str, ...]
+    cost: Cost
+    state: LoopState | None
+
+
+def refine(
+    loop: Loop,
+    state: LoopState,
+    reuse: Built | None = None,
+    settle: Sequence[Policy] = SETTLE,
+    then: Sequence[Policy] = NEXT,
+) -> Record:
+    """Solve from ``state`` and refine until a policy stops (or the refinements run out);
+    ``reuse`` is an NLP built before, for the first solve if it is the same."""
+    entries: list[Entry] = []
+    notes: list[str] = []
+    cost = Cost()
+    refinements = loop.max_refinements if state.tolerance.refines else 0
+    for iteration in range(refinements + 1):
+        state = state.replace(iteration=iteration)
+        loop.step(state)
+        solved, spent = loop.solve(state, reuse=reuse if iteration == 0 else None)
+        cost += spent
+        for policy in settle:
+            decision = policy.after(solved, state, loop, entries)
+            if decision is None:
+                continue
+            state, cost = decision.state, cost + decision.cost
+            solved = decision.solved or solved
+            notes.extend(decision.notes)
+        # With the free boundaries where the NLP put them.
+        state = state.replace(meshes=tuple(solved.meshes or state.meshes))
+        if solved.usable:
+            solved = _with_change(solved, state.last_objective)
+            state = state.replace(last_objective=solved.solution.objective_value)
+        entries.append(Entry(solved, state.method, _step(iteration, state.meshes, solved, cost)))
+        _log(entries[-1].step)
+        if not solved.usable:
+            break
+        decision = next((d for p in then if (d := p.after(solved, state, loop, entries))), None)
+        if decision is None:
+            break
+        notes.extend(decision.notes)
+        state = decision.state
+        if decision.stop:
+            break
+    return Record(tuple(entries), tuple(notes), cost, state)
+
+
+def _with_change(solved: MeshSolve, last_objective: float | None) -> MeshSolve:
+    """The solve with its accuracy counting the objective's change since the last solve."""
+    solved.solution.accuracy = with_objective_change(solved.solution, last_objective)
+    return solved
+
+
+def _log(step: RefinementStep) -> None:
+    LOG.info(
+        "refinement %d: %d intervals, error %.2e, objective %.10g, %.3f s, %s",
+        step.iteration,
+        step.intervals,
+        step.max_error,
+        step.objective,
+        step.time,
+        step.status,
+    )
+
+
+def _step(iteration: int, meshes: Sequence[Mesh], solved: MeshSolve, cost: Cost) -> RefinementStep:
+    """The solve's row of the summary's refinement table (``cost``: of the loop so far)."""
+    solution = solved.solution
+    accuracy = solution.accuracy
+    return RefinementStep(
+        iteration=iteration,
+        intervals=sum(mesh.intervals for mesh in meshes),
+        nodes=sum(sum(mesh.degrees) + 1 for mesh in meshes),
+        max_error=accuracy.max_error if accuracy is not None else float("nan"),
+        objective=solution.objective_value,
+        solver_iterations=solution.summary.iterations,
+        time=cost.build + cost.solve,
+        status=str(solution.termination_status),
+        meshes={
+            name: MeshRecord(t0 + (tf - t0) * np.asarray(mesh.boundaries), mesh.degrees)
+            for mesh, (name, (t0, tf)) in zip(meshes, solution.summary.phase_times.items())
+        },
+    )

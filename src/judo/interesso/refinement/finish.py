@@ -1,0 +1,106 @@
+"""The final :class:`~judo.interface.solution.Solution` of a refinement, built once from the
+solve the loop chose and its record: statuses, switches, notes and totals.
+
+>>> from judo.interesso.refinement.finish import finished
+>>> finished.__name__
+'finished'
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Sequence
+
+from judo.interesso.accuracy import advice
+from judo.interesso.junctions import switches_of
+from judo.interesso.meshsolve import Built, usable
+from judo.interesso.refinement.context import Loop
+from judo.interesso.refinement.driver import Record
+from judo.interesso.refinement.state import Entry
+from judo.interesso.switch_mesh import at_free_boundaries
+from judo.interesso.transcription.switch_points import moves_knots
+from judo.interface.solution import Solution
+from judo.interface.status import TerminationStatus
+
+__all__ = ["best", "finished"]
+
+
+def best(entries: Sequence[Entry]) -> Entry | None:
+    """The best usable solve of a record: a LOCALLY_SOLVED point before an ALMOST one, then
+    the smaller error (the later of equals); None if none is usable.
+
+    >>> from judo.interesso.refinement.finish import best
+    >>> best([]) is None
+    True
+    """
+    chosen: Entry | None = None
+    for entry in entries:
+        if entry.solved.usable and (chosen is None or _better(entry, chosen)):
+            chosen = entry
+    return chosen
+
+
+def _better(entry: Entry, other: Entry) -> bool:
+    solution, best_solution = entry.solved.solution, other.solved.solution
+    rank = solution.termination_status.is_success
+    if rank != best_solution.termination_status.is_success:
+        return rank
+    return solution.accuracy.max_error <= best_solution.accuracy.max_error  # type: ignore[union-attr]
+
+
+def finished(loop: Loop, record: Record, solver: str) -> tuple[Solution, Built | None]:
+    """The final solution, and the NLP it was solved from (to solve again with new parameter
+    values): the best solve of the record, named by the family and method that solved it
+    (``solver``: the NLP solver's name), its status OTHER_LIMIT where the NLP was solved but
+    the tolerance not met."""
+    last = record.entries[-1]
+    chosen = best(record.entries) or last
+    notes = list(record.notes)
+    solution = chosen.solved.solution
+    if chosen is not last:
+        notes.append(
+            f"the last refinement ended {last.solved.solution.termination_status}; these "
+            "results are those of the most accurate earlier solve"
+        )
+    switches = switches_of(loop.problem, solution)
+    grids = [phase_map.grid for phase_map in last.solved.transcription.phases]
+    if chosen is last and all(moves_knots(last.method, grid) for grid in grids):
+        # A switch at a free boundary is where the NLP put it.
+        for p, mesh in enumerate(last.solved.meshes):
+            t0, tf = solution.phase_initial[p], solution.phase_final[p]
+            switches = at_free_boundaries(switches, mesh, p, t0, tf)
+    notes.extend(f"switch {switch}" for switch in switches)
+    status = solution.termination_status
+    accuracy = solution.accuracy
+    steps = [entry.step for entry in record.entries]
+    if accuracy is not None and accuracy.met is False and usable(status):
+        # The NLP was solved, but the discretisation is not as accurate as asked: an
+        # answer that must not look like a success.
+        status = TerminationStatus.OTHER_LIMIT
+        over = accuracy.describe_errors(over=True)
+        notes.append(
+            f"the assessed accuracy {accuracy.max_error:.1e} does not meet the tolerance "
+            f"{accuracy.tolerance:g} after {len(steps) - 1} refinements (over: {over}; "
+            f"largest for {accuracy.worst}); {advice(accuracy)}"
+        )
+    summary = dataclasses.replace(
+        solution.summary,
+        solver=f"interesso ({_points(loop, chosen)}, {chosen.method.describe()}, {solver})",
+        build_time=record.cost.build,
+        solve_time=record.cost.solve,
+        iterations=record.cost.iterations,
+        refinement=steps if record.state is not None and record.state.tolerance.refines else [],
+        notes=[*solution.summary.notes, *notes],
+    )
+    final = dataclasses.replace(
+        solution, termination_status=status, switches=switches, summary=summary
+    )
+    return final, chosen.solved.built
+
+
+def _points(loop: Loop, entry: Entry) -> str:
+    """The point family and degree the entry was solved on, as the user writes them."""
+    user, family = loop.user_points, entry.solved.family
+    if user is None or family is None or family is type(user):
+        return repr(user)
+    return repr(family(user.degree))

@@ -1,0 +1,194 @@
+"""The refinement loop's policies: each looks at a solve and the loop's state and decides.
+
+Each is a small object with one method, ``after(solved, state, loop) -> Decision | None``
+(None: nothing to do), and holds nothing. The driver asks them in two rounds:
+
+- the solve's own, which may replace it: :class:`~judo.interesso.refinement.rescue.Rescue`
+  (a failed first solve) and :class:`Unpin` (a pin at a switch that proved wrong);
+- the next solve's, in order: :class:`Met` (stop once the tolerance holds), :class:`Stall`
+  (tighten the NLP's tolerance, or stop, where the error stopped falling), and
+  :class:`Refine` (the chattering remedy and the next meshes).
+
+>>> from judo.interesso.refinement.policies import NEXT, SETTLE
+>>> [type(policy).__name__ for policy in (*SETTLE, *NEXT)]
+['Rescue', 'Unpin', 'Met', 'Stall', 'Refine']
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Protocol, runtime_checkable
+
+from judo.interesso.meshsolve import MeshSolve
+from judo.interesso.pins import pins_hold
+from judo.interesso.refinement.context import Loop
+from judo.interesso.refinement.meshes import next_meshes
+from judo.interesso.refinement.rescue import Rescue
+from judo.interesso.refinement.state import Decision, Entry, LoopState
+from judo.interesso.smoothing import remedied
+from judo.interesso.starts import warm_started
+
+__all__ = ["NEXT", "SETTLE", "Met", "Policy", "Refine", "Stall", "Unpin", "stalled"]
+
+
+@runtime_checkable
+class Policy(Protocol):
+    """What the loop asks after a solve (see the module).
+
+    >>> from judo.interesso.refinement.policies import Met, Policy
+    >>> isinstance(Met(), Policy)
+    True
+    """
+
+    def after(
+        self, solved: MeshSolve, state: LoopState, loop: Loop, record: Sequence[Entry] = ()
+    ) -> Decision | None: ...
+
+
+class Unpin:
+    """Where the mesh pinned controls (or path constraints) at their bounds beside switches
+    and a pin proved wrong (a multiplier of the wrong sign) or the solve failed: the switch is
+    not where the control jumps from bound to bound (a steep but continuous transition, say).
+    Solved again without the pins, and the switch point refinement is not used again.
+
+    >>> from types import SimpleNamespace
+    >>> from judo.interesso.refinement.policies import Unpin
+    >>> Unpin().after(None, SimpleNamespace(pinning=False, meshes=()), None) is None
+    True
+    """
+
+    def after(
+        self, solved: MeshSolve, state: LoopState, loop: Loop, record: Sequence[Entry] = ()
+    ) -> Decision | None:
+        pinned = any(mesh.pins or mesh.path_pins for mesh in state.meshes)
+        if not (state.pinning and pinned):
+            return None
+        if solved.usable and pins_hold(loop.problem, solved, state.meshes):
+            return None
+        reason = (
+            "held a control or a path constraint at a bound it would leave there (a "
+            "multiplier of the wrong sign)"
+            if solved.usable
+            else f"ended {solved.status}"
+        )
+        note = (
+            f"the solve with controls (or path constraints) held at their bounds beside "
+            f"switches {reason}: solved again without, and the switch point refinement is not "
+            "used for this problem"
+        )
+        unpinned = state.replace(
+            pinning=False, meshes=tuple(mesh.unpinned() for mesh in state.meshes)
+        )
+        again, cost = loop.solve(unpinned)
+        return Decision(unpinned, again, cost, (note,))
+
+
+class Met:
+    """Stop where there is nothing to refine: no tolerance (one solve), or the tolerance met by
+    a LOCALLY_SOLVED point.
+
+    >>> from judo.interesso.refinement.policies import Met
+    >>> Met().__class__.__name__
+    'Met'
+    """
+
+    def after(
+        self, solved: MeshSolve, state: LoopState, loop: Loop, record: Sequence[Entry] = ()
+    ) -> Decision | None:
+        met = solved.solution.accuracy.met is not False  # type: ignore[union-attr]
+        if not state.tolerance.refines or (met and solved.status.is_success):
+            return Decision(state, stop=True)
+        return None
+
+
+def stalled(record: Sequence[Entry]) -> bool:
+    """Whether the error failed to fall by 10% in each of the last two refinements.
+
+    >>> from types import SimpleNamespace
+    >>> from judo.interesso.refinement.policies import stalled
+    >>> entries = [SimpleNamespace(step=SimpleNamespace(max_error=e)) for e in (1.0, 0.95, 0.9)]
+    >>> stalled(entries), stalled(entries[:2])
+    (True, False)
+    """
+    if len(record) < 3:
+        return False
+    errors = [entry.step.max_error for entry in record[-3:]]
+    return errors[1] > 0.9 * errors[0] and errors[2] > 0.9 * errors[1]
+
+
+class Stall:
+    """Where the error did not fall in two refinements, the error may be the NLP solver's, not
+    the mesh's: with stiff dynamics a defect left at IPOPT's tol is a residual many times
+    larger. Solved again on the same mesh with a tighter tol, or, where it cannot be
+    tightened, stop.
+
+    >>> from judo.interesso.refinement.policies import Stall
+    >>> Stall().after(None, None, None, []) is None
+    True
+    """
+
+    def after(
+        self, solved: MeshSolve, state: LoopState, loop: Loop, record: Sequence[Entry] = ()
+    ) -> Decision | None:
+        if not stalled(record):
+            return None
+        tighter = loop.solver.tightened(state.tolerance)
+        if tighter is None:
+            note = "mesh refinement stalled: the error did not fall in two refinements"
+            return Decision(state, notes=(note,), stop=True)
+        note = (
+            f"mesh refinement stalled at error {record[-1].step.max_error:.1e}; "
+            f"IPOPT's tol tightened to {loop.solver.nlp_options(tighter)['tol']:.0e}"
+        )
+        next_state = state.replace(
+            tolerance=tighter, start=warm_started(loop.problem, solved.solution), warm=True
+        )
+        return Decision(next_state, notes=(note,))
+
+
+class Refine:
+    """The next solve on refined meshes (:func:`~judo.interesso.refinement.meshes.next_meshes`)
+    by the method the chattering remedy chooses (:func:`~judo.interesso.smoothing.remedied`).
+    An ALMOST solve that meets the tolerance is solved again from itself on the same mesh, for
+    a point that satisfies the NLP solver's own tolerances.
+
+    >>> from judo.interesso.refinement.policies import Refine
+    >>> Refine().__class__.__name__
+    'Refine'
+    """
+
+    def after(
+        self, solved: MeshSolve, state: LoopState, loop: Loop, record: Sequence[Entry] = ()
+    ) -> Decision | None:
+        solution = solved.solution
+        remedy = remedied(loop.problem, solution, state.method, loop.user_method, state.shares)
+        met = solution.accuracy.met is not False  # type: ignore[union-attr]
+        meshes = (
+            state.meshes
+            if met
+            else tuple(
+                next_meshes(
+                    loop,
+                    solved,
+                    state.meshes,
+                    state.previous,
+                    state.tolerance,
+                    remedy.method,
+                    state.pinning,
+                )
+            )
+        )
+        errors = [phase.interval_errors for phase in solved.accuracy]
+        next_state = state.replace(
+            method=remedy.method,
+            shares=(*state.shares, remedy.share),
+            meshes=meshes,
+            previous=tuple(zip(state.meshes, errors)),
+            start=warm_started(loop.problem, solution),
+            warm=True,
+        )
+        return Decision(next_state, notes=() if remedy.note is None else (remedy.note,))
+
+
+SETTLE = (Rescue(), Unpin())
+NEXT = (Met(), Stall(), Refine())
