@@ -32,6 +32,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from judo.interesso import solvers
 from judo.interesso.accuracy import PhaseAccuracy, assess_phase, summarise
 from judo.interesso.diagnose import non_finite, worst_violations
 from judo.interesso.grid import Grid
@@ -40,6 +41,7 @@ from judo.interesso.nlp import NLPResult, solve_nlp
 from judo.interesso.periodic import unwrap_angles
 from judo.interesso.points import Points
 from judo.interesso.readback import read_costates, read_duals, read_solution
+from judo.interesso.solvers import NLPSolver
 from judo.interesso.tolerance import Tolerance
 from judo.interesso.transcription.transcribe import NLP, Transcription, transcribe
 from judo.interface.problem import Problem
@@ -120,11 +122,16 @@ class SolverSettings:
     'ipopt'
     """
 
-    solver: str = "ipopt"
+    solver: str | NLPSolver = "ipopt"
     options: Mapping[str, Any] = field(default_factory=dict)
     scaling: bool = True
     expand: bool = False
     verbose: bool = False
+
+    @property
+    def nlp_solver(self) -> NLPSolver:
+        """The NLP solver, by its name or as given (:func:`judo.interesso.solvers.solver`)."""
+        return solvers.solver(self.solver)
 
 
 @dataclass
@@ -167,30 +174,27 @@ class MeshSolver:
         return OnMesh(self, meshes)
 
     def nlp_options(self) -> dict[str, Any]:
-        """The solver options: the user's, with IPOPT's ``tol`` from the tolerance (unless
-        given) and, with scaling, ``diverging_iterates_tol`` 1e10.
-
-        Scaled variables are of order one: an iterate 1e10 times its scale is diverging, which
-        is how an unbounded objective shows (in a few dozen iterations, where IPOPT's default
-        of 1e20 took 3000 iterations to say only ITERATION_LIMIT).
-        """
+        """The solver options: the user's, over what the NLP solver takes from the tolerance,
+        the scaling and verbosity (:meth:`NLPSolver.options
+        <judo.interesso.solvers.base.NLPSolver.options>`)."""
         settings = self.settings
-        options = dict(settings.options)
-        if settings.solver != "ipopt":
-            return options
-        if settings.verbose:
-            options = {"print_level": 5, "sb": "no", **options}
-        tol = self.tolerance.nlp_tol()
-        if tol is not None:
-            options.setdefault("tol", tol)
-        if settings.scaling:
-            options.setdefault("diverging_iterates_tol", 1e10)
-        return options
+        return settings.nlp_solver.options(
+            settings.options,
+            self.tolerance.nlp_tol(),
+            scaled=settings.scaling,
+            verbose=settings.verbose,
+        )
+
+    @property
+    def tolerance_name(self) -> str:
+        """The NLP solver's tolerance as the notes name it (``"IPOPT's tol"``)."""
+        return self.settings.nlp_solver.tolerance_name
 
     def tighten(self) -> bool:
-        """Tighten IPOPT's tol by 100 for the rest of this solve, if it is judo's to set and
-        not yet at 1e-12; return whether it was."""
-        if self.settings.solver != "ipopt" or "tol" in self.settings.options:
+        """Tighten the NLP solver's tolerance by 100 for the rest of this solve, if it is
+        judo's to set and not yet at 1e-12; return whether it was."""
+        nlp_solver = self.settings.nlp_solver
+        if not nlp_solver.takes_tolerance or nlp_solver.tolerance_given(self.settings.options):
             return False
         tighter = self.tolerance.tighter()
         if tighter is None:
@@ -212,9 +216,9 @@ class MeshSolver:
     ) -> MeshSolve:
         """Transcribe ``problem`` on ``meshes`` with ``method``, solve, read back and assess.
 
-        ``warm``: the guesses are a solution on an earlier mesh, and IPOPT starts with a small
-        barrier (keeping it near that point instead of pushing it to the centre of the
-        feasible set).
+        ``warm``: the guesses are a solution on an earlier mesh, and a solver with a
+        ``warm_barrier`` starts with a small barrier (keeping it near that point instead of
+        pushing it to the centre of the feasible set).
         """
         started = time.perf_counter()
         family = self.family if family is None else family
@@ -234,8 +238,8 @@ class MeshSolver:
             function = None
         transcribed = time.perf_counter()
         options = {**self.nlp_options(), **(extra_options or {})}
-        if warm and self.settings.solver == "ipopt":
-            options = {"mu_init": 1e-6, **options}
+        if warm:
+            options = {**self.settings.nlp_solver.options({}, warm=True), **options}
         result = solve_nlp(
             nlp,
             self.settings.solver,

@@ -26,6 +26,7 @@ from judo.interesso.points import Points, RadauIIA
 from judo.interesso.refinement import PHRefinement, Refinement
 from judo.interesso.rescue import rescue
 from judo.interesso.smoothing import remedied
+from judo.interesso.solvers import NLPSolver
 from judo.interesso.starts import warm_started
 from judo.interesso.switch_mesh import (
     apart_from_controls,
@@ -70,7 +71,8 @@ class Optimizer(AbstractOptimizer):
             them by phase name (other phases get ``intervals``), for unequal intervals or
             degrees.
         scaling: scale variables and defects from the bounds and guesses.
-        solver: the CasADi NLP solver plugin (``"ipopt"`` by default).
+        solver: the NLP solver: a name (``"ipopt"``, the default; ``"scipy-trust-constr"``; any
+            other CasADi nlpsol plugin) or an :class:`~judo.interesso.solvers.NLPSolver`.
         solver_options: options passed through to the solver, e.g. ``{"max_iter": 500}``.
         expand: expand the NLP into CasADi's scalar graph: faster evaluations, but a build
             that costs more than it saves on the meshes of a refinement (off by default).
@@ -99,7 +101,7 @@ class Optimizer(AbstractOptimizer):
         intervals: int = 20,
         mesh: Mesh | dict[str, Mesh] | None = None,
         scaling: bool = True,
-        solver: str = "ipopt",
+        solver: str | NLPSolver = "ipopt",
         solver_options: Mapping[str, Any] | None = None,
         expand: bool = False,
         tolerance: float | None = 1e-6,
@@ -119,7 +121,7 @@ class Optimizer(AbstractOptimizer):
         self.mesh = _checked_mesh(mesh)
         self.scaling = _checks.flag("Optimizer(scaling=...)", scaling)
         self.solver = _checks.instance(
-            "Optimizer(solver=...)", solver, str, "a name such as 'ipopt'"
+            "Optimizer(solver=...)", solver, (str, NLPSolver), "a name such as 'ipopt'"
         )
         self.solver_options = _checks.mapping(
             "Optimizer(solver_options=...)",
@@ -148,8 +150,7 @@ class Optimizer(AbstractOptimizer):
         self.progress = (
             None if progress is None else _checks.flag("Optimizer(progress=...)", progress)
         )
-        if self.solver_options or solver != "ipopt":
-            check_solver_options(solver, self.solver_options)  # fails here, not at optimize()
+        check_solver_options(solver, self.solver_options)  # fails here, not at optimize()
         # The last solve's NLP and solver, by (problem, structure, settings): solved again
         # with only the problem's parameters changed, nothing is built.
         self._built: tuple[tuple, Built] | None = None
@@ -277,7 +278,7 @@ class Optimizer(AbstractOptimizer):
                 # the same mesh with a tighter tol before the refinement gives up.
                 notes.append(
                     f"mesh refinement stalled at error {steps[-1].max_error:.1e}; "
-                    f"IPOPT's tol tightened to {solver.nlp_options()['tol']:.0e}"
+                    f"{solver.tolerance_name} tightened to {solver.tolerance.nlp_tol():.0e}"
                 )
             else:
                 method = remedied(problem, solution, method, self.method, notes, shares)

@@ -38,7 +38,15 @@ from typing import IO, Any
 
 import numpy as np
 
-__all__ = ["Reporter", "reporting", "step", "nlp_options", "solve_finished", "in_notebook"]
+__all__ = [
+    "Reporter",
+    "in_notebook",
+    "nlp_options",
+    "report",
+    "reporting",
+    "solve_finished",
+    "step",
+]
 
 _ACTIVE: contextvars.ContextVar[Reporter | None] = contextvars.ContextVar(
     "judo_progress", default=None
@@ -252,3 +260,15 @@ def solve_finished(callback: Any, objective: float, g: np.ndarray, iterations: i
     if g.size:
         violation = float(np.max(np.maximum(np.maximum(lbg - g, g - ubg), 0.0)))
     callback.reporter.iterate(iterations, objective, violation, force=True)
+
+
+def report(iteration: int, objective: float, infeasibility: float, force: bool = False) -> None:
+    """Update the active reporter's line with a solver's iterate, for a backend without
+    CasADi's iteration callback (nothing when no reporter is active).
+
+    >>> from judo.interesso.progress import report
+    >>> report(3, 1.0, 0.0)  # no reporter active: nothing shown
+    """
+    reporter = _ACTIVE.get()
+    if reporter is not None:
+        reporter.iterate(iteration, objective, infeasibility, force=force)

@@ -38,12 +38,12 @@ NOT_RESCUED = frozenset(
 
 
 class _Attempt(NamedTuple):
-    """One way to rescue a first solve: its name, meshes, family and extra IPOPT options."""
+    """One way to rescue a first solve: its name, meshes, family and extra NLP solver options."""
 
     label: str
     meshes: list[Mesh]
     family: type[Points]
-    options: dict[str, str]
+    options: dict[str, object]
 
 
 def rescue(
@@ -77,18 +77,14 @@ def rescue(
     family = solver.family
     other = Gauss if family is not Gauss else RadauIIA
     coarse = [Mesh.uniform(max(2, m.intervals // 2), max(m.degrees)) for m in meshes]
+    nlp_solver = solver.settings.nlp_solver
     attempts = [
         _Attempt(f"collocation on {other.__name__} points", meshes, other, {}),
-        _Attempt(
-            "IPOPT's adaptive barrier (mu_strategy adaptive)",
-            meshes,
-            family,
-            {"mu_strategy": "adaptive"},
-        ),
+        _Attempt(nlp_solver.adaptive_name, meshes, family, nlp_solver.options({}, adaptive=True)),
         _Attempt("a coarser first mesh", coarse, family, {}),
     ]
-    if getattr(getattr(solver, "settings", None), "solver", "ipopt") != "ipopt":
-        del attempts[1]  # another NLP solver has no such option
+    if not nlp_solver.adaptive_barrier:
+        del attempts[1]  # the NLP solver has no adaptive barrier
     tried = []
     for attempt in attempts:
         first = solver.solve(

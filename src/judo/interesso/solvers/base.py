@@ -1,0 +1,215 @@
+"""The contract every NLP solver backend implements, and what a solve returns.
+
+>>> from judo.interesso.solvers.base import NLPSolver
+>>> sorted(name for name in ("takes_tolerance", "warm_barrier", "adaptive_barrier")
+...        if getattr(NLPSolver, name))
+[]
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import casadi
+import numpy as np
+
+from judo.interface.status import ResultStatus, TerminationStatus
+
+if TYPE_CHECKING:
+    from judo.interesso.transcription.mapping import NLP
+
+__all__ = ["NLPResult", "NLPSolver", "primal_status"]
+
+
+@dataclass
+class NLPResult:
+    """What the NLP solver returned.
+
+    >>> import casadi
+    >>> import numpy as np
+    >>> from judo.interesso.solvers import solver
+    >>> from judo.interesso.transcription.mapping import NLP
+    >>> z = casadi.MX.sym("z"); bounds = -np.ones(1), np.ones(1), np.zeros(0), np.zeros(0)
+    >>> nlp = NLP(z, z**2, casadi.MX(0, 1), *bounds, z0=np.ones(1))  # -1 <= z <= 1
+    >>> result = solver("ipopt").solve(nlp, nlp.z0, {}, expand=True)
+    >>> result.message, result.primal_status.name
+    ('Solve_Succeeded', 'FEASIBLE_POINT')
+    """
+
+    z: np.ndarray
+    f: float
+    lam_g: np.ndarray
+    lam_z: np.ndarray
+    status: TerminationStatus
+    primal_status: ResultStatus
+    message: str
+    iterations: int
+    build_time: float
+    solve_time: float
+    g: np.ndarray | None = None  # the constraint values at z
+    function: Any = None  # what the solver built for this NLP, to solve the same NLP again
+
+
+def primal_status(status: TerminationStatus) -> ResultStatus:
+    """The primal status of a solve's point from its termination status.
+
+    >>> from judo.interesso.solvers.base import primal_status
+    >>> from judo.interface.status import TerminationStatus
+    >>> primal_status(TerminationStatus.ALMOST_LOCALLY_SOLVED).name
+    'NEARLY_FEASIBLE_POINT'
+    """
+    if status in (TerminationStatus.LOCALLY_SOLVED, TerminationStatus.OPTIMAL):
+        return ResultStatus.FEASIBLE_POINT
+    if status is TerminationStatus.ALMOST_LOCALLY_SOLVED:
+        return ResultStatus.NEARLY_FEASIBLE_POINT
+    return ResultStatus.INFEASIBLE_POINT
+
+
+class NLPSolver(ABC):
+    """A backend that solves the transcribed NLP (after cvxpy's ``Solver``): the package's
+    docstring (:mod:`judo.interesso.solvers`) states the contract and solves with one.
+
+    Capabilities (class attributes, read by the refinement, never an ``isinstance``):
+
+    - ``takes_tolerance``: :meth:`options` sets the NLP's convergence tolerance from judo's
+      (``tolerance``), which a stalled refinement may then tighten; ``tolerance_name`` is how
+      the notes name it.
+    - ``warm_barrier``: :meth:`options` with ``warm=True`` keeps an interior point solve near
+      a start that is an earlier mesh's solution (a small initial barrier).
+    - ``adaptive_barrier``: :meth:`options` with ``adaptive=True`` asks for an adaptive
+      barrier update, a rescue of a failed first solve; ``adaptive_name`` names it in notes.
+
+    >>> from judo.interesso.solvers import solver
+    >>> ipopt = solver("ipopt")
+    >>> ipopt.name, ipopt.takes_tolerance, ipopt.warm_barrier, ipopt.adaptive_barrier
+    ('ipopt', True, True, True)
+    """
+
+    name: str = "nlp solver"
+    takes_tolerance: bool = False
+    warm_barrier: bool = False
+    adaptive_barrier: bool = False
+    tolerance_name: str = "the NLP solver's tolerance"
+    adaptive_name: str = "an adaptive barrier"
+
+    def options(
+        self,
+        user: Mapping[str, Any],
+        tolerance: float | None = None,
+        *,
+        warm: bool = False,
+        adaptive: bool = False,
+        scaled: bool = False,
+        verbose: bool = False,
+    ) -> dict[str, Any]:
+        """The options of a solve: the ``user``'s (``Optimizer(solver_options=...)``) over
+        judo's for the NLP ``tolerance`` (None: the solver's default), a ``warm`` start, an
+        ``adaptive`` barrier, ``scaled`` variables and ``verbose`` output, as far as the
+        solver has them. With no flags and no tolerance, exactly the user's (so that
+        ``options({}, adaptive=True)`` is what an adaptive barrier adds).
+
+        >>> from judo.interesso.solvers import solver
+        >>> solver("sqpmethod").options({"max_iter": 5}, 1e-8, warm=True)
+        {'max_iter': 5}
+        """
+        return dict(user)
+
+    def tolerance_given(self, user: Mapping[str, Any]) -> bool:
+        """Whether the ``user``'s options set the convergence tolerance (then judo does not).
+
+        >>> from judo.interesso.solvers import solver
+        >>> solver("ipopt").tolerance_given({"tol": 1e-9}), solver("ipopt").tolerance_given({})
+        (True, False)
+        """
+        return False
+
+    def check(self, user: Mapping[str, Any]) -> None:  # noqa: B027 (nothing to check, by default)
+        """Raise :class:`~judo.interface.errors.InvalidOption` now, when the optimizer is
+        made, if this solver cannot run here with the ``user``'s options.
+
+        >>> from judo.interesso.solvers import solver
+        >>> solver("ipopt").check({"max_iter": 100})
+        """
+
+    @abstractmethod
+    def solve(
+        self,
+        nlp: NLP,
+        start: np.ndarray,
+        options: Mapping[str, Any],
+        *,
+        expand: bool = False,
+        verbose: bool = False,
+        function: Any = None,
+    ) -> NLPResult:
+        """Solve ``nlp`` from ``start`` with ``options`` (from :meth:`options`); ``expand``:
+        CasADi's scalar graph may be used; ``verbose``: the solver's own output is shown;
+        ``function``: ``NLPResult.function`` of an earlier solve of the same NLP (its bounds
+        and start free to differ), to solve without building anything again. Never raises
+        for a failed solve: the status says it."""
+
+    @abstractmethod
+    def status(self, stats: Any) -> TerminationStatus:
+        """The termination status of a solve, from what the solver reported (``stats``), by
+        the backend's documented table."""
+
+    def result(
+        self,
+        nlp: NLP,
+        z: np.ndarray,
+        f: float,
+        status: TerminationStatus,
+        message: str,
+        **given: Any,
+    ) -> NLPResult:
+        """The :class:`NLPResult` of a solve that ended at ``z`` (with the NLP's objective
+        ``f`` there): the user's objective where the NLP's differs, the primal status from
+        ``status``, zero multipliers unless ``given`` (``lam_g``, ``lam_z``, ``g``,
+        ``iterations``, ``build_time``, ``solve_time``, ``function``).
+
+        >>> import casadi
+        >>> import numpy as np
+        >>> from judo.interesso.solvers import solver
+        >>> from judo.interesso.transcription.mapping import NLP
+        >>> from judo.interface.status import TerminationStatus
+        >>> z = casadi.MX.sym("z"); bounds = -np.ones(1), np.ones(1), np.zeros(0), np.zeros(0)
+        >>> nlp = NLP(z, z**2, casadi.MX(0, 1), *bounds, z0=np.ones(1))
+        >>> solved = TerminationStatus.LOCALLY_SOLVED
+        >>> done = solver("ipopt").result(nlp, np.zeros(1), 0.0, solved, "ok")
+        >>> done.primal_status.name, done.lam_g.size, done.lam_z.size
+        ('FEASIBLE_POINT', 0, 1)
+        """
+        z = np.asarray(z, dtype=float).ravel()
+        if nlp.user_objective is not None:
+            # The user's objective, which differs from f for residual-minimising methods.
+            f = float(casadi.Function("objective", [nlp.z], [nlp.user_objective])(z))
+        zeros_g, zeros_z = np.zeros(nlp.g.numel()), np.zeros(nlp.z.numel())
+        return NLPResult(
+            z=z,
+            f=float(f),
+            lam_g=np.asarray(given.get("lam_g", zeros_g), dtype=float).ravel(),
+            lam_z=np.asarray(given.get("lam_z", zeros_z), dtype=float).ravel(),
+            status=status,
+            primal_status=primal_status(status),
+            message=message,
+            iterations=int(given.get("iterations", 0)),
+            build_time=float(given.get("build_time", 0.0)),
+            solve_time=float(given.get("solve_time", 0.0)),
+            g=given.get("g"),
+            function=given.get("function"),
+        )
+
+    def __eq__(self, other: object) -> bool:
+        return type(other) is type(self) and vars(other) == vars(self)
+
+    def __hash__(self) -> int:
+        return hash((type(self), tuple(sorted(vars(self).items()))))
+
+    def __str__(self) -> str:
+        return self.name
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}()"

@@ -1,0 +1,185 @@
+"""The NLP's functions and derivatives as CasADi Functions, for any backend.
+
+:func:`nlp_functions` gives a backend outside CasADi what it evaluates (f, its gradient, g,
+its Jacobian and the Hessian of the Lagrangian, sparse); :func:`derivative_options` gives
+CasADi's ``nlpsol`` the Jacobian and Hessian split into the NLP's linear part and the rest.
+
+>>> import casadi
+>>> import numpy as np
+>>> from judo.interesso.solvers.functions import nlp_functions
+>>> from judo.interesso.transcription.mapping import NLP
+>>> z = casadi.MX.sym("z", 2); ones = np.ones(2)
+>>> nlp = NLP(z, z[0] ** 2, z[0] * z[1], -ones, ones, -ones[:1], ones[:1], z0=ones)
+>>> functions = nlp_functions(nlp)
+>>> functions.f(ones), functions.g(ones), functions.jac_g(ones).toarray()
+(1.0, array([1.]), array([[1., 1.]]))
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import casadi
+import numpy as np
+import scipy.sparse
+
+if TYPE_CHECKING:
+    from judo.interesso.transcription.mapping import NLP
+
+__all__ = ["NLPFunctions", "block_hessian", "derivative_options", "nlp_functions"]
+
+
+@dataclass(frozen=True)
+class NLPFunctions:
+    """The NLP's functions of ``z`` as NumPy and SciPy values, evaluated by CasADi.
+
+    See the module's example; ``hess_lag(z, lam_f, lam_g)`` is the Hessian of
+    ``lam_f f + lam_g . g``:
+
+    >>> import casadi
+    >>> import numpy as np
+    >>> from judo.interesso.solvers.functions import nlp_functions
+    >>> from judo.interesso.transcription.mapping import NLP
+    >>> z = casadi.MX.sym("z"); ones = np.ones(1)
+    >>> nlp = NLP(z, z**2, z**3, -ones, ones, -ones, ones, z0=ones)
+    >>> nlp_functions(nlp).hess_lag(ones, 1.0, ones).toarray()  # 2 + 6 z
+    array([[8.]])
+    """
+
+    objective: casadi.Function  # z -> (f, grad f)
+    constraints: casadi.Function  # z -> (g, jac g)
+    hessian: casadi.Function  # (z, lam_f, lam_g) -> the Lagrangian's Hessian
+
+    def f(self, z: np.ndarray) -> float:
+        """The objective at ``z``."""
+        return float(self.objective(z)[0])
+
+    def grad_f(self, z: np.ndarray) -> np.ndarray:
+        """The objective's gradient at ``z``."""
+        return np.asarray(self.objective(z)[1], dtype=float).ravel()
+
+    def g(self, z: np.ndarray) -> np.ndarray:
+        """The constraints' values at ``z``."""
+        return np.asarray(self.constraints(z)[0], dtype=float).ravel()
+
+    def jac_g(self, z: np.ndarray) -> scipy.sparse.csr_matrix:
+        """The constraints' Jacobian at ``z``, sparse."""
+        return scipy.sparse.csr_matrix(self.constraints(z)[1].sparse())
+
+    def hess_lag(self, z: np.ndarray, lam_f: float, lam_g: np.ndarray) -> scipy.sparse.csr_matrix:
+        """The Hessian of ``lam_f f + lam_g . g`` at ``z``, sparse and whole (symmetric)."""
+        return scipy.sparse.csr_matrix(self.hessian(z, lam_f, lam_g).sparse())
+
+
+def nlp_functions(nlp: NLP) -> NLPFunctions:
+    """The NLP's objective, constraints and Lagrangian Hessian with exact sparse derivatives
+    (the Hessian taken in the NLP's blocks, as for IPOPT); see the module's example."""
+    z = nlp.z
+    f = casadi.densify(nlp.f)
+    lam_f, lam_g = casadi.MX.sym("lam_f"), casadi.MX.sym("lam_g", nlp.g.numel())
+    lagrangian = lam_f * f + casadi.dot(lam_g, nlp.g)
+    return NLPFunctions(
+        casadi.Function("nlp_f", [z], [f, casadi.gradient(f, z)]),
+        casadi.Function("nlp_g", [z], [nlp.g, casadi.jacobian(nlp.g, z)]),
+        casadi.Function(
+            "nlp_hess_l", [z, lam_f, lam_g], [block_hessian(lagrangian, z, nlp.blocks)]
+        ),
+    )
+
+
+def derivative_options(nlp: NLP) -> dict[str, casadi.Function]:
+    """IPOPT's constraint Jacobian ``(x, p) -> (g, jac_g_x)`` and Hessian of the Lagrangian
+    ``(x, p, lam_f, lam_g) -> triu_hess_gamma_x_x``, where the rows are split into a linear
+    part and the rest (``NLP.linear``): the linear part's Jacobian evaluated once, as a
+    constant, plus CasADi's Jacobian of the rest; the Hessian of the rest alone (the linear
+    part has none). Empty when there is no split.
+
+    CasADi colours the Jacobian's columns and pushes one direction per colour through the
+    whole graph. The collocation defects' differentiation matrix couples every node of an
+    interval, which takes as many colours as an interval has node values (62 on the refined
+    shuttle) through the mapped model functions; without it, each node's own values and the
+    free times (nine there).
+
+    >>> import casadi
+    >>> import numpy as np
+    >>> from judo.interesso.solvers.functions import derivative_options
+    >>> from judo.interesso.transcription.mapping import NLP
+    >>> z = casadi.MX.sym("z", 2); ones = np.ones(2)
+    >>> nlp = NLP(z, z[0], z[1] ** 2 + 3 * z[0], -ones, ones, -ones[:1], ones[:1], z0=ones,
+    ...           linear=(3 * z[0], z[1] ** 2))
+    >>> options = derivative_options(nlp)
+    >>> print(options["jac_g"](np.array([1.0, 2.0]), np.zeros(0))[1])
+    [[3, 4]]
+    """
+    if nlp.linear is None:
+        return {}
+    linear, rest = nlp.linear
+    z, p = nlp.z, casadi.MX.sym("p", 0, 1)
+    linear_jacobian = casadi.jacobian(linear, z)
+    if casadi.depends_on(linear_jacobian, z):
+        raise ValueError(
+            "a method's add_constraint(..., linear=...) part is not linear in the NLP's "
+            "variables: pass it in the expression instead"
+        )
+    constant = casadi.Function("linear_jacobian", [z], [linear_jacobian])
+    jacobian = casadi.jacobian(rest, z) + constant(np.zeros(z.numel()))
+    lam_f, lam_g = casadi.MX.sym("lam_f"), casadi.MX.sym("lam_g", nlp.g.numel())
+    lagrangian = lam_f * casadi.densify(nlp.f) + casadi.dot(lam_g, rest)
+    hessian = casadi.triu(block_hessian(lagrangian, z, nlp.blocks))
+    return {
+        "jac_g": casadi.Function(
+            "nlp_jac_g", [z, p], [nlp.g, jacobian], ["x", "p"], ["g", "jac_g_x"]
+        ),
+        "hess_lag": casadi.Function(
+            "nlp_hess_l",
+            [z, p, lam_f, lam_g],
+            [hessian],
+            ["x", "p", "lam_f", "lam_g"],
+            ["triu_hess_gamma_x_x"],
+        ),
+    }
+
+
+def block_hessian(
+    lagrangian: casadi.MX, z: casadi.MX, blocks: list[tuple[casadi.MX, bool]] | None
+) -> casadi.MX:
+    """The Hessian of ``lagrangian`` in ``z``, in blocks: local variables w against w
+    (star-coloured: each couples its neighbours only), against the global ones d (a few
+    forward directions), and d against d.
+
+    A free final time multiplies every node's rates, so taken whole the Hessian has a dense
+    row and column, and CasADi's sparsity sweeps and star colouring of it grow as the square
+    of the variables (10.6 s of the shuttle's solver build on 2000 intervals).
+
+    >>> import casadi
+    >>> import numpy as np
+    >>> from judo.interesso.solvers.functions import block_hessian
+    >>> x, d, y = casadi.MX.sym("x"), casadi.MX.sym("d"), casadi.MX.sym("y")
+    >>> z, blocks = casadi.vertcat(x, d, y), [(x, True), (d, False), (y, True)]
+    >>> H = block_hessian(d * (x**2 + y**2), z, blocks)  # at (x, d, y) = (1, 2, 3):
+    >>> print(np.array(casadi.evalf(casadi.substitute(H, z, casadi.DM([1, 2, 3])))))
+    [[4. 2. 0.]
+     [2. 0. 6.]
+     [0. 6. 4.]]
+    """
+    blocks = blocks or []
+    sizes = [(symbol.numel(), local) for symbol, local in blocks]
+    if not any(n and local for n, local in sizes) or not any(n and not l for n, l in sizes):
+        return casadi.hessian(lagrangian, z)[0]  # one kind of variables only: nothing to split
+    w = casadi.vertcat(*[symbol for symbol, local in blocks if local])
+    d = casadi.vertcat(*[symbol for symbol, local in blocks if not local])
+    gradient = casadi.gradient(lagrangian, w)
+    ww = casadi.jacobian(gradient, w, {"symmetric": True})
+    wd = casadi.jacobian(gradient, d)
+    dd = casadi.hessian(lagrangian, d)[0]
+    whole = casadi.blockcat([[ww, wd], [wd.T, dd]])  # in the order (w, d)
+    # Each variable's place in (w, d), in z's order.
+    starts = np.cumsum([0] + [n for n, _ in sizes])
+    order = np.concatenate(
+        [np.arange(starts[k], starts[k + 1]) for k, (_, local) in enumerate(blocks) if local]
+        + [np.arange(starts[k], starts[k + 1]) for k, (_, local) in enumerate(blocks) if not local]
+    )
+    place = np.empty(order.size, dtype=int)
+    place[order] = np.arange(order.size)
+    return whole[place.tolist(), place.tolist()]

@@ -1,0 +1,151 @@
+"""IPOPT through CasADi: the default backend, its options and its table of statuses.
+
+IPOPT takes judo's NLP tolerance as its ``tol``, starts a warm solve with a small barrier
+(``mu_init``), has an adaptive barrier update (``mu_strategy``) for the rescue, and stops an
+iterate 1e10 times its scale as diverging when the variables are scaled
+(``diverging_iterates_tol``). It is given the Jacobian and Hessian split into the NLP's
+linear part and the rest (:func:`~judo.interesso.solvers.functions.derivative_options`).
+
+>>> from judo.interesso.solvers.ipopt import Ipopt
+>>> Ipopt().options({"max_iter": 50}, 1e-8, warm=True, scaled=True)
+{'mu_init': 1e-06, 'tol': 1e-08, 'diverging_iterates_tol': 10000000000.0, 'max_iter': 50}
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any
+
+import casadi
+
+from judo.interesso.solvers.functions import derivative_options
+from judo.interesso.solvers.nlpsol import CasadiNlpsol
+from judo.interface.status import TerminationStatus
+
+if TYPE_CHECKING:
+    from judo.interesso.transcription.mapping import NLP
+
+__all__ = ["IPOPT_STATUS", "Ipopt"]
+
+# IPOPT's return codes, as CasADi reports them, to MathOptInterface's statuses (as Ipopt.jl).
+IPOPT_STATUS: dict[str, TerminationStatus] = {
+    "Solve_Succeeded": TerminationStatus.LOCALLY_SOLVED,
+    "Solved_To_Acceptable_Level": TerminationStatus.ALMOST_LOCALLY_SOLVED,
+    "Feasible_Point_Found": TerminationStatus.LOCALLY_SOLVED,
+    "Infeasible_Problem_Detected": TerminationStatus.LOCALLY_INFEASIBLE,
+    "Search_Direction_Becomes_Too_Small": TerminationStatus.SLOW_PROGRESS,
+    "Diverging_Iterates": TerminationStatus.NORM_LIMIT,
+    "User_Requested_Stop": TerminationStatus.INTERRUPTED,
+    "Maximum_Iterations_Exceeded": TerminationStatus.ITERATION_LIMIT,
+    "Maximum_CpuTime_Exceeded": TerminationStatus.TIME_LIMIT,
+    "Maximum_WallTime_Exceeded": TerminationStatus.TIME_LIMIT,
+    "Restoration_Failed": TerminationStatus.NUMERICAL_ERROR,
+    "Error_In_Step_Computation": TerminationStatus.NUMERICAL_ERROR,
+    "Invalid_Number_Detected": TerminationStatus.NUMERICAL_ERROR,
+    "Not_Enough_Degrees_Of_Freedom": TerminationStatus.INVALID_MODEL,
+    "Invalid_Problem_Definition": TerminationStatus.INVALID_MODEL,
+    "Invalid_Option": TerminationStatus.INVALID_OPTION,
+    "Insufficient_Memory": TerminationStatus.MEMORY_LIMIT,
+    "Unrecoverable_Exception": TerminationStatus.OTHER_ERROR,
+    "NonIpopt_Exception_Thrown": TerminationStatus.OTHER_ERROR,
+    "Internal_Error": TerminationStatus.OTHER_ERROR,
+}
+
+# The small initial barrier of a warm start: measured, the shuttle's second solve fell from 21
+# to 10 iterations, the cart-pole's from 13 to 4.
+WARM_MU_INIT = 1e-6
+# Scaled variables are of order one: an iterate 1e10 times its scale is diverging, which is
+# how an unbounded objective shows (in a few dozen iterations, where IPOPT's default of 1e20
+# took 3000 iterations to say only ITERATION_LIMIT).
+SCALED_DIVERGING = 1e10
+
+
+class Ipopt(CasadiNlpsol):
+    """IPOPT (CasADi's ``ipopt`` plugin), silent unless verbose; its statuses by
+    :data:`IPOPT_STATUS` (an unknown code is LOCALLY_SOLVED if CasADi says it succeeded,
+    else OTHER_ERROR).
+
+    >>> from judo.interesso.solvers.ipopt import Ipopt
+    >>> Ipopt().status({"return_status": "Maximum_Iterations_Exceeded"}).name
+    'ITERATION_LIMIT'
+    """
+
+    name = "ipopt"
+    takes_tolerance = True
+    warm_barrier = True
+    adaptive_barrier = True
+    tolerance_name = "IPOPT's tol"
+    adaptive_name = "IPOPT's adaptive barrier (mu_strategy adaptive)"
+    captures_output = False  # print_level 0 and sb silence it
+
+    def options(
+        self,
+        user: Mapping[str, Any],
+        tolerance: float | None = None,
+        *,
+        warm: bool = False,
+        adaptive: bool = False,
+        scaled: bool = False,
+        verbose: bool = False,
+    ) -> dict[str, Any]:
+        """IPOPT's options: ``print_level`` 5 if verbose, ``mu_init`` 1e-6 if warm,
+        ``mu_strategy`` adaptive if asked, ``tol`` from the tolerance and, scaled,
+        ``diverging_iterates_tol`` 1e10, each unless the user gives it (see the module's
+        example)."""
+        options: dict[str, Any] = {}
+        if verbose:
+            options.update(print_level=5, sb="no")
+        if warm:
+            options["mu_init"] = WARM_MU_INIT
+        if adaptive:
+            options["mu_strategy"] = "adaptive"
+        if tolerance is not None:
+            options["tol"] = tolerance
+        if scaled:
+            options["diverging_iterates_tol"] = SCALED_DIVERGING
+        return {**options, **user}
+
+    def tolerance_given(self, user: Mapping[str, Any]) -> bool:
+        """Whether the user sets IPOPT's ``tol``."""
+        return "tol" in user
+
+    def casadi_options(self, user: Mapping[str, Any], expand: bool) -> dict[str, Any]:
+        """The user's options go to IPOPT's own dictionary, under a silent print level."""
+        return {
+            "expand": expand,
+            "error_on_fail": False,
+            "print_time": False,
+            "ipopt": {"print_level": 0, "sb": "yes", **user},
+        }
+
+    def derivatives(self, nlp: NLP, expand: bool) -> dict[str, casadi.Function]:
+        """The Jacobian and Hessian split into the NLP's linear part and the rest (not on the
+        expanded graph, which CasADi differentiates itself)."""
+        return {} if expand else derivative_options(nlp)
+
+    def reason(self, text: str) -> str | None:
+        """What IPOPT's refusal of an option means."""
+        unknown = re.search(r"No such IPOPT option: (\w+)", text)
+        if unknown:
+            return (
+                f"IPOPT has no option {unknown.group(1)!r}; see the options reference at "
+                "https://coin-or.github.io/Ipopt/OPTIONS.html"
+            )
+        if "type mismatch" not in text and "Invalid options were detected by Ipopt" in text:
+            return "IPOPT rejected an option's value (out of range, or not one of its choices)"
+        return None
+
+    def check(self, user: Mapping[str, Any]) -> None:
+        """Create IPOPT with the user's options, if any (IPOPT itself is always there)."""
+        if user:
+            super().check(user)
+
+    def status(self, stats: Any) -> TerminationStatus:
+        """The status of IPOPT's return code (CasADi's ``stats()``)."""
+        solved = stats.get("success")
+        unknown = TerminationStatus.LOCALLY_SOLVED if solved else TerminationStatus.OTHER_ERROR
+        return IPOPT_STATUS.get(str(stats.get("return_status", "unknown")), unknown)
+
+    def __repr__(self) -> str:
+        return "Ipopt()"
