@@ -1,0 +1,195 @@
+"""The NLP solvers as objects: the registry, the capabilities the refinement asks for, the
+status tables, and SciPy's trust-constr as a backend outside CasADi."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.optimize import OptimizeResult
+
+from judo import DynModel, InvalidOption, TerminationStatus, derivative, final, initial, integral
+from judo.interesso import Optimizer, progress
+from judo.interesso.meshsolve import MeshSolver, SolverSettings
+from judo.interesso.points import Radau
+from judo.interesso.solvers import (
+    IPOPT_STATUS,
+    SOLVERS,
+    TRUST_CONSTR_STATUS,
+    CasadiPlugin,
+    Ipopt,
+    NLPSolver,
+    ScipyTrustConstr,
+    register,
+    solver,
+)
+from judo.interesso.tolerance import Tolerance
+
+
+def model(optimizer: Optimizer) -> DynModel:
+    """x' = u, x(0) = 1, x(1) = 0, min the integral of u^2: u = -1 and J* = 1."""
+    dop = DynModel(optimizer)
+    t = dop.phase("t")
+    dop.constraint(initial(t) == 0)
+    dop.constraint(final(t) == 1)
+    x = dop.variable("x", defined_on=t)
+    u = dop.variable("u", defined_on=t, lower=-5, upper=5)
+    dop.constraint(derivative(x) == u)
+    dop.constraint(initial(x) == 1)
+    dop.constraint(final(x) == 0)
+    dop.objective("min", integral(u**2))
+    return dop
+
+
+# The registry.
+
+
+def test_the_registry_names_the_backends_and_any_other_name_is_a_casadi_plugin() -> None:
+    assert isinstance(solver("ipopt"), Ipopt)
+    assert isinstance(solver("scipy-trust-constr"), ScipyTrustConstr)
+    assert solver("fatrop") == CasadiPlugin("fatrop") and solver("fatrop").name == "fatrop"
+    given = ScipyTrustConstr()
+    assert solver(given) is given
+    assert solver("ipopt") == Ipopt() and solver("ipopt") != CasadiPlugin("ipopt")
+
+
+def test_a_registered_backend_is_an_optimizer_solver_by_name() -> None:
+    register("trust-constr-again", ScipyTrustConstr)
+    try:
+        dop = model(Optimizer(solver="trust-constr-again", tolerance=None, intervals=4))
+        dop.optimize()
+        assert dop.termination_status() is TerminationStatus.LOCALLY_SOLVED
+    finally:
+        del SOLVERS["trust-constr-again"]
+
+
+def test_the_optimizer_takes_a_solver_object_and_refuses_anything_else() -> None:
+    optimizer = Optimizer(solver=ScipyTrustConstr(), tolerance=None, intervals=4)
+    dop = model(optimizer)
+    dop.optimize()
+    assert abs(dop.objective_value() - 1.0) < 1e-6
+    assert "scipy-trust-constr" in dop.summary().solver
+    with pytest.raises(InvalidOption, match=r"Optimizer\(solver=...\): expected a name such as"):
+        Optimizer(solver=3)  # type: ignore[arg-type]
+
+
+# The capabilities.
+
+
+def test_the_capabilities_are_the_backends_own() -> None:
+    flags = ("takes_tolerance", "warm_barrier", "adaptive_barrier")
+    assert [getattr(Ipopt(), flag) for flag in flags] == [True, True, True]
+    assert [getattr(CasadiPlugin("sqpmethod"), flag) for flag in flags] == [False] * 3
+    assert [getattr(ScipyTrustConstr(), flag) for flag in flags] == [True, False, False]
+    assert issubclass(ScipyTrustConstr, NLPSolver)
+
+
+def test_options_put_judos_settings_under_the_users() -> None:
+    ipopt = Ipopt()
+    assert ipopt.options({}) == {}
+    assert ipopt.options({}, adaptive=True) == {"mu_strategy": "adaptive"}
+    assert ipopt.options({}, warm=True) == {"mu_init": 1e-6}
+    assert ipopt.options({"tol": 1e-5}, 1e-8) == {"tol": 1e-5}
+    assert ipopt.options({}, verbose=True)["print_level"] == 5
+    plugin = CasadiPlugin("sqpmethod")
+    assert plugin.options({"max_iter": 3}, 1e-8, warm=True, adaptive=True, scaled=True) == {
+        "max_iter": 3
+    }
+    scipy = ScipyTrustConstr()
+    assert scipy.options({"maxiter": 9}, 1e-9) == {"gtol": 1e-9, "barrier_tol": 1e-9, "maxiter": 9}
+
+
+def test_the_mesh_solver_asks_the_solver_whether_to_tighten() -> None:
+    for name, tightens in [("ipopt", True), ("sqpmethod", False), ("scipy-trust-constr", True)]:
+        mesh_solver = MeshSolver(SolverSettings(solver=name), Tolerance(1e-6), Radau)
+        assert mesh_solver.tighten() is tightens, name
+    given = MeshSolver(SolverSettings(options={"tol": 1e-7}), Tolerance(1e-6), Radau)
+    assert given.tighten() is False and given.nlp_options()["tol"] == 1e-7
+    scipy = MeshSolver(SolverSettings(solver="scipy-trust-constr"), Tolerance(1e-6), Radau)
+    assert scipy.nlp_options() == {"gtol": 1e-8, "barrier_tol": 1e-8}
+    assert scipy.tolerance_name == "trust-constr's gtol"
+
+
+# The status tables.
+
+
+def test_ipopts_table_and_its_unknown_codes() -> None:
+    ipopt = Ipopt()
+    assert ipopt.status({"return_status": "Diverging_Iterates"}) is TerminationStatus.NORM_LIMIT
+    assert ipopt.status({"return_status": "New_Code", "success": True}).is_success
+    assert ipopt.status({"return_status": "New_Code"}) is TerminationStatus.OTHER_ERROR
+    assert all(ipopt.status({"return_status": code}) is IPOPT_STATUS[code] for code in IPOPT_STATUS)
+
+
+def test_trust_constrs_table_is_honest() -> None:
+    assert [status for status, mapped in TRUST_CONSTR_STATUS.items() if mapped.is_success] == [1]
+    scipy = ScipyTrustConstr()
+
+    def status(**fields: object) -> TerminationStatus:
+        return scipy.status(OptimizeResult(x=np.zeros(2), fun=0.0, g=np.zeros(1), **fields))
+
+    assert status(status=0) is TerminationStatus.ITERATION_LIMIT
+    assert status(status=2) is TerminationStatus.SLOW_PROGRESS
+    assert status(status=3) is TerminationStatus.INTERRUPTED
+    assert status(status=4) is TerminationStatus.LOCALLY_INFEASIBLE
+    assert status(status=-1) is TerminationStatus.OTHER_ERROR
+    assert scipy.status(OptimizeResult(x=[math.nan], fun=0.0, status=1)).name == "NUMERICAL_ERROR"
+
+
+# SciPy's trust-constr, a backend outside CasADi.
+
+
+@pytest.mark.parametrize("tolerance", [None, 1e-6])
+def test_trust_constr_solves_a_judo_model_to_its_closed_form(tolerance) -> None:
+    dop = model(Optimizer(solver="scipy-trust-constr", tolerance=tolerance, intervals=5))
+    dop.optimize()
+    assert dop.termination_status() is TerminationStatus.LOCALLY_SOLVED
+    assert abs(dop.objective_value() - 1.0) < 1e-6
+    assert "gtol" in dop.summary().solver_message and dop.summary().iterations > 0
+
+
+def test_trust_constrs_multipliers_have_ipopts_sign() -> None:
+    duals = []
+    for name in ("ipopt", "scipy-trust-constr"):
+        dop = DynModel(Optimizer(solver=name, tolerance=None, intervals=5))
+        t = dop.phase("t")
+        dop.constraint(initial(t) == 0)
+        dop.constraint(final(t) == 1)
+        x, u = dop.variable("x", defined_on=t), dop.variable("u", defined_on=t)
+        dop.constraint(derivative(x) == u)
+        dop.constraint(initial(x) == 1)
+        end = dop.constraint(final(x) == 0)
+        dop.objective("min", integral(u**2))
+        dop.optimize()
+        duals.append(dop.dual(end))
+    assert abs(duals[0] - 2.0) < 1e-6 and abs(duals[1] - duals[0]) < 1e-6
+
+
+def test_trust_constr_reports_its_iteration_limit() -> None:
+    optimizer = Optimizer(
+        solver="scipy-trust-constr", tolerance=None, intervals=5, solver_options={"maxiter": 3}
+    )
+    dop = model(optimizer)
+    dop.optimize()
+    assert dop.termination_status() is TerminationStatus.ITERATION_LIMIT
+
+
+def test_trust_constr_interrupted_returns_its_last_iterate(monkeypatch) -> None:
+    raised = []
+
+    def interrupt(iteration: int, *args: object, **kwargs: object) -> None:
+        if iteration >= 5 and not raised:  # Ctrl-C at the fifth iteration, once
+            raised.append(iteration)
+            raise KeyboardInterrupt
+
+    monkeypatch.setattr(progress, "report", interrupt)
+    dop = model(Optimizer(solver="scipy-trust-constr", tolerance=None, intervals=5))
+    dop.optimize()
+    assert dop.termination_status() is TerminationStatus.INTERRUPTED
+    assert "interrupted" in dop.summary().solver_message
+
+
+def test_trust_constr_refuses_options_it_does_not_have_when_the_optimizer_is_made() -> None:
+    with pytest.raises(InvalidOption, match="trust-constr has no option 'max_iter'"):
+        Optimizer(solver="scipy-trust-constr", solver_options={"max_iter": 5})
+    with pytest.raises(InvalidOption, match="trust-constr refused it"):
+        Optimizer(solver="scipy-trust-constr", solver_options={"maxiter": "many"})
