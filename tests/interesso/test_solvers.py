@@ -193,3 +193,20 @@ def test_trust_constr_refuses_options_it_does_not_have_when_the_optimizer_is_mad
         Optimizer(solver="scipy-trust-constr", solver_options={"max_iter": 5})
     with pytest.raises(InvalidOption, match="trust-constr refused it"):
         Optimizer(solver="scipy-trust-constr", solver_options={"maxiter": "many"})
+
+
+def test_trust_constr_solves_again_with_a_new_parameter_value_without_building() -> None:
+    dop = DynModel(Optimizer(solver=ScipyTrustConstr(), tolerance=None, intervals=5))
+    t = dop.phase("t")
+    dop.constraint(initial(t) == 0)
+    dop.constraint(final(t) == 1)
+    p = dop.parameter("p", 1.0)
+    x, u = dop.variable("x", defined_on=t), dop.variable("u", defined_on=t)
+    dop.constraint(derivative(x) == u)
+    dop.constraint(initial(x) == p)
+    dop.constraint(final(x) == 0)
+    dop.objective("min", integral(u**2))
+    dop.optimize()
+    dop.set_value(p, 2.0)
+    dop.optimize()  # the NLP and its CasADi functions of the first solve: u = -2
+    assert abs(dop.objective_value() - 4.0) < 1e-6
