@@ -138,7 +138,7 @@ class Stall:
             return Decision(state, notes=(note,), stop=True)
         note = (
             f"mesh refinement stalled at error {record[-1].step.max_error:.1e}; "
-            f"IPOPT's tol tightened to {loop.solver.nlp_options(tighter)['tol']:.0e}"
+            f"{loop.solver.tolerance_name} tightened to {tighter.nlp_tol():.0e}"
         )
         next_state = state.replace(
             tolerance=tighter, start=warm_started(loop.problem, solved.solution), warm=True

@@ -46,7 +46,7 @@ class _Attempt(NamedTuple):
     label: str
     meshes: tuple[Mesh, ...]
     family: type[Points]
-    options: dict[str, str]
+    options: dict[str, object]
 
 
 class Rescue:
@@ -77,22 +77,21 @@ class Rescue:
 
 
 def _attempts(state: LoopState, loop: Loop) -> list[_Attempt]:
-    """Another family, the adaptive barrier (for IPOPT) and a coarser first mesh."""
+    """Another family, the NLP solver's adaptive barrier (if it has one) and a coarser first
+    mesh."""
     family = state.family
     other = Gauss if family is not Gauss else RadauIIA
     coarse = tuple(Mesh.uniform(max(2, m.intervals // 2), max(m.degrees)) for m in state.meshes)
+    nlp_solver = loop.solver.settings.nlp_solver
     attempts = [
         _Attempt(f"collocation on {other.__name__} points", state.meshes, other, {}),
         _Attempt(
-            "IPOPT's adaptive barrier (mu_strategy adaptive)",
-            state.meshes,
-            family,
-            {"mu_strategy": "adaptive"},
+            nlp_solver.adaptive_name, state.meshes, family, nlp_solver.options({}, adaptive=True)
         ),
         _Attempt("a coarser first mesh", coarse, family, {}),
     ]
-    if loop.solver.settings.solver != "ipopt":
-        del attempts[1]  # another NLP solver has no such option
+    if not nlp_solver.adaptive_barrier:
+        del attempts[1]  # the NLP solver has no adaptive barrier
     if state.method.describe() != "collocation":
         attempts[0] = attempts[0]._replace(label=f"{other.__name__} points")
     return attempts
