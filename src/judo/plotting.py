@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from judo.interface.errors import ModelError, UnsupportedError
+from judo.interface.solution import VariableSource
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -206,7 +207,8 @@ def plot(
                 axis.axvline(edge, lw=0.5, color="0.6", alpha=0.35, zorder=0)
         if switches:
             for switch in model.solution.switches:
-                if switch.control == variable.name and switch.phase == variable.phase:
+                source = switch.source
+                if isinstance(source, VariableSource) and source.index == variable.index:
                     axis.axvline(switch.time, ls=":", lw=1.0, color="tab:red", zorder=1)
         axis.set_ylabel(label or variable.name)
     for index, (axis, variable) in enumerate(zip(axes, chosen)):

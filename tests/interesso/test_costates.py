@@ -153,6 +153,7 @@ def test_duals_of_boundary_and_path_constraints_are_the_sensitivities_of_the_opt
     # Independent of the multipliers: the optimal objective, re-solved with each bound moved.
     bound, target, step = 0.5, 0.0, 1e-3
     dop, start, ceiling = tracking(bound, target)
+    assert set(dop.solution.duals) == {start.key, ceiling.key}  # by key, not by name
     up = tracking(bound, target + step)[0].objective_value()
     down = tracking(bound, target - step)[0].objective_value()
     assert math.isclose(-dop.dual(start), (up - down) / (2 * step), rel_tol=1e-4)

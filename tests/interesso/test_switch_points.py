@@ -10,7 +10,11 @@ from judo.interesso import Optimizer
 from judo.interesso.mesh import Mesh
 from judo.interesso.switch_mesh import freed, guarded
 from judo.interesso.switches import Switch
+from judo.interface.solution import ConstraintSource, VariableSource
 from judo.problems import problem
+
+U = VariableSource(0, "u")  # the control of the hand-made switches
+C = ConstraintSource(7, "c")  # the path constraint of the hand-made junctions
 
 
 def test_a_free_boundary_moves_to_an_irrational_switch() -> None:
@@ -55,29 +59,29 @@ def test_state_bounds_are_held_between_the_nodes_where_they_were_left() -> None:
 
 def test_freed_pins_both_sides_of_a_bang_bang_switch_and_one_of_a_kink() -> None:
     mesh = Mesh((0.0, 0.25, 0.5, 0.75, 1.0), (3, 3, 3, 3))
-    rows = {"u": (0, -1.0, 1.0)}
-    bang = freed(mesh, [Switch(0.5, "u", "bang-bang", 1.0, -1.0)], 0.0, 1.0, rows)
+    rows = {0: (0, -1.0, 1.0)}  # by the control's index
+    bang = freed(mesh, [Switch(0.5, U, "bang-bang", 1.0, -1.0)], 0.0, 1.0, rows)
     assert bang.free == (2,) and bang.pins == ((1, 0, 1.0, "nodes"), (2, 0, -1.0, "nodes"))
-    kink = freed(mesh, [Switch(0.5, "u", "kink", 1.0, 0.8)], 0.0, 1.0, rows)
+    kink = freed(mesh, [Switch(0.5, U, "kink", 1.0, 0.8)], 0.0, 1.0, rows)
     assert kink.free == (2,) and kink.pins == ((1, 0, 1.0, "nodes"), (2, 0, 1.0, "start"))
     # Off a boundary, or with another switch inside a pinned interval: nothing.
-    assert freed(mesh, [Switch(0.4, "u", "bang-bang", 1.0, -1.0)], 0.0, 1.0, rows) == mesh
-    two = [Switch(0.5, "u", "bang-bang", 1.0, -1.0), Switch(0.6, "u", "bang-bang", -1.0, 1.0)]
+    assert freed(mesh, [Switch(0.4, U, "bang-bang", 1.0, -1.0)], 0.0, 1.0, rows) == mesh
+    two = [Switch(0.5, U, "bang-bang", 1.0, -1.0), Switch(0.6, U, "bang-bang", -1.0, 1.0)]
     assert freed(mesh, two, 0.0, 1.0, rows).free == ()
 
 
 def test_freed_holds_a_path_constraint_active_beside_its_kink() -> None:
     mesh = Mesh((0.0, 0.25, 0.5, 0.75, 1.0), (3, 3, 3, 3))
-    paths = {"constraint c": (1, -math.inf, 0.0)}
+    paths = {7: (1, -math.inf, 0.0)}  # by the constraint's key
     # Active (at its upper bound 0) before the junction, inactive after.
-    exit_ = Switch(0.5, "constraint c", "kink", 0.0, -0.3, constraint=True)
+    exit_ = Switch(0.5, C, "kink", 0.0, -0.3)
     held = freed(mesh, [exit_], 0.0, 1.0, {}, paths)
     assert held.free == (2,) and held.path_pins == ((1, 1, 0.0),) and held.pins == ()
-    entry = Switch(0.5, "constraint c", "kink", -0.3, 0.0, constraint=True)
+    entry = Switch(0.5, C, "kink", -0.3, 0.0)
     assert freed(mesh, [entry], 0.0, 1.0, {}, paths).path_pins == ((2, 1, 0.0),)
     # A jump of the constraint (a bang-bang switch of its controls) is not held; nor is a
     # constraint the phase does not list.
-    jump = Switch(0.5, "constraint c", "jump", 0.0, -1.0, constraint=True)
+    jump = Switch(0.5, C, "jump", 0.0, -1.0)
     assert freed(mesh, [jump], 0.0, 1.0, {}, paths) == mesh
     assert freed(mesh, [exit_], 0.0, 1.0, {}, {}) == mesh
     assert held.unpinned().path_pins == ()

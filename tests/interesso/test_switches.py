@@ -12,8 +12,11 @@ from judo.interesso.refinement import PHRefinement
 from judo.interesso.smoothing import SmoothedCollocation, smoothed
 from judo.interesso.switch_mesh import mesh_with_switches, phase_taus, refine_at_switches
 from judo.interesso.switches import Switch, chattering, find_switches
+from judo.interface.solution import VariableSource
 from judo.problems import problem
 from judo.problems.nonsmooth import KNOWN_SWITCHES
+
+U = VariableSource(0, "u")  # the control of the hand-made switches
 
 
 def _gauss_nodes(edges: np.ndarray, count: int) -> list[np.ndarray]:
@@ -33,7 +36,7 @@ def test_bang_bang_switch_inside_an_interval_is_found_by_the_integral() -> None:
     supports = _gauss_nodes(edges, 4)
     values = [np.ones(4), np.ones(4), np.full(4, 0.0), -np.ones(4), -np.ones(4)]
     # Interval 2 ([0.4, 0.6]) averages 0: a step from 1 to -1 at its middle, t = 0.5.
-    (switch,) = find_switches(edges, supports, values, -1.0, 1.0, "u")
+    (switch,) = find_switches(edges, supports, values, -1.0, 1.0, U)
     assert switch.kind == "bang-bang"
     assert switch.time == pytest.approx(0.5, abs=1e-12)
     assert (switch.before, switch.after) == (1.0, -1.0)
@@ -45,7 +48,7 @@ def test_a_switch_off_the_middle_is_placed_by_its_share() -> None:
     share = 0.3  # 30 % of interval 2 at the upper bound 2, the rest at the lower bound -1
     mean = share * 2.0 + (1 - share) * -1.0
     values = [np.full(4, 2.0), np.full(4, 2.0), np.full(4, mean), -np.ones(4), -np.ones(4)]
-    (switch,) = find_switches(edges, supports, values, -1.0, 2.0, "u")
+    (switch,) = find_switches(edges, supports, values, -1.0, 2.0, U)
     assert switch.time == pytest.approx(0.4 + share * 0.2, abs=1e-12)
 
 
@@ -53,7 +56,7 @@ def test_a_switch_on_a_boundary_stays_there() -> None:
     edges = np.linspace(0.0, 1.0, 5)
     supports = _gauss_nodes(edges, 3)
     values = [np.zeros(3), np.zeros(3), np.ones(3), np.ones(3)]
-    (switch,) = find_switches(edges, supports, values, 0.0, 1.0, "T")
+    (switch,) = find_switches(edges, supports, values, 0.0, 1.0, VariableSource(0, "T"))
     assert switch.time == pytest.approx(0.5, abs=1e-12)
 
 
@@ -63,7 +66,7 @@ def test_kink_is_the_root_of_the_continued_arc() -> None:
     supports, values = _sample(lambda t: np.minimum(5.0, 20 * (0.6 - t)), edges)
     # Keep the later intervals linear and interior (the arc runs to -5 at t = 0.85).
     values = [np.clip(v, -5, 5) for v in values]
-    switches = find_switches(edges, supports, values, -5.0, 5.0, "u")
+    switches = find_switches(edges, supports, values, -5.0, 5.0, U)
     first = switches[0]
     assert first.kind == "kink"
     assert first.time == pytest.approx(0.35, abs=1e-9)
@@ -79,7 +82,7 @@ def test_jump_onto_an_interior_arc() -> None:
     _, w = np.polynomial.legendre.leggauss(4)
     c = (-0.05 / 0.1 + w[0]) / (2 - w[0])
     values = [-np.ones(4), -np.ones(4), np.array([-1.0, c, c, c]), np.zeros(4), np.zeros(4)]
-    (switch,) = find_switches(edges, supports, values, -1.0, 1.0, "u")
+    (switch,) = find_switches(edges, supports, values, -1.0, 1.0, U)
     assert switch.kind == "jump"
     assert switch.time == pytest.approx(0.45, abs=1e-9)
     assert switch.after == pytest.approx(0.0, abs=1e-12)
@@ -91,14 +94,14 @@ def test_a_departure_from_a_bound_and_back_is_no_bang_bang_switch() -> None:
     edges = np.linspace(0.0, 1.0, 4)
     supports = _gauss_nodes(edges, 3)
     values = [np.ones(3), np.array([1.0, 0.6, 1.0]), np.ones(3)]
-    assert find_switches(edges, supports, values, 0.0, 1.0, "u") == []
+    assert find_switches(edges, supports, values, 0.0, 1.0, U) == []
 
 
 def test_no_switch_on_a_smooth_interior_control_or_without_bounds() -> None:
     edges = np.linspace(0.0, 1.0, 5)
     supports, values = _sample(lambda t: 0.5 * np.sin(3 * t), edges)
-    assert find_switches(edges, supports, values, -1.0, 1.0, "u") == []
-    assert find_switches(edges, supports, values, -math.inf, 1.0, "u") == []
+    assert find_switches(edges, supports, values, -1.0, 1.0, U) == []
+    assert find_switches(edges, supports, values, -math.inf, 1.0, U) == []
 
 
 def test_mesh_moves_a_near_boundary_and_splits_otherwise() -> None:
@@ -132,10 +135,10 @@ def test_refinement_cuts_at_a_switch_instead_of_raising_its_interval() -> None:
 
 def test_phase_taus_skips_chattering_and_non_bang_bang_when_asked() -> None:
     switches = [
-        Switch(1.0, "u", "bang-bang", 1, -1),
-        Switch(2.0, "u", "jump", -1, 0),
-        Switch(3.0, "u", "kink", 1, 1, chattering=True),
-        Switch(3.5, "u", "kink", 1, 0),
+        Switch(1.0, U, "bang-bang", 1, -1),
+        Switch(2.0, U, "jump", -1, 0),
+        Switch(3.0, U, "kink", 1, 1, chattering=True),
+        Switch(3.5, U, "kink", 1, 0),
     ]
     assert phase_taus(switches, 0, 0.0, 4.0) == [0.25, 0.875]  # not the jump, nor chattering
     assert phase_taus(switches, 0, 0.0, 4.0, bang_bang_only=True) == [0.25]

@@ -59,3 +59,17 @@ def test_guesses_are_the_straight_line_between_fixed_ends() -> None:
     phase = inverse.phases[0]
     guess = phase.state_values(nlp.z0)[0]
     assert np.allclose(guess, 3.0 * (1 - phase.grid.state_tau))
+
+
+def test_the_rows_of_each_user_constraint_are_given_by_its_key() -> None:
+    problem = model()
+    nlp, inverse = transcribe(problem, [Mesh.uniform(4, 3)], scaling=False)
+    by_name = {c.name: c for c in problem.constraints}
+    path, boundary = by_name["c6"], by_name["c7"]  # u**2 <= 1; final(t) + p >= 1
+    # The bounds of initial(x) == 3 and final(x) == 0 are those of x's end nodes: no rows.
+    assert set(inverse.constraint_rows) == {path.key, boundary.key}
+    rows = inverse.constraint_rows[path.key]
+    assert rows.block.taus is not None and rows.block.taus.size == 12
+    assert np.all(nlp.ubg[rows.indices()] == 1.0) and np.all(np.isinf(nlp.lbg[rows.indices()]))
+    row = inverse.constraint_rows[boundary.key].indices().start
+    assert nlp.lbg[row] == 1.0 and np.isinf(nlp.ubg[row])

@@ -10,7 +10,7 @@ a state's arc on a bound is reported by its first and last node on it.
 >>> from judo.interesso.junctions import switches_of
 >>> dop = problem("min_fuel_double_integrator").build(Optimizer(tolerance=None))
 >>> dop.optimize()
->>> sorted({switch.kind for switch in switches_of(dop.problem, dop.solution)})
+>>> sorted({str(switch.kind) for switch in switches_of(dop.problem, dop.solution)})
 ['bang-bang', 'jump']
 """
 
@@ -24,7 +24,13 @@ import numpy as np
 from judo.interesso.switches import find_switches
 from judo.interface.evaluate import evaluate
 from judo.interface.expressions import VariableRef, walk
-from judo.interface.solution import Switch
+from judo.interface.solution import (
+    ConstraintSource,
+    Switch,
+    SwitchKind,
+    SwitchSource,
+    VariableSource,
+)
 
 __all__ = ["ON_BOUND", "on_bound", "switches_of"]
 
@@ -38,8 +44,9 @@ def switches_of(problem, solution) -> list[Switch]:  # noqa: ANN001
     >>> dop = problem("double_integrator_irrational_switch").build(Optimizer(tolerance=None))
     >>> dop.optimize()
     >>> from judo.interesso.junctions import switches_of
-    >>> [(s.kind, round(s.time, 2)) for s in switches_of(dop.problem, dop.solution)]
-    [('bang-bang', 0.22)]
+    >>> switches = switches_of(dop.problem, dop.solution)
+    >>> [(str(s.kind), str(s.source), round(s.time, 2)) for s in switches]
+    [('bang-bang', 'u', 0.22)]
     """
     found: list[Switch] = []
     for phase, variable, trajectory in _on_nodes(problem, solution, problem.controls):
@@ -50,7 +57,7 @@ def switches_of(problem, solution) -> list[Switch]:  # noqa: ANN001
                 trajectory.node_values,
                 variable.lower,
                 variable.upper,
-                variable.name,
+                VariableSource(variable.index, variable.name),
                 phase,
             )
         )
@@ -89,7 +96,8 @@ def _state_arcs(problem, solution) -> list[Switch]:  # noqa: ANN001
             if not math.isfinite(bound):
                 continue
             on = on_bound(values, bound, scale)
-            found.extend(_arcs(on, times, trajectory.edges, variable.name, bound, phase))
+            source = VariableSource(variable.index, variable.name)
+            found.extend(_arcs(on, times, trajectory.edges, source, bound, phase))
     return found
 
 
@@ -104,7 +112,12 @@ def _on_nodes(problem, solution, indices):  # noqa: ANN001, ANN202
 
 
 def _arcs(
-    on: np.ndarray, times: np.ndarray, edges: np.ndarray, name: str, bound: float, phase: int
+    on: np.ndarray,
+    times: np.ndarray,
+    edges: np.ndarray,
+    source: SwitchSource,
+    bound: float,
+    phase: int,
 ) -> list[Switch]:
     """The interior runs of ``on`` (not at a phase end) that cover a whole interval."""
     found = []
@@ -120,8 +133,8 @@ def _arcs(
         if not np.any((edges[:-1] >= entry - 1e-12) & (edges[1:] <= exit_ + 1e-12)):
             continue
         width = exit_ - entry
-        found.append(Switch(entry, name, "arc entry", math.nan, bound, phase, width))
-        found.append(Switch(exit_, name, "arc exit", bound, math.nan, phase, width))
+        found.append(Switch(entry, source, SwitchKind.ARC_ENTRY, math.nan, bound, phase, width))
+        found.append(Switch(exit_, source, SwitchKind.ARC_EXIT, bound, math.nan, phase, width))
     return found
 
 
@@ -131,14 +144,14 @@ def _path_junctions(problem, solution) -> list[Switch]:  # noqa: ANN001
     from the nearest interval wholly off the bound, reach the bound at the junction, where
     the controls kink, as on a mixed constraint's boundary arc), each bound of the constraint
     read as a control's lower bound 0. A constraint is looked at only where its multiplier
-    density (``solution.duals``) is nonzero somewhere: an inactive one has no junctions. A
-    constraint of the states alone is a state constraint: its boundary arc's ends are reported
-    as ``"arc entry"`` and ``"arc exit"``, as a state bound's are."""
+    density (``solution.duals``, by the constraint's key) is nonzero somewhere: an inactive
+    one has no junctions. A constraint of the states alone is a state constraint: its boundary
+    arc's ends are reported as ``"arc entry"`` and ``"arc exit"``, as a state bound's are."""
     found: list[Switch] = []
     duals = getattr(solution, "duals", None) or {}
     controls = {i for phase in range(len(problem.phases)) for i in problem.controls(phase)}
     for constraint in problem.constraints:
-        density = duals.get(constraint.name)
+        density = duals.get(constraint.key)
         if density is None or not hasattr(density, "node_values"):
             continue
         top = max((float(np.max(np.abs(v))) for v in density.node_values if np.size(v)), default=0)
@@ -165,8 +178,9 @@ def _path_junctions(problem, solution) -> list[Switch]:  # noqa: ANN001
             # The upper "bound" twice the largest slack: never taken as reached.
             times = np.concatenate([np.asarray(t, dtype=float) for t in density.supports])
             gaps = np.concatenate(slack)
+            source = ConstraintSource(constraint.key, constraint.name)
             for switch in find_switches(
-                density.edges, density.supports, slack, 0.0, 2 * largest, constraint.name, phase
+                density.edges, density.supports, slack, 0.0, 2 * largest, source, phase
             ):
                 # The constraint's values either side: the bound on the active side, on the
                 # other the largest of its three nodes nearest the junction.
@@ -177,8 +191,6 @@ def _path_junctions(problem, solution) -> list[Switch]:  # noqa: ANN001
                 found.append(
                     dataclasses.replace(
                         switch,
-                        control=f"constraint {constraint.name}",
-                        constraint=True,
                         before=bound + sign * sides[0],
                         after=bound + sign * sides[1],
                     )
@@ -195,8 +207,8 @@ def _constraint_arcs(constraint, density, values, phase: int) -> list[Switch]:  
     for bound in constraint.set.bounds():
         if math.isfinite(bound):
             on = on_bound(flat, bound, scale)
-            arcs = _arcs(on, times, density.edges, f"constraint {constraint.name}", bound, phase)
-            found.extend(dataclasses.replace(arc, constraint=True) for arc in arcs)
+            source = ConstraintSource(constraint.key, constraint.name)
+            found.extend(_arcs(on, times, density.edges, source, bound, phase))
     return found
 
 

@@ -92,7 +92,7 @@ def _path_pins_hold(problem, solved, grid, phase_map) -> bool:  # noqa: ANN001
         if row >= len(path):
             continue
         constraint = problem.constraints[path[row]]
-        density = duals.get(constraint.name)
+        density = duals.get(constraint.key)
         if density is None or not hasattr(density, "node_values"):
             continue
         largest = max(

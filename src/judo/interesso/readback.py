@@ -4,7 +4,8 @@
 Transcription`; these functions map the NLP solver's result back through it, as cvxpy's
 ``invert`` does: the trajectories and statuses (:func:`read_solution`), the costates from the
 multipliers of the method's dynamics rows (:func:`read_costates`) and the duals of the user's
-constraints (:func:`read_duals`).
+constraints (:func:`read_duals`, by each constraint's key: its rows are
+``Transcription.constraint_rows[key]``).
 
 >>> from judo.interesso.readback import read_solution
 >>> from judo.interface.problem import Problem
@@ -26,14 +27,16 @@ constraints (:func:`read_duals`).
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from judo.interesso.methods.base import Method
 from judo.interesso.nlp import NLPResult
 from judo.interesso.solution import PiecewisePolynomial
 from judo.interesso.transcription.ends import state_end
-from judo.interesso.transcription.transcribe import Transcription, constraint_label
-from judo.interface.problem import ConstraintKind, Problem
+from judo.interesso.transcription.transcribe import Transcription
+from judo.interface.problem import Constraint, ConstraintKind, Problem
 from judo.interface.solution import Solution, SolveSummary, Trajectory
 from judo.interface.status import ResultStatus
 
@@ -98,50 +101,69 @@ def read_costates(
 
 def read_duals(
     problem: Problem, transcription: Transcription, result: NLPResult, method: Method
-) -> dict:
-    """The multipliers of the user's constraints, by name, for the objective as minimised
-    (IPOPT's sign: ``L = J + mu g``, so that ``dJ*/d(bound) = -mu``).
+) -> dict[int, Any]:
+    """The multipliers of the user's constraints, by key (``Constraint.key``), for the
+    objective as minimised (IPOPT's sign: ``L = J + mu g``, so that ``dJ*/d(bound) = -mu``).
 
     A boundary constraint's is a number; a path constraint's a trajectory, the density
     ``nu(t_j) = mu_j / (h_k w_j / 2)`` of its node multipliers (``H = L + lambda f + nu c``),
     after collocation only: the residual methods impose path constraints at their Gauss points
     too, where the multipliers share the constraint with the nodes'. A feasibility solve
-    minimises no objective of the user's, so it has no duals.
+    minimises no objective of the user's, so it has no duals. Each constraint's rows are
+    ``transcription.constraint_rows[key]``; a boundary condition of a state's end node is a
+    bound of that node, whose multiplier is the variable's.
     """
-    duals: dict = {}
+    duals: dict[int, Any] = {}
     if not method.prices_objective:
         return duals
     spans = transcription.spans(result.z)
     for constraint in problem.constraints:
-        text = constraint_label(constraint)
         if constraint.kind is ConstraintKind.PATH:
-            if not method.path_duals_at_nodes:
-                continue
-            phase_map = transcription.phases[constraint.phase]  # type: ignore[index]
-            grid = phase_map.grid
-            for block in transcription.rows:
-                if text in block.names and block.taus is not None and block.taus.size > 1:
-                    row, count = block.names.index(text), len(block.names)
-                    mu = result.lam_g[block.start + row : block.stop : count]
-                    t0, tf = spans[constraint.phase]  # type: ignore[index]
-                    density = mu / ((tf - t0) * grid.weights)
-                    duals[constraint.name] = PiecewisePolynomial.for_control(grid, density, t0, tf)
-                    break
+            if method.path_duals_at_nodes:
+                density = _path_dual(constraint, transcription, result, spans)
+                if density is not None:
+                    duals[constraint.key] = density
             continue
         end = state_end(constraint, problem)
         if end is not None:
-            index, node = end
-            for phase_map in transcription.phases:
-                if index in phase_map.states:
-                    row = phase_map.states.index(index)
-                    nodes = np.arange(phase_map.x_slice.start, phase_map.x_slice.stop)
-                    columns = nodes.reshape((len(phase_map.states), -1), order="F")[row]
-                    duals[constraint.name] = float(
-                        result.lam_z[columns[node]] / phase_map.x_scale[row]
-                    )
+            value = _end_dual(end, transcription, result)
+            if value is not None:
+                duals[constraint.key] = value
             continue
-        for block in transcription.rows:
-            if text in block.names and block.taus is None:
-                duals[constraint.name] = float(result.lam_g[block.start + block.names.index(text)])
-                break
+        rows = transcription.constraint_rows.get(constraint.key)
+        if rows is not None and rows.block.taus is None:
+            duals[constraint.key] = float(result.lam_g[rows.indices().start])
     return duals
+
+
+def _path_dual(
+    constraint: Constraint,
+    transcription: Transcription,
+    result: NLPResult,
+    spans: dict[int, tuple[float, float]],
+) -> PiecewisePolynomial | None:
+    """A path constraint's multiplier density on its phase's collocation nodes (None if it has
+    no rows at more than one node)."""
+    rows = transcription.constraint_rows.get(constraint.key)
+    if rows is None or rows.block.taus is None or rows.block.taus.size < 2:
+        return None
+    grid = transcription.phases[constraint.phase].grid  # type: ignore[index]
+    mu = result.lam_g[rows.indices()]
+    t0, tf = spans[constraint.phase]  # type: ignore[index]
+    density = mu / ((tf - t0) * grid.weights)
+    return PiecewisePolynomial.for_control(grid, density, t0, tf)
+
+
+def _end_dual(
+    end: tuple[int, int], transcription: Transcription, result: NLPResult
+) -> float | None:
+    """The multiplier of the bound of a state's end node ``(state index, node)``."""
+    index, node = end
+    value = None
+    for phase_map in transcription.phases:
+        if index in phase_map.states:
+            row = phase_map.states.index(index)
+            nodes = np.arange(phase_map.x_slice.start, phase_map.x_slice.stop)
+            columns = nodes.reshape((len(phase_map.states), -1), order="F")[row]
+            value = float(result.lam_z[columns[node]] / phase_map.x_scale[row])
+    return value

@@ -24,7 +24,7 @@ import numpy as np
 
 from judo.interesso.junctions import on_bound
 from judo.interesso.mesh import Mesh
-from judo.interface.solution import Switch
+from judo.interface.solution import ConstraintSource, Switch, SwitchKind, VariableSource
 
 __all__ = [
     "apart_from_controls",
@@ -107,8 +107,8 @@ def freed(
     switches: Sequence[Switch],
     t0: float,
     tf: float,
-    controls: dict[str, tuple[int, float, float]],
-    paths: dict[str, tuple[int, float, float]] | None = None,
+    controls: dict[int, tuple[int, float, float]],
+    paths: dict[int, tuple[int, float, float]] | None = None,
     kept: Sequence[float] = (),
 ) -> Mesh:
     """The mesh with a free boundary at each switch already on a boundary, and the control
@@ -117,17 +117,18 @@ def freed(
     switch. A boundary held fixed, by contrast, holds the control's jump or kink at itself
     wherever the true switch is; and a boundary made free without the pins lets the NLP put
     the jump between two nodes inside an interval and the boundary where the quadrature
-    profits. ``controls`` gives, by name, each control's row among the phase's controls and its
-    bounds; ``paths``, by the switch's label (``"constraint NAME"``), each path constraint's
-    row among the phase's and its bounds: at a path constraint's kink, the constraint is held
+    profits. ``controls`` gives, by variable index (a :class:`VariableSource`'s ``index``), each
+    control's row among the phase's controls and its bounds; ``paths``, by constraint key (a
+    :class:`ConstraintSource`'s ``key``), each path constraint's row among the phase's and its
+    bounds: at a path constraint's kink, the constraint is held
     at its bound at the nodes of the active side (``Mesh.path_pins``). An interval that holds
     another switch is not pinned, and a boundary at one of ``kept`` is not freed.
 
     >>> from judo.interesso.mesh import Mesh
     >>> from judo.interesso.switch_mesh import freed
-    >>> from judo.interesso.switches import Switch
-    >>> mesh = freed(Mesh((0.0, 0.3, 1.0), (3, 3)), [Switch(0.6, "u", "bang-bang", 1.0, -1.0)],
-    ...              0.0, 2.0, {"u": (0, -1.0, 1.0)})
+    >>> from judo.interface.solution import Switch, VariableSource
+    >>> switch = Switch(0.6, VariableSource(4, "u"), "bang-bang", 1.0, -1.0)
+    >>> mesh = freed(Mesh((0.0, 0.3, 1.0), (3, 3)), [switch], 0.0, 2.0, {4: (0, -1.0, 1.0)})
     >>> mesh.free, mesh.pins
     ((1,), ((0, 0, 1.0, 'nodes'), (1, 0, -1.0, 'nodes')))
     """
@@ -149,24 +150,21 @@ def freed(
         sides = [(b - 1, switch.before, "end"), (b, switch.after, "start")]
         if not all(_alone(edges, k, taus) for k, _, _ in sides):
             continue
-        if switch.constraint:
-            if switch.kind != "kink" or switch.control not in paths:
-                continue
-            row, lower, upper = paths[switch.control]
-            active = [(k, v) for k, v, _ in sides if v in (lower, upper)]
-            if len(active) != 1 or path_pins.get((active[0][0], row), active[0][1]) != active[0][1]:
-                continue
-            free.add(b)
-            path_pins[(active[0][0], row)] = active[0][1]
+        source = switch.source
+        if isinstance(source, ConstraintSource):
+            pin = _path_pin(switch, sides, paths.get(source.key), path_pins)
+            if pin is not None:
+                free.add(b)
+                path_pins[pin[0]] = pin[1]
             continue
-        if switch.control not in controls:
+        if not isinstance(source, VariableSource) or source.index not in controls:
             continue
-        row, lower, upper = controls[switch.control]
+        row, lower, upper = controls[source.index]
         bounds = (lower, upper)
         at_bound = [(k, v) for k, v, _ in sides if v in bounds]
-        if switch.kind == "bang-bang" and len(at_bound) == 2:
+        if switch.kind is SwitchKind.BANG_BANG and len(at_bound) == 2:
             held = [(k, row, v, "nodes") for k, v in at_bound]
-        elif switch.kind == "kink" and len(at_bound) == 1:
+        elif switch.kind is SwitchKind.KINK and len(at_bound) == 1:
             bound = at_bound[0][1]
             held = [
                 (k, row, v, "nodes") if v in bounds else (k, row, bound, part)
@@ -183,6 +181,25 @@ def freed(
     flat = tuple((k, i, v, part) for (k, i), (v, part) in pins.items())
     path_held = tuple((k, i, v) for (k, i), v in path_pins.items())
     return dataclasses.replace(mesh, free=tuple(free), pins=flat, path_pins=path_held)
+
+
+def _path_pin(
+    switch: Switch,
+    sides: list[tuple[int, float, str]],
+    rows: tuple[int, float, float] | None,
+    path_pins: dict[tuple[int, int], float],
+) -> tuple[tuple[int, int], float] | None:
+    """The path pin ``((interval, row), value)`` that holds a path constraint at its bound on
+    the active side of its kink (``rows``: its row among the phase's path constraints and its
+    bounds), or None: not a kink, not a constraint of the phase, not one side active, or that
+    interval already held at another value."""
+    if switch.kind is not SwitchKind.KINK or rows is None:
+        return None
+    row, lower, upper = rows
+    active = [(k, v) for k, v, _ in sides if v in (lower, upper)]
+    if len(active) != 1 or path_pins.get((active[0][0], row), active[0][1]) != active[0][1]:
+        return None
+    return (active[0][0], row), active[0][1]
 
 
 def guarded(
@@ -276,8 +293,8 @@ def phase_taus(
     constraint's kinks with ``junctions`` (see :func:`placeable`).
 
     >>> from judo.interesso.switch_mesh import phase_taus
-    >>> from judo.interface.solution import Switch
-    >>> phase_taus([Switch(1.5, "u", "bang-bang", 1.0, -1.0)], 0, 1.0, 3.0)
+    >>> from judo.interface.solution import Switch, VariableSource
+    >>> phase_taus([Switch(1.5, VariableSource(0, "u"), "bang-bang", 1.0, -1.0)], 0, 1.0, 3.0)
     [0.25]
     """
     if not tf > t0:
@@ -303,10 +320,10 @@ def at_free_boundaries(
 
     >>> from judo.interesso.mesh import Mesh
     >>> from judo.interesso.switch_mesh import at_free_boundaries
-    >>> from judo.interface.solution import Switch
+    >>> from judo.interface.solution import Switch, VariableSource
     >>> mesh = Mesh((0.0, 0.5, 1.0), (3, 3), free=(1,))
-    >>> [s.time for s in at_free_boundaries([Switch(0.998, "u", "kink", 1.0, 0.9)], mesh,
-    ...                                      0, 0.0, 2.0)]
+    >>> kink = Switch(0.998, VariableSource(0, "u"), "kink", 1.0, 0.9)
+    >>> [s.time for s in at_free_boundaries([kink], mesh, 0, 0.0, 2.0)]
     [1.0]
     """
     if not tf > t0 or not mesh.free:
@@ -335,9 +352,9 @@ def apart_from_controls(
 
     >>> from judo.interesso.mesh import Mesh
     >>> from judo.interesso.switch_mesh import apart_from_controls
-    >>> from judo.interface.solution import Switch
-    >>> switches = [Switch(0.51, "u", "bang-bang", 1.0, 0.0),
-    ...             Switch(0.52, "constraint c", "kink", 0.0, -1.0, constraint=True)]
+    >>> from judo.interface.solution import ConstraintSource, Switch, VariableSource
+    >>> switches = [Switch(0.51, VariableSource(0, "u"), "bang-bang", 1.0, 0.0),
+    ...             Switch(0.52, ConstraintSource(1, "c"), "kink", 0.0, -1.0)]
     >>> [s.control for s in apart_from_controls(switches, Mesh.uniform(4, 3), 0.0, 1.0)]
     ['u']
     """
@@ -368,9 +385,10 @@ def placeable(
     error then wandered between 2.6e-5 and 4e-4 over ten refinements (unplaced: 9.3e-5).
 
     >>> from judo.interesso.switch_mesh import placeable
-    >>> from judo.interface.solution import Switch
-    >>> switches = [Switch(1.5, "u", "jump", 1.0, 0.2), Switch(2.0, "u", "kink", 1.0, 0.8)]
-    >>> [switch.kind for switch in placeable(switches, 0)]  # a jump is reported, not placed
+    >>> from judo.interface.solution import Switch, VariableSource
+    >>> u = VariableSource(0, "u")
+    >>> switches = [Switch(1.5, u, "jump", 1.0, 0.2), Switch(2.0, u, "kink", 1.0, 0.8)]
+    >>> [str(switch.kind) for switch in placeable(switches, 0)]  # a jump is reported, not placed
     ['kink']
     """
     return [
@@ -378,10 +396,9 @@ def placeable(
         for s in switches
         if s.phase == phase
         and not s.chattering
-        and (not s.constraint or (junctions and s.kind == "kink"))
-        and s.kind != "jump"
-        and (s.kind == "bang-bang" or not bang_bang_only)
-        and s.kind not in ("arc entry", "arc exit")
+        and (not s.constraint or (junctions and s.kind is SwitchKind.KINK))
+        and s.kind not in (SwitchKind.JUMP, SwitchKind.ARC_ENTRY, SwitchKind.ARC_EXIT)
+        and (s.kind is SwitchKind.BANG_BANG or not bang_bang_only)
     ]
 
 

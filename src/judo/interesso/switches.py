@@ -17,9 +17,10 @@ time is estimated in the interval(s) that hold the transition:
   control's polynomial on ``[a, b]`` (the state increment the dynamics see, exact for a control
   entering linearly); iterated on successive meshes, the boundary at ``t_s`` leaves a smaller
   transition interval each time;
-- a bound meeting an interior arc (``"junction"``): where the interior arc's polynomial,
-  continued from its nearest interval that is wholly interior, reaches the bound (a kink of a
-  continuous control); if it does not reach it there (a jump, as into a singular arc), the
+- a bound meeting an interior arc (a junction): where the interior arc's polynomial,
+  continued from its nearest interval that is wholly interior, reaches the bound (a
+  ``"kink"`` of a continuous control); if it does not reach it there (a ``"jump"``, as into a
+  singular arc), the
   same integral match with the continued arc in place of ``u_b``.
 
 >>> from judo.interesso.mesh import Mesh
@@ -29,9 +30,10 @@ time is estimated in the interval(s) that hold the transition:
 >>> edges = np.array([0.0, 1.0, 2.0, 3.0])
 >>> supports = [np.array([0.0, 0.5, 1.0]), np.array([1.0, 1.5, 2.0]), np.array([2.0, 2.5, 3.0])]
 >>> values = [np.ones(3), np.array([1.0, 0.0, -1.0]), -np.ones(3)]
->>> switch, = find_switches(edges, supports, values, -1.0, 1.0, "u")
->>> switch.kind, switch.control, round(switch.time, 12)
-('bang-bang', 'u', 1.5)
+>>> from judo.interface.solution import VariableSource
+>>> switch, = find_switches(edges, supports, values, -1.0, 1.0, VariableSource(0, "u"))
+>>> str(switch.kind), switch.source, round(switch.time, 12)
+('bang-bang', VariableSource(index=0, name='u'), 1.5)
 >>> mesh_with_switches(Mesh.uniform(3, 3), [switch.time / 3]).boundaries
 (0.0, 0.3333333333333333, 0.5, 0.6666666666666666, 1.0)
 """
@@ -44,7 +46,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from judo.interesso.points import barycentric_weights
-from judo.interface.solution import Switch
+from judo.interface.solution import Switch, SwitchKind, SwitchSource
 
 __all__ = ["Switch", "chattering", "find_switches", "total_variation"]
 
@@ -97,7 +99,7 @@ def find_switches(
     values: Sequence[np.ndarray],
     lower: float,
     upper: float,
-    control: str,
+    source: SwitchSource,
     phase: int = 0,
 ) -> list[Switch]:
     """The switches of one control, from its polynomial on each interval.
@@ -107,7 +109,8 @@ def find_switches(
         supports: per interval, the times of the control's nodes.
         values: per interval, the control's values there.
         lower, upper: the control's bounds (no switch is looked for unless both are finite).
-        control: its name, for the record.
+        source: what the values are of (a control, or a path constraint's slack), for the
+            record.
 
     A transition that spans more than two intervals (a bound left gradually) is not a switch
     this looks for.
@@ -116,7 +119,9 @@ def find_switches(
     >>> from judo.interesso.switches import find_switches
     >>> edges = np.array([0.0, 1.0, 2.0])
     >>> supports = [np.array([0.2, 0.8]), np.array([1.2, 1.8])]
-    >>> round(find_switches(edges, supports, [np.zeros(2), np.ones(2)], 0.0, 1.0, "u")[0].time, 12)
+    >>> from judo.interface.solution import VariableSource
+    >>> u = VariableSource(0, "u")
+    >>> round(find_switches(edges, supports, [np.zeros(2), np.ones(2)], 0.0, 1.0, u)[0].time, 12)
     1.0
     """
     if not (math.isfinite(lower) and math.isfinite(upper)) or upper <= lower:
@@ -150,7 +155,7 @@ def find_switches(
             k = j  # no other arc after it, or a brief departure from the bound and back
             continue
         switch = _estimate(
-            edges, supports, values, lower, upper, control, phase, k, j, bound, kinds[j]
+            edges, supports, values, lower, upper, source, phase, k, j, bound, kinds[j]
         )
         if switch is not None:
             found.append(switch)
@@ -176,7 +181,7 @@ def find_switches(
             [v[::-1] for v in values[::-1]],
             lower,
             upper,
-            control,
+            source,
             phase,
             intervals - 1 - k,
             intervals - 1 - j,
@@ -187,7 +192,7 @@ def find_switches(
             found.append(
                 Switch(
                     -reversed_switch.time,
-                    control,
+                    source,
                     reversed_switch.kind,
                     reversed_switch.after,
                     reversed_switch.before,
@@ -206,7 +211,7 @@ def _estimate(
     values: Sequence[np.ndarray],
     lower: float,
     upper: float,
-    control: str,
+    source: SwitchSource,
     phase: int,
     k: int,
     j: int,
@@ -228,7 +233,13 @@ def _estimate(
         share = (area - value_b * (last - first)) / (value_a - value_b)
         time = first + min(max(share, 0.0), last - first)
         return Switch(
-            time, control, "bang-bang", value_a, value_b, phase, float(edges[j] - edges[k + 1])
+            time,
+            source,
+            SwitchKind.BANG_BANG,
+            value_a,
+            value_b,
+            phase,
+            float(edges[j] - edges[k + 1]),
         )
     # An interior arc follows: continued back over the mixed intervals and interval k, and a
     # little into interval j, by the quadratic through its nodes nearest the junction (a
@@ -270,9 +281,9 @@ def _estimate(
             kinked = value_a * (time - first) + _integral(support, arc, time, last)
         if abs(kinked - area) > KINK * (upper - lower) * (last - first):
             time = math.nan
-    kind = "kink"
+    kind = SwitchKind.KINK
     if math.isnan(time):
-        kind = "jump"
+        kind = SwitchKind.JUMP
         # A jump onto the arc: value_a, then the arc, with the integral of the control. The
         # arc is continued back by the straight line that fits its nodes best (its polynomial
         # continued would wander, and a singular arc's nodes may chatter).
@@ -315,7 +326,7 @@ def _estimate(
     nodes = np.concatenate([np.asarray(v, dtype=float) for v in later])
     return Switch(
         time,
-        control,
+        source,
         kind,
         value_a,
         after,

@@ -19,8 +19,9 @@ layer.
 
 from __future__ import annotations
 
+import itertools
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from enum import Enum
 from typing import Union
@@ -121,6 +122,10 @@ class DynamicEquation:
     rhs: Expression
 
 
+# The keys of constraints made without a model: negative, so that they never meet a model's.
+_UNMODELLED_KEYS: Iterator[int] = itertools.count(-2, -1)
+
+
 class ConstraintKind(Enum):
     """Where a constraint holds: along a whole phase, or between boundary values.
 
@@ -142,6 +147,14 @@ class Constraint:
     >>> c = Constraint(Constant(0.0), LessThan(1.0), ConstraintKind.BOUNDARY, None, "c1")
     >>> c.set.bounds()
     (-inf, 1.0)
+
+    ``key`` is its identity: the rows, the dual and the junctions of a solve are found by it.
+    A model numbers its constraints 1, 2, ... (never reusing a number); a constraint made
+    without one is given a negative key of its own, unique in the process.
+
+    >>> other = Constraint(Constant(0.0), LessThan(1.0), ConstraintKind.BOUNDARY, None, "c1")
+    >>> c.key < 0 and other.key < 0 and c.key != other.key
+    True
     """
 
     function: Expression
@@ -149,7 +162,7 @@ class Constraint:
     kind: ConstraintKind
     phase: int | None
     name: str
-    key: int = -1  # its identity in the model that made it (unique there, never reused)
+    key: int = field(default_factory=lambda: next(_UNMODELLED_KEYS))
 
 
 class ObjectiveSense(Enum):

@@ -20,7 +20,8 @@ import math
 from abc import ABC, abstractmethod
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, NamedTuple, overload
+from enum import Enum
+from typing import Any, NamedTuple, TypeAlias, overload
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -32,7 +33,11 @@ __all__ = [
     "IntervalErrors",
     "MeshRecord",
     "RefinementStep",
+    "ConstraintSource",
     "Switch",
+    "SwitchKind",
+    "SwitchSource",
+    "VariableSource",
     "Solution",
     "SolveSummary",
     "Trajectory",
@@ -263,15 +268,97 @@ class IntervalErrors(NamedTuple):
         return self.names[column], int(interval), float(self.table[interval, column])
 
 
+class SwitchKind(str, Enum):
+    """What happens to a control (or to a path constraint, or a state) at a :class:`Switch`.
+
+    Each member's value is how it prints (``str(kind)``, and in ``"switch ..."`` notes); a
+    member equals its value (``SwitchKind.KINK == "kink"``).
+
+    >>> from judo.interface.solution import SwitchKind
+    >>> str(SwitchKind.BANG_BANG), SwitchKind("arc entry") is SwitchKind.ARC_ENTRY
+    ('bang-bang', True)
+    """
+
+    BANG_BANG = "bang-bang"
+    """The control jumps from one of its bounds to the other."""
+
+    KINK = "kink"
+    """A junction: a bound meets an interior arc (the entry or exit of a singular or
+    unconstrained arc) and the control is continuous there, its slope jumps. A path
+    constraint's kink is where it becomes active or inactive."""
+
+    JUMP = "jump"
+    """A junction at which the control jumps from a bound onto an interior arc (or off it):
+    reported, never put on the mesh."""
+
+    ARC_ENTRY = "arc entry"
+    """The first node of a state's (or a state constraint's) arc on its bound: reported, never
+    put on the mesh."""
+
+    ARC_EXIT = "arc exit"
+    """The last node of a state's (or a state constraint's) arc on its bound: reported, never
+    put on the mesh."""
+
+    def __str__(self) -> str:
+        return str(self.value)
+
+    def __format__(self, spec: str) -> str:
+        return format(str(self.value), spec)
+
+
+@dataclass(frozen=True)
+class VariableSource:
+    """The variable a :class:`Switch` was found in: a control (its switches and junctions) or a
+    state (its arcs on a bound), by its index in ``Problem.variables``; ``name`` is for
+    messages.
+
+    >>> from judo.interface.solution import VariableSource
+    >>> print(VariableSource(1, "u"))
+    u
+    """
+
+    index: int
+    name: str
+
+    def __str__(self) -> str:
+        return self.name
+
+
+@dataclass(frozen=True)
+class ConstraintSource:
+    """The path constraint a :class:`Switch` was found in (a junction of it), by its key
+    (``Constraint.key``); ``name`` is for messages.
+
+    >>> from judo.interface.solution import ConstraintSource
+    >>> print(ConstraintSource(3, "c3"))
+    constraint c3
+    """
+
+    key: int
+    name: str
+
+    def __str__(self) -> str:
+        return f"constraint {self.name}"
+
+
+SwitchSource: TypeAlias = VariableSource | ConstraintSource
+"""What a :class:`Switch` was found in."""
+
+
 @dataclass(frozen=True)
 class Switch:
-    """A time at which a control jumps or kinks.
+    """A time at which a control jumps or kinks (or a path constraint or a state meets or
+    leaves its bound).
 
     Attributes:
         time: the estimated switch time (physical).
-        control: the control's name.
-        kind: ``"bang-bang"`` (from one bound to the other) or ``"junction"`` (a bound meets
-            an interior arc: the entry or exit of a singular or unconstrained arc).
+        source: what it was found in: a :class:`VariableSource` (a control, or a state's arc
+            on a bound) or a :class:`ConstraintSource` (a path constraint's junction, found on
+            its multiplier: reported, and put on the mesh only as a free boundary; measured:
+            on min_fuel_double_integrator, ``up + um <= 1`` has junctions at the switches, and
+            their estimates, a little off those of the controls, put extra boundaries beside
+            them; on rayleigh_mixed the placement did not meet the tolerance either).
+        kind: a :class:`SwitchKind` (a string, ``"bang-bang"``, is read as its member).
         before: the control's value just before (a bound, or the interior arc's).
         after: the control's value just after.
         phase: the phase's index.
@@ -280,30 +367,53 @@ class Switch:
         chattering: the interior arc's nodes chatter
             (:func:`judo.interesso.switches.chattering`), which makes the estimate
             unreliable: such a switch is reported, not put on the mesh.
-        constraint: a path constraint's junction (``control`` names the constraint), found
-            on its multiplier: reported, not put on the mesh (measured: on
-            min_fuel_double_integrator, ``up + um <= 1`` has junctions at the switches, and
-            their estimates, a little off those of the controls, put extra boundaries beside
-            them; on rayleigh_mixed the placement did not meet the tolerance either).
 
-    >>> from judo.interface.solution import Switch
-    >>> print(Switch(1.2247, "u", "bang-bang", 1.0, -1.0))
+    ``control`` (the source as printed) and ``constraint`` (whether the source is a path
+    constraint) are read from ``source``.
+
+    >>> from judo.interface.solution import Switch, SwitchKind, VariableSource
+    >>> switch = Switch(1.2247, VariableSource(1, "u"), SwitchKind.BANG_BANG, 1.0, -1.0)
+    >>> print(switch)
     u: bang-bang 1 -> -1 at t = 1.2247
+    >>> switch.control, switch.constraint
+    ('u', False)
     """
 
     time: float
-    control: str
-    kind: str
+    source: SwitchSource
+    kind: SwitchKind
     before: float
     after: float
     phase: int = 0
     width: float = math.nan
     chattering: bool = False
-    constraint: bool = False
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "kind", SwitchKind(self.kind))
+
+    @property
+    def control(self) -> str:
+        """The source as printed: a variable's name, or ``"constraint NAME"`` (for messages).
+
+        >>> from judo.interface.solution import ConstraintSource, Switch
+        >>> Switch(0.5, ConstraintSource(2, "c"), "kink", 0.0, -1.0).control
+        'constraint c'
+        """
+        return str(self.source)
+
+    @property
+    def constraint(self) -> bool:
+        """Whether the switch is a path constraint's junction.
+
+        >>> from judo.interface.solution import ConstraintSource, Switch
+        >>> Switch(0.5, ConstraintSource(2, "c"), "kink", 0.0, -1.0).constraint
+        True
+        """
+        return isinstance(self.source, ConstraintSource)
 
     def __str__(self) -> str:
         text = (
-            f"{self.control}: {self.kind} {self.before:.4g} -> {self.after:.4g} at "
+            f"{self.source}: {self.kind} {self.before:.4g} -> {self.after:.4g} at "
             f"t = {self.time:.10g}"
         )
         return text + (" (onto a chattering arc: not placed)" if self.chattering else "")
@@ -557,7 +667,8 @@ class Solution:
     summary: SolveSummary = field(default_factory=SolveSummary)
     accuracy: Accuracy | None = None
     costates: dict[int, Trajectory] = field(default_factory=dict)  # by state index
-    duals: dict[str, Any] = field(default_factory=dict)  # by constraint name: number or Trajectory
+    # The duals by constraint key (Constraint.key): a number, or a Trajectory for a path one.
+    duals: dict[int, Any] = field(default_factory=dict)
     switches: list[Switch] = field(default_factory=list)  # found in the controls, by time
 
     def __post_init__(self) -> None:

@@ -132,14 +132,14 @@ def dual(solved: Solved, constraint: ConstraintRef) -> Any:
     if is_array(constraint):
         return map_elements(lambda c: dual(solved, c), constraint)  # type: ignore[arg-type]
     position = constraint_position(solved.problem, constraint, solved.owner, "dual")
-    name = solved.problem.constraints[position].name
-    if name not in solved.solution.duals:
+    data = solved.problem.constraints[position]  # the solution's duals are by its key
+    if data.key not in solved.solution.duals:
         raise UnsupportedError(
-            f"dual({name}): this solve has no multiplier for it (path "
+            f"dual({data.name}): this solve has no multiplier for it (path "
             "constraints' come from collocation only, and a feasibility solve has none); "
             "solve with interesso.Optimizer(method=Collocation())"
         )
-    return solved.solution.duals[name]
+    return solved.solution.duals[data.key]
 
 
 def value(solved: Solved, expression: ExpressionLike | np.ndarray) -> Any:

@@ -23,7 +23,7 @@ import numpy as np
 from judo.interesso.compile import PhaseFunctions
 from judo.interesso.grid import Grid
 from judo.interesso.mesh import Mesh
-from judo.interesso.transcription.rows import RowBlock
+from judo.interesso.transcription.rows import ConstraintRows, RowBlock
 from judo.interface.problem import ObjectiveSense
 
 __all__ = ["NLP", "PhaseMap", "Transcription"]
@@ -182,6 +182,10 @@ class Transcription:
     sense: ObjectiveSense
     rows: list[RowBlock] = field(default_factory=list)  # what each constraint row is
     columns: list[RowBlock] = field(default_factory=list)  # what each variable is
+    # The rows each user constraint's dual is read from, by Constraint.key (a boundary
+    # constraint's row; a path constraint's rows at the collocation nodes; none for a bound
+    # of a state's end node, which is a variable bound).
+    constraint_rows: dict[int, ConstraintRows] = field(default_factory=dict)
     integrals: list = field(default_factory=list)  # the problem's Integral nodes, in NLP order
     objective_of_integrals: casadi.Function | None = None  # (each column block, I) -> objective
 

@@ -19,7 +19,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-__all__ = ["Label", "RowBlock", "Violation", "locate"]
+__all__ = ["ConstraintRows", "Label", "RowBlock", "Violation", "locate"]
 
 
 @dataclass(frozen=True)
@@ -51,6 +51,27 @@ class RowBlock:
         column = min(offset // len(self.names), self.taus.size - 1)
         t0, tf = spans[self.phase]
         return name, float(t0 + (tf - t0) * self.taus[column])
+
+
+@dataclass(frozen=True)
+class ConstraintRows:
+    """Where one of the user's constraints is in the NLP: row ``row`` of ``block``'s names, in
+    each of its columns (a boundary constraint's one row, a path constraint's rows at the
+    nodes). The transcription gives these by the constraint's key (``Constraint.key``), so
+    that the solver's multipliers are read back by identity, not by the label of the row.
+
+    >>> from judo.interesso.transcription.rows import ConstraintRows, RowBlock
+    >>> rows = ConstraintRows(RowBlock(10, 16, ("constraint a", "constraint b")), 1)
+    >>> list(range(16)[rows.indices()])
+    [11, 13, 15]
+    """
+
+    block: RowBlock
+    row: int
+
+    def indices(self) -> slice:
+        """The constraint's rows of the NLP (a strided slice of the block's)."""
+        return slice(self.block.start + self.row, self.block.stop, len(self.block.names))
 
 
 @dataclass(frozen=True)

@@ -31,7 +31,7 @@ from judo.interesso.points import Points, Radau
 from judo.interesso.starts import node_guess, phase_time_guess, time_scale, variable_scale
 from judo.interesso.transcription.ends import ends, state_end, values_at
 from judo.interesso.transcription.mapping import NLP, PhaseMap, Transcription, _Bounds
-from judo.interesso.transcription.rows import Label, RowBlock
+from judo.interesso.transcription.rows import ConstraintRows, Label, RowBlock
 from judo.interesso.transcription.switch_points import (
     control_joins,
     guard_rows,
@@ -138,6 +138,14 @@ class _Builder:
         self.row_blocks: list[RowBlock] = []
         self.phase_data = linked_time_guesses(problem)  # free times guessed through linkages
         self.columns: list[RowBlock] = []
+        self.constraint_rows: dict[int, ConstraintRows] = {}  # by Constraint.key
+
+    def _keyed(self, positions: list[int]) -> None:
+        """Record the last block of rows as the constraints at ``positions`` (of
+        ``problem.constraints``), one row of the block each, by their keys."""
+        block, constraints = self.row_blocks[-1], self.problem.constraints
+        for row, position in enumerate(positions):
+            self.constraint_rows[constraints[position].key] = ConstraintRows(block, row)
 
     def _new(
         self,
@@ -306,7 +314,7 @@ class _Builder:
                 slice(first, self.rows) if imposed.dynamics_rows is None else imposed.dynamics_rows
             )
             phase_map.method_variables = slice(variables, self.count)
-        self._add_path_constraints(limits, path, nodes, grid, phase)
+        self._add_path_constraints(limits, path, nodes, grid, phase, functions.path)
         self._add_control_joins(grid, U, phase)
         self._add_guards(grid, X, states, x_scale, phase)
         self._add_end_constraints(phase, grid, functions, limits, X, t0, tf, p)
@@ -440,8 +448,16 @@ class _Builder:
                 )
 
     def _add_path_constraints(
-        self, limits: PhaseLimits, values: casadi.MX, nodes: int, grid: Grid, phase: int
+        self,
+        limits: PhaseLimits,
+        values: casadi.MX,
+        nodes: int,
+        grid: Grid,
+        phase: int,
+        positions: list[int],
     ) -> None:
+        """The path constraints (at ``positions`` of ``problem.constraints``) at the
+        collocation nodes, recorded by their keys."""
         if not limits.path_names:
             return
         lower, upper = (np.repeat(b[:, None], nodes, axis=1) for b in limits.path)
@@ -450,6 +466,7 @@ class _Builder:
                 columns = slice(*grid.collocation_slices[k])
                 lower[row, columns] = upper[row, columns] = value
         self._constrain(values, lower, upper, Label(limits.path_names, grid.collocation_tau, phase))
+        self._keyed(positions)
 
     def _add_end_constraints(
         self,
@@ -525,6 +542,7 @@ class _Builder:
                 constraint_label(self.problem.constraints[positions[row]]) for row in keep
             )
             self._constrain(values[keep], np.array(lower), np.array(upper), Label(names))
+            self._keyed([positions[row] for row in keep])
 
     def add_objective_bound(self, excess: casadi.MX) -> None:
         """Constrain the (scaled) excess of the objective over a bound to be at most zero."""
@@ -571,11 +589,13 @@ class _Builder:
             self.problem.objective.sense,
             self.row_blocks,
             self.columns,
+            self.constraint_rows,
         )
 
 
 def constraint_label(constraint: Constraint) -> str:
-    """How a constraint is named in messages: ``constraint c3: `x <= 1.0```.
+    """How a constraint is named in messages: ``constraint c3: `x <= 1.0``` (for messages
+    only: its rows are found by its key, ``Transcription.constraint_rows``).
 
     >>> from judo.interesso.transcription.transcribe import constraint_label
     >>> from judo.interface import Constraint, ConstraintKind
