@@ -138,43 +138,14 @@ def find_switches(
         if kinds[m] == 0 and kinds[m - 1] in (-1, 1) and kinds[m + 1] == -kinds[m - 1]:
             kinds[m] = MIXED
     found: list[Switch] = []
-    k = 0
-    while k < intervals:
-        if kinds[k] not in (-1, 1):
-            k += 1
-            continue
-        bound = kinds[k]
-        # The run of intervals at this bound ends at interval k.
-        while k + 1 < intervals and kinds[k + 1] == bound:
-            k += 1
-        # Mixed intervals after it (at most two), then the next interval of one kind.
-        j = k + 1
-        while j < intervals and kinds[j] == MIXED and j - k <= 2:
-            j += 1
-        if j >= intervals or kinds[j] == MIXED or kinds[j] == bound:
-            k = j  # no other arc after it, or a brief departure from the bound and back
-            continue
+    for k, j in _leaving_bounds(kinds):
         switch = _estimate(
-            edges, supports, values, lower, upper, source, phase, k, j, bound, kinds[j]
+            edges, supports, values, lower, upper, source, phase, k, j, kinds[k], kinds[j]
         )
         if switch is not None:
             found.append(switch)
-        k = j
     # Transitions from an interior arc onto a bound: the same, read backwards in time.
-    k = intervals - 1
-    while k >= 0:
-        if kinds[k] not in (-1, 1):
-            k -= 1
-            continue
-        bound = kinds[k]
-        while k - 1 >= 0 and kinds[k - 1] == bound:
-            k -= 1
-        j = k - 1
-        while j >= 0 and kinds[j] == MIXED and k - j <= 2:
-            j -= 1
-        if j < 0 or kinds[j] != 0:
-            k = j
-            continue
+    for k, j in _leaving_bounds(kinds[::-1], onto_arcs_only=True):
         reversed_switch = _estimate(
             -edges[::-1],
             [-s[::-1] for s in supports[::-1]],
@@ -183,9 +154,9 @@ def find_switches(
             upper,
             source,
             phase,
-            intervals - 1 - k,
-            intervals - 1 - j,
-            bound,
+            k,
+            j,
+            kinds[intervals - 1 - k],
             0,
         )
         if reversed_switch is not None:
@@ -201,8 +172,39 @@ def find_switches(
                     reversed_switch.chattering,
                 )
             )
-        k = j
     return sorted(found, key=lambda s: s.time)
+
+
+def _leaving_bounds(kinds: list[int], onto_arcs_only: bool = False) -> list[tuple[int, int]]:
+    """The pairs ``(k, j)`` of intervals, in the order of ``kinds`` (each interval's label:
+    -1 or 1 at a bound, 0 between, ``MIXED``), where a run at a bound ends at k and, after at
+    most two mixed intervals, interval j is at the other bound or between (between only, with
+    ``onto_arcs_only``).
+
+    >>> from judo.interesso.switches import MIXED, _leaving_bounds
+    >>> _leaving_bounds([1, 1, MIXED, -1, -1, 0])
+    [(1, 3), (4, 5)]
+    """
+    intervals, pairs = len(kinds), []
+    k = 0
+    while k < intervals:
+        if kinds[k] not in (-1, 1):
+            k += 1
+            continue
+        bound = kinds[k]
+        # The run of intervals at this bound ends at interval k.
+        while k + 1 < intervals and kinds[k + 1] == bound:
+            k += 1
+        # Mixed intervals after it (at most two), then the next interval of one kind.
+        j = k + 1
+        while j < intervals and kinds[j] == MIXED and j - k <= 2:
+            j += 1
+        following = kinds[j] if j < intervals else MIXED
+        # No other arc after it, or a brief departure from the bound and back: none.
+        if following != MIXED and following != bound and (following == 0 or not onto_arcs_only):
+            pairs.append((k, j))
+        k = j
+    return pairs
 
 
 def _estimate(
@@ -249,75 +251,12 @@ def _estimate(
     near = min(support.size, 4)
     order = min(2, near - 1)
     fit = np.polyfit(support[:near], arc[:near], order) if order >= 0 else np.array([value_a])
-
-    def continued_integral(lo: float, hi: float) -> float:
-        antiderivative = np.polyint(fit)
-        return float(np.polyval(antiderivative, hi) - np.polyval(antiderivative, lo))
-
-    grid = np.linspace(first, start + 0.5 * (last - start), 401)
-    continued = np.polyval(fit, grid) - value_a
-    crossing = np.nonzero(np.sign(continued[:-1]) != np.sign(continued[1:]))[0]
-    time = math.nan
-    if crossing.size:
-        # A kink: the arc reaches the bound; the last crossing (the nearest to the arc).
-        i = int(crossing[-1])
-        lo, hi = grid[i], grid[i + 1]
-        for _ in range(60):
-            mid = 0.5 * (lo + hi)
-            if np.sign(np.polyval(fit, mid) - value_a) == np.sign(continued[i]):
-                lo = mid
-            else:
-                hi = mid
-        time = 0.5 * (lo + hi)
-        # A kink only if the bound, then the continued arc, has the control's integral (a
-        # singular arc's entry may have a continuation that bends onto the bound anyway).
-        if time < start:
-            kinked = (
-                value_a * (time - first)
-                + continued_integral(time, start)
-                + _integral(support, arc, start, last)
-            )
-        else:
-            kinked = value_a * (time - first) + _integral(support, arc, time, last)
-        if abs(kinked - area) > KINK * (upper - lower) * (last - first):
-            time = math.nan
+    ends = (first, start, last)
+    time = _kink_time(fit, support, arc, value_a, ends, area, upper - lower)
     kind = SwitchKind.KINK
     if math.isnan(time):
         kind = SwitchKind.JUMP
-        # A jump onto the arc: value_a, then the arc, with the integral of the control. The
-        # arc is continued back by the straight line that fits its nodes best (its polynomial
-        # continued would wander, and a singular arc's nodes may chatter).
-        # The fit takes the next interval too: the first one after a jump may ring.
-        times = np.concatenate([np.asarray(t, dtype=float) for t in supports[j : j + 2]])
-        nodes = np.concatenate([np.asarray(v, dtype=float) for v in values[j : j + 2]])
-        slope, offset = np.polyfit(times, nodes, 1) if times.size > 1 else (0.0, nodes[0])
-
-        def line_integral(lo: float, hi: float) -> float:
-            return float(0.5 * slope * (hi**2 - lo**2) + offset * (hi - lo))
-
-        def mismatch(ts: float) -> float:
-            if ts >= start:
-                return value_a * (ts - first) + _integral(support, arc, ts, last) - area
-            return (
-                value_a * (ts - first)
-                + line_integral(ts, start)
-                + _integral(support, arc, start, last)
-                - area
-            )
-
-        lo, hi = first, last
-        f_lo, f_hi = mismatch(lo), mismatch(hi)
-        if f_lo * f_hi > 0:
-            time = lo if abs(f_lo) < abs(f_hi) else hi
-        else:
-            for _ in range(60):
-                mid = 0.5 * (lo + hi)
-                f_mid = mismatch(mid)
-                if f_mid * f_lo > 0:
-                    lo, f_lo = mid, f_mid
-                else:
-                    hi = mid
-            time = 0.5 * (lo + hi)
+        time = _jump_time(supports[j : j + 2], values[j : j + 2], value_a, ends, area)
     after = float(_polynomial(support, arc, np.array([time]))[0])
     after = min(max(after, lower), upper)
     # Chattering along the arc, past the interval next to the jump (which may ring until the
@@ -334,6 +273,101 @@ def _estimate(
         float(edges[j] - edges[k + 1]),
         chattering(nodes, lower, upper, 4),
     )
+
+
+def _kink_time(
+    fit: np.ndarray,
+    support: np.ndarray,
+    arc: np.ndarray,
+    value_a: float,
+    ends: tuple[float, float, float],
+    area: float,
+    spread: float,
+) -> float:
+    """Where the interior arc (its interval's nodes ``support``, values ``arc``), continued
+    back by the polynomial ``fit``, reaches the bound ``value_a`` (the last crossing, the
+    nearest to the arc), if the bound then the continued arc have the control's integral
+    ``area`` over ``ends`` (the span's first time, the arc's interval's start, the span's last
+    time) to ``KINK`` of ``spread`` (the bounds' range) times the span; else NaN: a jump."""
+    first, start, last = ends
+
+    def continued_integral(lo: float, hi: float) -> float:
+        antiderivative = np.polyint(fit)
+        return float(np.polyval(antiderivative, hi) - np.polyval(antiderivative, lo))
+
+    grid = np.linspace(first, start + 0.5 * (last - start), 401)
+    continued = np.polyval(fit, grid) - value_a
+    crossing = np.nonzero(np.sign(continued[:-1]) != np.sign(continued[1:]))[0]
+    if not crossing.size:
+        return math.nan
+    i = int(crossing[-1])
+    lo, hi = grid[i], grid[i + 1]
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        if np.sign(np.polyval(fit, mid) - value_a) == np.sign(continued[i]):
+            lo = mid
+        else:
+            hi = mid
+    time = 0.5 * (lo + hi)
+    # A kink only if the bound, then the continued arc, has the control's integral (a
+    # singular arc's entry may have a continuation that bends onto the bound anyway).
+    if time < start:
+        kinked = (
+            value_a * (time - first)
+            + continued_integral(time, start)
+            + _integral(support, arc, start, last)
+        )
+    else:
+        kinked = value_a * (time - first) + _integral(support, arc, time, last)
+    if abs(kinked - area) > KINK * spread * (last - first):
+        return math.nan
+    return float(time)
+
+
+def _jump_time(
+    supports: Sequence[np.ndarray],
+    values: Sequence[np.ndarray],
+    value_a: float,
+    ends: tuple[float, float, float],
+    area: float,
+) -> float:
+    """The time of a jump from the bound ``value_a`` onto the arc, whose first intervals
+    (one or two) are ``supports`` and ``values``: the bound, then the arc, have the control's
+    integral ``area`` over ``ends`` (as :func:`_kink_time`'s). The arc is continued back by
+    the straight line that fits its nodes best (its polynomial continued would wander, and a
+    singular arc's nodes may chatter); the fit takes the next interval too: the first one
+    after a jump may ring."""
+    first, start, last = ends
+    support, arc = supports[0], np.asarray(values[0], dtype=float)
+    times = np.concatenate([np.asarray(t, dtype=float) for t in supports])
+    nodes = np.concatenate([np.asarray(v, dtype=float) for v in values])
+    slope, offset = np.polyfit(times, nodes, 1) if times.size > 1 else (0.0, nodes[0])
+
+    def line_integral(lo: float, hi: float) -> float:
+        return float(0.5 * slope * (hi**2 - lo**2) + offset * (hi - lo))
+
+    def mismatch(ts: float) -> float:
+        if ts >= start:
+            return value_a * (ts - first) + _integral(support, arc, ts, last) - area
+        return (
+            value_a * (ts - first)
+            + line_integral(ts, start)
+            + _integral(support, arc, start, last)
+            - area
+        )
+
+    lo, hi = first, last
+    f_lo, f_hi = mismatch(lo), mismatch(hi)
+    if f_lo * f_hi > 0:
+        return lo if abs(f_lo) < abs(f_hi) else hi
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        f_mid = mismatch(mid)
+        if f_mid * f_lo > 0:
+            lo, f_lo = mid, f_mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
 
 
 def total_variation(values: np.ndarray) -> float:
