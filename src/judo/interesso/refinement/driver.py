@@ -78,12 +78,23 @@ def refine(
         _log(entries[-1].step)
         if not solved.usable:
             break
-        decision = next((d for p in then if (d := p.after(solved, state, loop, entries))), None)
-        if decision is None:
-            break
-        notes.extend(decision.notes)
-        state = decision.state
-        if decision.stop:
+        decision = None
+        for policy in then:
+            decision = policy.after(solved, state, loop, entries)
+            if decision is None:
+                continue
+            notes.extend(decision.notes)
+            state, cost = decision.state, cost + decision.cost
+            if decision.solved is not None:
+                solved = decision.solved
+                entry = Entry(solved, state.method, _step(iteration, state.meshes, solved, cost))
+                if decision.append:
+                    entries.append(entry)
+                else:
+                    entries[-1] = entry
+            if not decision.proceed:
+                break
+        if decision is None or decision.stop:
             break
     return Record(tuple(entries), tuple(notes), cost, state)
 

@@ -123,18 +123,19 @@ def refine_phase(
     return refinement.refine(mesh, np.full(mesh.intervals, np.inf), tolerance)
 
 
-def _path_rows(problem: Problem, phase_map: PhaseMap) -> dict[str, tuple[int, float, float]]:
-    """Each path constraint of a transcribed phase, by its switches' label (``"constraint
-    NAME"``): its row among the phase's path constraints and its bounds."""
+def _path_rows(problem: Problem, phase_map: PhaseMap) -> dict[int, tuple[int, float, float]]:
+    """Each path constraint of a transcribed phase, by its key (a junction's
+    ``ConstraintSource.key``): its row among the phase's path constraints and its bounds."""
     path = phase_map.functions.path if phase_map.functions is not None else []
     constraints = [problem.constraints[position] for position in path]
-    return {f"constraint {c.name}": (row, *c.set.bounds()) for row, c in enumerate(constraints)}
+    return {c.key: (row, *c.set.bounds()) for row, c in enumerate(constraints)}
 
 
-def _control_rows(problem: Problem, phase: int) -> dict[str, tuple[int, float, float]]:
-    """Each control of a phase, by name: its row among the phase's controls and its bounds."""
+def _control_rows(problem: Problem, phase: int) -> dict[int, tuple[int, float, float]]:
+    """Each control of a phase, by its index (a switch's ``VariableSource.index``): its row
+    among the phase's controls and its bounds."""
     variables = problem.variables
     return {
-        variables[index].name: (row, variables[index].lower, variables[index].upper)
+        index: (row, variables[index].lower, variables[index].upper)
         for row, index in enumerate(problem.controls(phase))
     }

@@ -5,27 +5,32 @@ Each is a small object with one method, ``after(solved, state, loop) -> Decision
 
 - the solve's own, which may replace it: :class:`~judo.interesso.refinement.rescue.Rescue`
   (a failed first solve) and :class:`Unpin` (a pin at a switch that proved wrong);
-- the next solve's, in order: :class:`Met` (stop once the tolerance holds), :class:`Stall`
+- the next solve's, in order: :class:`Unsmooth` (a solve met only with the chattering
+  remedy's penalty is solved again without it), :class:`Met` (stop once the tolerance holds),
+  :class:`Stall`
   (tighten the NLP's tolerance, or stop, where the error stopped falling), and
   :class:`Refine` (the chattering remedy and the next meshes).
 
 >>> from judo.interesso.refinement.policies import NEXT, SETTLE
 >>> [type(policy).__name__ for policy in (*SETTLE, *NEXT)]
-['Rescue', 'Unpin', 'Met', 'Stall', 'Refine']
+['Rescue', 'Unpin', 'Unsmooth', 'Met', 'Stall', 'Refine']
 """
 
 from __future__ import annotations
 
+import dataclasses
+import math
 from collections.abc import Sequence
 from typing import Protocol, runtime_checkable
 
+from judo.interesso.accuracy import with_objective_change
 from judo.interesso.meshsolve import MeshSolve
 from judo.interesso.pins import pins_hold
 from judo.interesso.refinement.context import Loop
 from judo.interesso.refinement.meshes import next_meshes
 from judo.interesso.refinement.rescue import Rescue
 from judo.interesso.refinement.state import Decision, Entry, LoopState
-from judo.interesso.smoothing import remedied
+from judo.interesso.smoothing import Smoothed, remedied
 from judo.interesso.starts import warm_started
 
 __all__ = ["NEXT", "SETTLE", "Met", "Policy", "Refine", "Stall", "Unpin", "stalled"]
@@ -81,6 +86,80 @@ class Unpin:
         )
         again, cost = loop.solve(unpinned)
         return Decision(unpinned, again, cost, (note,))
+
+
+class Unsmooth:
+    """A solve that met the tolerance with the chattering remedy's penalty in its objective is
+    not yet the user's problem solved: it is solved again without the penalty, on the same
+    meshes, from itself. That solve stands where its own accuracy, counting the objective's
+    move from the penalised solve, meets the tolerance. Else the penalised solve stands only
+    where the penalty moved the objective by at most the tolerance (relatively), that move
+    counted in its accuracy; past it, its accuracy is not met and refinement goes on.
+
+    >>> from types import SimpleNamespace
+    >>> from judo.interesso.refinement.policies import Unsmooth
+    >>> method = object()
+    >>> state = SimpleNamespace(method=method)
+    >>> Unsmooth().after(None, state, SimpleNamespace(user_method=method)) is None
+    True
+    """
+
+    def after(
+        self, solved: MeshSolve, state: LoopState, loop: Loop, record: Sequence[Entry] = ()
+    ) -> Decision | None:
+        if state.method is loop.user_method:
+            return None
+        accuracy = solved.solution.accuracy
+        if accuracy is None or accuracy.met is False or not solved.status.is_success:
+            return None
+        penalised = solved.solution.objective_value
+        plain = state.replace(
+            method=loop.user_method, start=warm_started(loop.problem, solved.solution), warm=True
+        )
+        again, cost = loop.solve(plain)
+        shift = math.inf
+        if again.usable:
+            again.solution.accuracy = with_objective_change(again.solution, penalised)
+            shift = again.solution.accuracy.objective_change or 0.0
+        note = (
+            f"solved again without the penalty on the control steps, on the same mesh: "
+            f"{again.status}, the objective moved by {shift:.1e}"
+        )
+        if again.usable and again.solution.accuracy.met and again.status.is_success:  # type: ignore[union-attr]
+            return Decision(plain, again, cost, (note,), stop=True, append=True)
+        # Without the penalty the singular arc may chatter on this mesh, so that the move is
+        # the plain discretisation's error rather than the penalty's: the penalty's own effect
+        # is then measured as a Tikhonov term's, from a solve with a tenth of its weight,
+        # extrapolated to none (J(w) - J(0) is about (10 / 9) (J(w) - J(w / 10))).
+        if isinstance(state.method, Smoothed):
+            lighter = state.replace(
+                method=Smoothed(state.method.method, 0.1 * state.method.weight),
+                start=warm_started(loop.problem, solved.solution),
+                warm=True,
+            )
+            light, spent = loop.solve(lighter)
+            cost += spent
+            if light.usable and light.status.is_success:
+                moved = abs(light.solution.objective_value - penalised)
+                shift = min(shift, moved / max(1.0, abs(penalised)) / 0.9)
+                note += (
+                    f"; with a tenth of the penalty's weight it moved by {0.9 * shift:.1e}, "
+                    f"the penalty's effect {shift:.1e}"
+                )
+        smoothing = dataclasses.replace(
+            accuracy,
+            max_error=max(accuracy.max_error, shift),
+            errors={**accuracy.errors, "smoothing": shift},
+            worst=accuracy.worst
+            if shift <= accuracy.max_error
+            else "the penalty's effect on the objective",
+        )
+        solved.solution.accuracy = smoothing
+        if smoothing.met:
+            note += "; the penalised solve stands, that effect counted in its accuracy"
+            return Decision(state, solved, cost, (note,), stop=True)
+        note += "; more than the tolerance: the refinement goes on"
+        return Decision(state, solved, cost, (note,), proceed=True)
 
 
 class Met:
@@ -191,4 +270,4 @@ class Refine:
 
 
 SETTLE = (Rescue(), Unpin())
-NEXT = (Met(), Stall(), Refine())
+NEXT = (Unsmooth(), Met(), Stall(), Refine())

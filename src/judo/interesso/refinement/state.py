@@ -86,6 +86,9 @@ class Decision:
         cost: what the policy's own solves cost.
         notes: what it did, for the summary.
         stop: whether the loop ends here.
+        append: whether ``solved`` is a new solve of the record (else it replaces the last).
+        proceed: whether the next policies are asked too (the decision only amended the
+            solve).
 
     >>> from judo.interesso.refinement.state import Decision
     >>> Decision(None, stop=True).notes
@@ -97,6 +100,8 @@ class Decision:
     cost: Cost = Cost()
     notes: tuple[str, ...] = ()
     stop: bool = False
+    append: bool = False
+    proceed: bool = False
 
 
 class Entry(NamedTuple):
