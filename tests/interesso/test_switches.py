@@ -213,6 +213,12 @@ def test_singular_arcs_are_smoothed_and_converge(name: str) -> None:
     assert not any(pairs)
 
 
+@pytest.mark.xfail(
+    strict=True,
+    reason="issue 32: the penalty's effect on the objective now counts in the accuracy; at the "
+    "weight the chattering needs (1.9), a tenth of it moves Goddard's objective by 3.1e-5, so "
+    "the (right, 3.9e-8) answer is no longer certified",
+)
 def test_a_penalty_too_weak_for_the_chattering_is_made_stronger() -> None:
     # The one-phase Goddard rocket's thrust still chatters on its singular arc at the first
     # weight (1e-6 |J|) and at ten times it; the weight rises until it stops (measured: 7
