@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from judo.interesso.compile import to_casadi
-from judo.interface.evaluate import NUMPY_UNARY, evaluate
+from judo.interface.elementary import FUNCTIONS
+from judo.interface.evaluate import evaluate
 from judo.interface.expressions import Binary, Constant, NamedRef, Unary, VariableRef
 
 X = VariableRef(0, "x", phase=0)
@@ -24,7 +25,9 @@ def _numpy(expression, x: float, y: float) -> float:
     return float(evaluate(expression, values.__getitem__, np.array([0.0]))[0])
 
 
-@pytest.mark.parametrize("function", sorted(NUMPY_UNARY))
+@pytest.mark.parametrize(
+    "function", sorted(name for name, spec in FUNCTIONS.items() if spec.arity == 1)
+)
 def test_every_unary_function_matches_numpy(function: str) -> None:
     expression = Unary(function, X * 0.5)
     for x in (0.3, 0.9, 1.7):

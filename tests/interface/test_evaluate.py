@@ -7,7 +7,8 @@ import pytest
 import scipy.special
 
 from judo.interface.errors import UnsupportedError
-from judo.interface.evaluate import NUMPY_BINARY, NUMPY_UNARY, evaluate
+from judo.interface.elementary import FUNCTIONS, OPERATORS
+from judo.interface.evaluate import evaluate
 from judo.interface.expressions import (
     UNARY_FUNCTIONS,
     Binary,
@@ -46,12 +47,15 @@ def at(expression: Expression, times=TIMES):  # noqa: ANN001, ANN201
     return evaluate(expression, VALUES.__getitem__, times, lambda phase: (-3.0, 3.0))
 
 
-def test_the_evaluator_knows_every_judo_function_and_operator():
-    assert set(NUMPY_UNARY) == set(UNARY_FUNCTIONS) | {"neg"}
-    assert set(NUMPY_BINARY) == {"+", "-", "*", "/", "**"}
+UNARY = sorted(name for name, function in FUNCTIONS.items() if function.arity == 1)
 
 
-@pytest.mark.parametrize("function", sorted(NUMPY_UNARY))
+def test_the_registry_holds_every_judo_function_and_operator():
+    assert set(UNARY) == set(UNARY_FUNCTIONS) | {"neg"}
+    assert set(OPERATORS) == {"+", "-", "*", "/", "**"}
+
+
+@pytest.mark.parametrize("function", UNARY)
 def test_unary_functions_match_numpy(function):
     expected = (
         scipy.special.erf
@@ -63,7 +67,7 @@ def test_unary_functions_match_numpy(function):
     np.testing.assert_allclose(at(Unary(function, X)), direct, rtol=1e-15, equal_nan=True)
 
 
-@pytest.mark.parametrize("operator", sorted(NUMPY_BINARY))
+@pytest.mark.parametrize("operator", sorted(OPERATORS))
 def test_binary_operators_match_numpy(operator):
     function = {"+": np.add, "-": np.subtract, "*": np.multiply, "/": np.divide, "**": np.power}
     with np.errstate(all="ignore"):

@@ -153,7 +153,7 @@ def test_numpy_strict_comparison_from_the_left_gives_the_strict_message():
         np.float64(2.0) > X  # noqa: B015
 
 
-@pytest.mark.parametrize("name", UNARY_FUNCTIONS[:-1])  # every judo function but abs
+@pytest.mark.parametrize("name", [n for n in UNARY_FUNCTIONS if n != "abs"])  # abs is numpy's absolute
 def test_judo_functions_on_expressions(name):
     node = getattr(judo, name)(X)
     assert isinstance(node, Unary)
@@ -161,7 +161,7 @@ def test_judo_functions_on_expressions(name):
     assert str(node) == f"{name}(x)"
 
 
-@pytest.mark.parametrize("name", UNARY_FUNCTIONS[:-1])
+@pytest.mark.parametrize("name", [n for n in UNARY_FUNCTIONS if n != "abs"])
 def test_judo_functions_on_plain_numbers_are_numpy(name):
     argument = 0.3
     reference = scipy.special.erf if name == "erf" else getattr(np, name)

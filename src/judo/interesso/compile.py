@@ -22,14 +22,17 @@ import re
 import weakref
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any, cast
 
 import casadi
 
 from judo.interface.calls import BinaryFunction, IfElse, Lookup
+from judo.interface.elementary import FUNCTIONS, OPERATORS
 from judo.interface.expressions import (
     At,
     Binary,
     Constant,
+    Derivative,
     Expression,
     Final,
     Initial,
@@ -40,6 +43,7 @@ from judo.interface.expressions import (
     VariableRef,
     walk,
 )
+from judo.interface.fold import Handler, fold
 from judo.interface.problem import ConstraintKind, Problem, at_fraction
 from judo.interface.tables import Interpolant
 
@@ -53,46 +57,43 @@ __all__ = [
     "to_casadi",
 ]
 
-_UNARY: dict[str, Callable[[casadi.SX], casadi.SX]] = {
-    "neg": lambda a: -a,
-    "sin": casadi.sin,
-    "cos": casadi.cos,
-    "tan": casadi.tan,
-    "exp": casadi.exp,
-    "log": casadi.log,
-    "sqrt": casadi.sqrt,
-    "sinh": casadi.sinh,
-    "cosh": casadi.cosh,
-    "tanh": casadi.tanh,
-    "arcsin": casadi.asin,
-    "arccos": casadi.acos,
-    "arctan": casadi.atan,
-    "sign": casadi.sign,
-    "log10": casadi.log10,
-    "erf": casadi.erf,
-    "abs": casadi.fabs,
-}
-_FUNCTIONS: dict[str, Callable[[casadi.SX, casadi.SX], casadi.SX]] = {
-    "atan2": casadi.atan2,
-    "hypot": casadi.hypot,
-    "fmin": casadi.fmin,
-    "fmax": casadi.fmax,
-}
+def _casadi(name: str) -> Callable[..., casadi.SX]:
+    """CasADi's function of the registry's name: an attribute of ``casadi`` (or a dunder
+    method of ``casadi.SX``, as ``__neg__``)."""
+    function = getattr(casadi, name, None)
+    return getattr(casadi.SX, name) if function is None else function
 
 
-def _power(base: casadi.SX, exponent: Expression, compiled: casadi.SX) -> casadi.SX:
+# The registry's functions and operators, as CasADi's.
+_FUNCTIONS = {name: _casadi(function.casadi) for name, function in FUNCTIONS.items()}
+_OPERATORS = {symbol: _casadi(operator.casadi) for symbol, operator in OPERATORS.items()}
+
+
+def _binary(node: Binary, values: tuple[casadi.SX, ...]) -> casadi.SX:
+    exponent = node.right
     # An integer exponent compiles to repeated products (exact derivatives at base <= 0).
-    if isinstance(exponent, Constant) and float(exponent.value).is_integer():
-        return casadi.constpow(base, int(exponent.value))
-    return casadi.power(base, compiled)
+    if node.operator == "**" and isinstance(exponent, Constant) and exponent.value.is_integer():
+        return casadi.constpow(values[0], int(exponent.value))
+    return _OPERATORS[node.operator](*values)
 
 
-_BINARY: dict[str, Callable[[casadi.SX, casadi.SX], casadi.SX]] = {
-    "+": lambda a, b: a + b,
-    "-": lambda a, b: a - b,
-    "*": lambda a, b: a * b,
-    "/": lambda a, b: a / b,
+def _refused(node: Expression, _: tuple[()]) -> casadi.SX:
+    raise TypeError(f"cannot compile expression node {node!r}")
+
+
+# The CasADi compiler's table for the nodes that need no context (see to_casadi).
+_HANDLERS: dict[type, Handler] = {
+    Constant: lambda node, _: casadi.SX(node.value),
+    NamedRef: lambda node, values: values[0],
+    Unary: lambda node, values: _FUNCTIONS[node.function](*values),
+    Binary: _binary,
+    BinaryFunction: lambda node, values: _FUNCTIONS[node.function](*values),
+    IfElse: lambda node, values: _if_else(node, *values),
+    Lookup: lambda node, values: _lookup(node, list(values)),
+    Derivative: _refused,
 }
+# The boundary operators are compiled by the context (their operands are other symbols).
+_BOUNDARY = (Initial, Final, Integral, At)
 
 
 def to_casadi(
@@ -116,53 +117,47 @@ def to_casadi(
     >>> print(to_casadi(x * x + 1, {id(x): s}.get, {}))
     (sq(s)+1)
     """
-    # An explicit post-order traversal: model trees can be deeper than Python's recursion limit.
-    stack: list[tuple[Expression, bool]] = [(expression, False)]
-    while stack:
-        node, expanded = stack.pop()
-        key = id(node)
-        if key in memo:
-            continue
-        if isinstance(node, (Initial, Final, Integral, At)):
-            if boundary is None:
-                raise ValueError(f"`{node}` cannot appear in a path function")
-            memo[key] = boundary(node)
-        elif isinstance(node, Constant):
-            memo[key] = casadi.SX(node.value)
-        elif isinstance(node, (VariableRef, PhaseTime)):
-            symbol = leaf(key)
-            if symbol is None:
-                raise ValueError(f"`{node}` has no symbol in this function")
-            memo[key] = symbol
-        elif not expanded:
-            stack.append((node, True))
-            stack.extend((child, False) for child in node.children())
-        elif isinstance(node, NamedRef):
-            memo[key] = memo[id(node.expression)]
-        elif isinstance(node, Unary):
-            memo[key] = _UNARY[node.function](memo[id(node.argument)])
-        elif isinstance(node, Binary):
-            left, right = memo[id(node.left)], memo[id(node.right)]
-            if node.operator == "**":
-                memo[key] = _power(left, node.right, right)
-            else:
-                memo[key] = _BINARY[node.operator](left, right)
-        elif isinstance(node, BinaryFunction):
-            memo[key] = _FUNCTIONS[node.function](memo[id(node.left)], memo[id(node.right)])
-        elif isinstance(node, IfElse):
-            memo[key] = _if_else(node, memo)
-        elif isinstance(node, Lookup):
-            memo[key] = _lookup(node, [memo[id(argument)] for argument in node.arguments])
-        else:
-            raise TypeError(f"cannot compile expression node {node!r}")
-    return memo[id(expression)]
+
+    def leaf_symbol(node: VariableRef | PhaseTime, _: tuple[()]) -> casadi.SX:
+        symbol = leaf(id(node))
+        if symbol is None:
+            raise ValueError(f"`{node}` has no symbol in this function")
+        return symbol
+
+    def boundary_symbol(node: Expression, _: tuple[()]) -> casadi.SX:
+        if boundary is None:
+            raise ValueError(f"`{node}` cannot appear in a path function")
+        return boundary(node)
+
+    handlers = {
+        **_HANDLERS,
+        VariableRef: leaf_symbol,
+        PhaseTime: leaf_symbol,
+        **dict.fromkeys(_BOUNDARY, boundary_symbol),
+    }
+    return fold(expression, handlers, memo, _BOUNDARY)
 
 
-def _if_else(node: IfElse, memo: dict[int, casadi.SX]) -> casadi.SX:
-    condition = node.condition
-    difference = memo[id(condition.lhs)] - memo[id(condition.rhs)]
-    holds = difference >= 0 if condition.sense == ">=" else difference <= 0
-    return casadi.if_else(holds, memo[id(node.if_true)], memo[id(node.if_false)])
+def casadi_handlers() -> dict[type, Handler]:
+    """The node types the CasADi compiler handles (leaves and boundary operators through
+    :func:`to_casadi`'s context), for the test that every node type has a handler.
+
+    >>> from judo.interesso.compile import casadi_handlers
+    >>> from judo.interface import Expression
+    >>> from judo.interface.fold import node_types
+    >>> set(node_types(Expression)) <= set(casadi_handlers())
+    True
+    """
+    context = dict.fromkeys((VariableRef, PhaseTime, *_BOUNDARY), _refused)
+    return {**_HANDLERS, **context}
+
+
+def _if_else(
+    node: IfElse, lhs: casadi.SX, rhs: casadi.SX, if_true: casadi.SX, if_false: casadi.SX
+) -> casadi.SX:
+    difference = lhs - rhs
+    holds = difference >= 0 if node.condition.sense == ">=" else difference <= 0
+    return casadi.if_else(holds, if_true, if_false)
 
 
 # One CasADi interpolant per table, however many expressions use it.
@@ -174,7 +169,7 @@ def _lookup(node: Lookup, arguments: list[casadi.SX]) -> casadi.SX:
 
     A B-spline table's arguments are held to its grid, where CasADi's spline would be zero.
     """
-    table = node.table
+    table = cast(Interpolant, node.table)
     function = _TABLES.get(table)
     if function is None:
         values = table.values.ravel(order="F")  # CasADi takes the first argument fastest

@@ -10,6 +10,7 @@ problems with known optima.
 ([], True)
 """
 
+from judo.interface import text as _text  # noqa: F401  (installs the printer of expressions)
 from judo.interface.arrays import ExpressionArray
 from judo.interface.calls import BinaryFunction, IfElse, Lookup
 from judo.interface.errors import (

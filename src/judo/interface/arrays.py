@@ -26,17 +26,11 @@ from typing import Any
 
 import numpy as np
 
+from judo.interface.calls import BinaryFunction
+from judo.interface.comparison import Comparison
+from judo.interface.elementary import BINARY_FUNCTIONS, FUNCTIONS, UFUNCS, UNARY_FUNCTIONS
 from judo.interface.errors import ModelError
-from judo.interface.expressions import (
-    BINARY_FUNCTIONS,
-    UNARY_FUNCTIONS,
-    Binary,
-    Comparison,
-    Constant,
-    Expression,
-    Unary,
-    as_expression,
-)
+from judo.interface.expressions import INSTALLED, Binary, Constant, Expression, Unary, as_expression
 
 __all__ = ["ExpressionArray", "apply_ufunc", "elementwise"]
 
@@ -47,19 +41,6 @@ _BINARY_UFUNCS = {
     "divide": "/",
     "true_divide": "/",
     "power": "**",
-}
-_UNARY_UFUNCS = {name: name for name in UNARY_FUNCTIONS} | {
-    "negative": "neg",
-    "absolute": "abs",
-}
-# numpy's minimum and maximum are fmin and fmax on expressions (which have no NaN to propagate).
-_FUNCTION_UFUNCS = {
-    "arctan2": "atan2",
-    "hypot": "hypot",
-    "fmin": "fmin",
-    "fmax": "fmax",
-    "minimum": "fmin",
-    "maximum": "fmax",
 }
 _COMPARISONS: dict[str, Callable[[Any, Any], Any]] = {
     "less_equal": operator.le,
@@ -204,14 +185,11 @@ def _scalar_ufunc(ufunc: Any, inputs: tuple[Any, ...]) -> Any:
         return Binary("**", as_expression(inputs[0]), Constant(2.0))
     if name == "positive" and len(inputs) == 1:
         return as_expression(inputs[0])
-    if name in _UNARY_UFUNCS and len(inputs) == 1:
-        return Unary(_UNARY_UFUNCS[name], as_expression(inputs[0]))
-    if name in _FUNCTION_UFUNCS and len(inputs) == 2:
-        from judo.interface.calls import BinaryFunction
-
-        return BinaryFunction(
-            _FUNCTION_UFUNCS[name], as_expression(inputs[0]), as_expression(inputs[1])
-        )
+    function = FUNCTIONS.get(UFUNCS.get(name, ""))
+    if function is not None and function.arity == len(inputs) == 1:
+        return Unary(function.name, as_expression(inputs[0]))
+    if function is not None and function.arity == len(inputs) == 2:
+        return BinaryFunction(function.name, as_expression(inputs[0]), as_expression(inputs[1]))
     if name in _COMPARISONS and len(inputs) == 2:
         return _COMPARISONS[name](as_expression(inputs[0]), inputs[1])
     if name == "clip":
@@ -329,3 +307,12 @@ def _element(ufunc: Any, items: tuple[Any, ...]) -> Any:
     if any(isinstance(item, (Expression, Comparison)) for item in items):
         return _scalar_ufunc(ufunc, items)
     return ufunc(*items)
+
+
+def _as_array(terms: np.ndarray) -> ExpressionArray:
+    return terms.view(ExpressionArray)
+
+
+# Expressions meet numpy through this module (see judo.interface.expressions.INSTALLED).
+INSTALLED["ufunc"] = apply_ufunc
+INSTALLED["array"] = _as_array

@@ -13,18 +13,25 @@ atan2(y, x) if_else(x >= 0.0, x, -x)
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from typing import TYPE_CHECKING
+from typing import Any, Protocol
 
 from judo.interface.errors import ModelError
-from judo.interface.expressions import BINARY_FUNCTIONS, Comparison, Expression
-
-if TYPE_CHECKING:
-    from judo.interface.tables import Interpolant
+from judo.interface.comparison import Comparison
+from judo.interface.elementary import BINARY_FUNCTIONS, FUNCTIONS
+from judo.interface.expressions import Expression
 
 __all__ = ["BinaryFunction", "IfElse", "Lookup"]
 
-_Format = Callable[[Expression], str]
+
+
+class Table(Protocol):
+    """What a :class:`Lookup` needs of its table (an :class:`~judo.interface.tables.Interpolant`,
+    which builds lookups, so this module does not import it)."""
+
+    name: str
+    dimension: int
+
+    def evaluate(self, *arguments: Any) -> Any: ...
 
 
 class BinaryFunction(Expression):
@@ -39,7 +46,7 @@ class BinaryFunction(Expression):
     __slots__ = ("function", "left", "right")
 
     def __init__(self, function: str, left: Expression, right: Expression) -> None:
-        if function not in BINARY_FUNCTIONS:
+        if function not in FUNCTIONS or FUNCTIONS[function].arity != 2:
             raise ModelError(f"unknown function {function!r}; judo has {BINARY_FUNCTIONS}")
         self.function = function
         self.left = left
@@ -48,8 +55,6 @@ class BinaryFunction(Expression):
     def children(self) -> tuple[Expression, ...]:
         return (self.left, self.right)
 
-    def _text(self, format_: _Format) -> str:
-        return f"{self.function}({format_(self.left)}, {format_(self.right)})"
 
 
 class IfElse(Expression):
@@ -81,11 +86,6 @@ class IfElse(Expression):
     def children(self) -> tuple[Expression, ...]:
         return (self.condition.lhs, self.condition.rhs, self.if_true, self.if_false)
 
-    def _text(self, format_: _Format) -> str:
-        condition = (
-            f"{format_(self.condition.lhs)} {self.condition.sense} {format_(self.condition.rhs)}"
-        )
-        return f"if_else({condition}, {format_(self.if_true)}, {format_(self.if_false)})"
 
 
 class Lookup(Expression):
@@ -102,7 +102,7 @@ class Lookup(Expression):
 
     __slots__ = ("table", "arguments")
 
-    def __init__(self, table: Interpolant, arguments: tuple[Expression, ...]) -> None:
+    def __init__(self, table: Table, arguments: tuple[Expression, ...]) -> None:
         if len(arguments) != table.dimension:
             raise ModelError(
                 f"the table {table.name!r} takes {table.dimension} argument(s), got "
@@ -114,5 +114,3 @@ class Lookup(Expression):
     def children(self) -> tuple[Expression, ...]:
         return self.arguments
 
-    def _text(self, format_: _Format) -> str:
-        return f"{self.table.name}({', '.join(format_(a) for a in self.arguments)})"

@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from judo.interface.calls import BinaryFunction, IfElse, Lookup
+from judo.interface.elementary import FUNCTIONS, OPERATORS
 from judo.interface.errors import UnsupportedError
 from judo.interface.expressions import (
     At,
@@ -35,42 +36,9 @@ from judo.interface.expressions import (
     Unary,
     VariableRef,
 )
+from judo.interface.fold import Handler, fold
 
-__all__ = ["evaluate", "NUMPY_UNARY", "NUMPY_BINARY", "NUMPY_FUNCTIONS", "condition_holds"]
-
-
-def _erf(x: np.ndarray) -> np.ndarray:
-    from scipy.special import erf
-
-    return erf(x)
-
-
-NUMPY_UNARY: dict[str, Callable[[np.ndarray], np.ndarray]] = {
-    "neg": np.negative,
-    "sin": np.sin,
-    "cos": np.cos,
-    "tan": np.tan,
-    "exp": np.exp,
-    "log": np.log,
-    "sqrt": np.sqrt,
-    "sinh": np.sinh,
-    "cosh": np.cosh,
-    "tanh": np.tanh,
-    "arcsin": np.arcsin,
-    "arccos": np.arccos,
-    "arctan": np.arctan,
-    "sign": np.sign,
-    "log10": np.log10,
-    "erf": _erf,
-    "abs": np.abs,
-}
-# The functions of two arguments; numpy's fmin and fmax, as CasADi's, ignore a NaN argument.
-NUMPY_FUNCTIONS: dict[str, Callable[[np.ndarray, np.ndarray], np.ndarray]] = {
-    "atan2": np.arctan2,
-    "hypot": np.hypot,
-    "fmin": np.fmin,
-    "fmax": np.fmax,
-}
+__all__ = ["evaluate", "numpy_handlers", "condition_holds"]
 
 
 def condition_holds(sense: str, lhs: Any, rhs: Any) -> Any:
@@ -82,15 +50,6 @@ def condition_holds(sense: str, lhs: Any, rhs: Any) -> Any:
     """
     difference = np.subtract(lhs, rhs)
     return difference >= 0 if sense == ">=" else difference <= 0
-
-
-NUMPY_BINARY: dict[str, Callable[[np.ndarray, np.ndarray], np.ndarray]] = {
-    "+": np.add,
-    "-": np.subtract,
-    "*": np.multiply,
-    "/": np.divide,
-    "**": np.power,
-}
 
 
 def evaluate(
@@ -115,53 +74,72 @@ def evaluate(
     >>> float(evaluate(2 * p, {0: 3.0}.__getitem__))
     6.0
     """
-    cache: dict[int, object] = {}
-
-    def value(node: Expression, at: object) -> object:
-        key = id(node)
-        if at is times and key in cache:
-            return cache[key]
-        result = _node_value(node, at, value, variable, phase_span)
-        if at is times:
-            cache[key] = result
-        return result
-
     with np.errstate(all="ignore"):
-        return value(expression, times)  # type: ignore[return-value]
+        return fold(expression, numpy_handlers(variable, times, phase_span), stop=_STOP)  # type: ignore[no-any-return]
 
 
-def _node_value(node, at, value, variable, phase_span):  # noqa: ANN001, ANN202
-    if isinstance(node, Constant):
-        return node.value
-    if isinstance(node, VariableRef):
+# The boundary operators read their operand at another time, in a fold of their own.
+_STOP = (Initial, Final, At, Integral, Derivative)
+
+
+def _span(phase_span: Callable[[int], tuple[float, float]] | None, node: Expression) -> Callable[[int], tuple[float, float]]:
+    if phase_span is None:
+        raise UnsupportedError(f"evaluating `{node}` needs the phase's initial and final times")
+    return phase_span
+
+
+def numpy_handlers(
+    variable: Callable[[int], object],
+    times: object,
+    phase_span: Callable[[int], tuple[float, float]] | None,
+) -> dict[type, Handler]:
+    """The numpy evaluator's table for :func:`~judo.interface.fold.fold`, at ``times``.
+
+    >>> from judo.interface import Constant, Expression
+    >>> from judo.interface.evaluate import numpy_handlers
+    >>> from judo.interface.fold import fold, node_types
+    >>> handlers = numpy_handlers({}.__getitem__, None, None)
+    >>> set(node_types(Expression)) <= set(handlers), fold(Constant(2.0) * 3.0, handlers)
+    (True, 6.0)
+    """
+
+    def again(expression: Expression, at: object) -> object:
+        return fold(expression, numpy_handlers(variable, at, phase_span), stop=_STOP)
+
+    def variable_value(node: VariableRef, _: tuple[()]) -> object:
         entry = variable(node.index)
-        return entry(at) if node.is_dynamic else entry
-    if isinstance(node, PhaseTime):
-        return at
-    if isinstance(node, NamedRef):
-        return value(node.expression, at)
-    if isinstance(node, Unary):
-        return NUMPY_UNARY[node.function](value(node.argument, at))
-    if isinstance(node, Binary):
-        return NUMPY_BINARY[node.operator](value(node.left, at), value(node.right, at))
-    if isinstance(node, BinaryFunction):
-        return NUMPY_FUNCTIONS[node.function](value(node.left, at), value(node.right, at))
-    if isinstance(node, IfElse):
-        condition = node.condition
-        holds = condition_holds(condition.sense, value(condition.lhs, at), value(condition.rhs, at))
-        chosen = np.where(holds, value(node.if_true, at), value(node.if_false, at))
-        return chosen if np.ndim(chosen) else float(chosen)
-    if isinstance(node, Lookup):
-        return node.table.evaluate(*(value(argument, at) for argument in node.arguments))
-    if isinstance(node, At):
-        if phase_span is None:
-            raise UnsupportedError(f"evaluating `{node}` needs the phase's initial and final times")
-        return value(node.argument, float(value(node.time, None)))
-    if isinstance(node, (Initial, Final)):
-        if phase_span is None:
-            raise UnsupportedError(f"evaluating `{node}` needs the phase's initial and final times")
-        initial, final = phase_span(node.phase)
-        return value(node.argument, initial if isinstance(node, Initial) else final)
-    if isinstance(node, (Integral, Derivative)):
+        return entry(times) if node.is_dynamic else entry  # type: ignore[operator]
+
+    def at_value(node: At, _: tuple[()]) -> object:
+        _span(phase_span, node)
+        return again(node.argument, float(again(node.time, None)))  # type: ignore[arg-type]
+
+    def end_value(node: Initial | Final, _: tuple[()]) -> object:
+        initial, final = _span(phase_span, node)(node.phase)
+        return again(node.argument, initial if isinstance(node, Initial) else final)
+
+    def refused(node: Expression, _: tuple[()]) -> object:
         raise UnsupportedError(f"`{node}` cannot be evaluated from trajectories alone")
-    raise TypeError(f"unknown expression node {node!r}")
+
+    return {
+        Constant: lambda node, _: node.value,
+        VariableRef: variable_value,
+        PhaseTime: lambda node, _: times,
+        NamedRef: lambda node, values: values[0],
+        Unary: lambda node, values: FUNCTIONS[node.function].numpy(*values),
+        Binary: lambda node, values: OPERATORS[node.operator].numpy(*values),
+        BinaryFunction: lambda node, values: FUNCTIONS[node.function].numpy(*values),
+        IfElse: _if_else_value,
+        Lookup: lambda node, values: node.table.evaluate(*values),
+        At: at_value,
+        Initial: end_value,
+        Final: end_value,
+        Integral: refused,
+        Derivative: refused,
+    }
+
+
+def _if_else_value(node: IfElse, values: tuple[Any, ...]) -> Any:
+    lhs, rhs, if_true, if_false = values
+    chosen = np.where(condition_holds(node.condition.sense, lhs, rhs), if_true, if_false)
+    return chosen if np.ndim(chosen) else float(chosen)

@@ -21,14 +21,18 @@ Nodes compare by identity (``==`` is taken by the language), so they are hashed 
 from __future__ import annotations
 
 import numbers
-from collections.abc import Callable, Iterator
-from typing import Any, TypeVar, Union, cast
+from collections.abc import Callable
+from typing import Any, ClassVar, TypeVar, Union, cast
 
 import numpy as np
 
 from judo.interface._misuse import CHAINED as _CHAINED
 from judo.interface._misuse import advice, strict, written
+from judo.interface.classify import ConstraintKind, classify
+from judo.interface.comparison import Comparison
+from judo.interface.elementary import BINARY_FUNCTIONS, FUNCTIONS, UNARY_FUNCTIONS
 from judo.interface.errors import ModelError
+from judo.interface.fold import walk
 
 __all__ = [
     "Expression",
@@ -53,30 +57,11 @@ __all__ = [
 
 ExpressionLike = Union["Expression", float, int]
 
-# The elementary functions judo knows, by the name of their numpy ufunc.
-UNARY_FUNCTIONS = (
-    "sin",
-    "cos",
-    "tan",
-    "exp",
-    "log",
-    "sqrt",
-    "sinh",
-    "cosh",
-    "tanh",
-    "arcsin",
-    "arccos",
-    "arctan",
-    "sign",
-    "log10",
-    "erf",
-    "abs",
-)
-# The elementary functions of two arguments (nodes of judo.interface.calls.BinaryFunction).
-BINARY_FUNCTIONS = ("atan2", "hypot", "fmin", "fmax")
-
-# Binding strength of operators, for printing with the fewest parentheses.
-_PRECEDENCE = {"+": 1, "-": 1, "*": 2, "/": 2, "neg": 3, "**": 4}
+# What the layers above install when they are imported (judo.interface imports them all):
+# "text", the printer of judo.interface.text, which knows every node type; "ufunc" and
+# "array", numpy's ufuncs on expressions and the array of expressions, of
+# judo.interface.arrays. So this module, the tree's data, imports neither.
+INSTALLED: dict[str, Callable[..., Any]] = {}
 
 
 _Operator = TypeVar("_Operator", bound=Callable[..., Any])
@@ -107,6 +92,8 @@ class Expression:
     """
 
     __slots__ = ()
+    # Where a node lives, for judo.interface.classify: "phase", "boundary", "derivative" or "".
+    _place: ClassVar[str] = ""
     # Make numpy defer to our operators, so that np.float64(2.0) * x is an expression.
     __array_priority__ = 1000.0
 
@@ -221,18 +208,12 @@ class Expression:
         >>> [str(term) for term in x.at([1.0, 2.0])]
         ['x.at(1.0)', 'x.at(2.0)']
         """
-        import numpy as np
-
-        from judo.interface.problem import ConstraintKind, classify
-
         if isinstance(time, (list, tuple, np.ndarray)):
             times = np.asarray(time, dtype=object)
             terms = np.empty(times.shape, dtype=object)
             for index in np.ndindex(times.shape):
                 terms[index] = self.at(times[index])
-            from judo.interface.arrays import ExpressionArray
-
-            return terms.view(ExpressionArray)  # compares element by element
+            return INSTALLED["array"](terms)  # compares element by element
         kind, phase = classify(self)
         if kind is not ConstraintKind.PATH or phase is None:
             raise ModelError(
@@ -253,9 +234,7 @@ class Expression:
     def __array_ufunc__(self, ufunc: Any, method: str, *inputs: Any, **kwargs: Any) -> Any:
         # numpy's ufuncs on expressions (np.sin(x), np.float64(2) * x, an array + x) build
         # judo nodes; the dispatch lives with the arrays of expressions.
-        from judo.interface.arrays import apply_ufunc
-
-        return apply_ufunc(ufunc, method, inputs, kwargs)
+        return INSTALLED["ufunc"](ufunc, method, inputs, kwargs)
 
     def children(self) -> tuple[Expression, ...]:
         """The direct sub-expressions of this node.
@@ -267,10 +246,10 @@ class Expression:
         return ()
 
     def __str__(self) -> str:
-        return _format(self)
+        return str(INSTALLED["text"](self))
 
     def __repr__(self) -> str:
-        return f"<judo expression {_format(self)}>"
+        return f"<judo expression {self}>"
 
 
 class Constant(Expression):
@@ -301,6 +280,7 @@ class VariableRef(Expression):
     """
 
     __slots__ = ("index", "name", "phase")
+    _place = "phase"
 
     def __init__(self, index: int, name: str, phase: int | None) -> None:
         self.index = index
@@ -327,6 +307,7 @@ class PhaseTime(Expression):
     """
 
     __slots__ = ("index", "name")
+    _place = "phase"
 
     def __init__(self, index: int, name: str) -> None:
         self.index = index
@@ -375,7 +356,7 @@ class Unary(Expression):
     __slots__ = ("function", "argument")
 
     def __init__(self, function: str, argument: Expression) -> None:
-        if function not in UNARY_FUNCTIONS and function != "neg":
+        if function not in FUNCTIONS or FUNCTIONS[function].arity != 1:
             raise ModelError(f"unknown function {function!r}; judo has {UNARY_FUNCTIONS}")
         self.function = function
         self.argument = argument
@@ -408,6 +389,7 @@ class _PhaseOperator(Expression):
 
     __slots__ = ("argument", "phase")
     _label = ""
+    _place = "boundary"
 
     def __init__(self, argument: Expression, phase: int) -> None:
         self.argument = argument
@@ -488,6 +470,7 @@ class Derivative(Expression):
     """
 
     __slots__ = ("variable",)
+    _place = "derivative"
 
     def __init__(self, variable: VariableRef) -> None:
         self.variable = variable
@@ -503,53 +486,6 @@ class Derivative(Expression):
 
     __add__ = __radd__ = __sub__ = __rsub__ = __mul__ = __rmul__ = _misuse
     __truediv__ = __rtruediv__ = __pow__ = __rpow__ = __neg__ = _misuse
-
-
-class Comparison:
-    """A relation ``lhs == rhs``, ``lhs <= rhs`` or ``lhs >= rhs`` waiting to become a constraint.
-
-    >>> from judo.interface.expressions import VariableRef
-    >>> x = VariableRef(0, "x", phase=0)
-    >>> print(x <= 1)
-    x <= 1.0
-    """
-
-    __slots__ = ("lhs", "sense", "rhs")
-
-    def __init__(self, lhs: Expression, sense: str, rhs: Expression) -> None:
-        self.lhs = lhs
-        self.sense = sense
-        self.rhs = rhs
-
-    def __bool__(self) -> bool:
-        what = written()
-        if (
-            what == "chained"
-            or isinstance(self.lhs, Comparison)
-            or isinstance(self.rhs, Comparison)
-        ):
-            raise ModelError(_CHAINED)
-        specific = advice(what, str(self))
-        if specific:
-            raise ModelError(specific)
-        raise ModelError(
-            f"`{self}` is a judo constraint, not a bool. If you wrote a chained comparison "
-            f"like `0 <= x <= 1`, use bounds (model.variable(..., lower=0, upper=1)) or two "
-            "constraints; to impose it, pass it to model.constraint(...) (a plain numpy "
-            "array of expressions compares element by element as judo.ExpressionArray.of(a))"
-        )
-
-    def _chained(self, *_: Any) -> None:
-        raise ModelError(_CHAINED)
-
-    __le__ = __ge__ = __lt__ = __gt__ = _chained
-    __hash__ = object.__hash__
-
-    def __str__(self) -> str:
-        return f"{_format(self.lhs)} {self.sense} {_format(self.rhs)}"
-
-    def __repr__(self) -> str:
-        return f"<judo comparison {self}>"
 
 
 def as_expression(value: object) -> Expression:
@@ -589,57 +525,3 @@ def as_expression(value: object) -> Expression:
     )
 
 
-def walk(expression: Expression) -> Iterator[Expression]:
-    """Every node of an expression, each once, parents before children.
-
-    >>> from judo.interface.expressions import VariableRef, walk
-    >>> x = VariableRef(0, "x", phase=0)
-    >>> [type(node).__name__ for node in walk(x * x)]
-    ['Binary', 'VariableRef']
-    """
-    seen: set[int] = set()
-    stack = [expression]
-    while stack:
-        node = stack.pop()
-        if id(node) in seen:
-            continue
-        seen.add(id(node))
-        yield node
-        stack.extend(reversed(node.children()))
-
-
-def _format(node: Expression, parent_precedence: int = 0) -> str:
-    """Print an expression with the fewest parentheses that keep its meaning."""
-    if isinstance(node, Constant):
-        text = repr(node.value)
-        return f"({text})" if node.value < 0 and parent_precedence else text
-    if isinstance(node, (VariableRef, PhaseTime, NamedRef)):
-        return node.name
-    if isinstance(node, At):
-        argument = _format(node.argument, _PRECEDENCE["**"] + 1)
-        return f"{argument}.at({_format(node.time)})"
-    if isinstance(node, _PhaseOperator):
-        return f"{node._label}({_format(node.argument)})"
-    if isinstance(node, Derivative):
-        return f"derivative({node.variable.name})"
-    if isinstance(node, Unary):
-        if node.function == "neg":
-            # Python reads `-x ** 2` as `-(x ** 2)`, but a reader may not: a power under a
-            # minus gets parentheses.
-            text = "-" + _format(node.argument, _PRECEDENCE["**"] + 1)
-            return f"({text})" if parent_precedence >= _PRECEDENCE["neg"] else text
-        return f"{node.function}({_format(node.argument)})"
-    if isinstance(node, Binary):
-        precedence = _PRECEDENCE[node.operator]
-        # The right operand of - and / (and the left of **) binds tighter than its parent.
-        left_bias = 1 if node.operator == "**" else 0
-        right_bias = 0 if node.operator in ("+", "*") else 1
-        text = (
-            f"{_format(node.left, precedence + left_bias)} {node.operator} "
-            f"{_format(node.right, precedence + right_bias)}"
-        )
-        return f"({text})" if precedence < parent_precedence else text
-    text_with = getattr(node, "_text", None)
-    if text_with is not None:
-        return str(text_with(_format))  # the nodes of judo.interface.calls print themselves
-    return object.__repr__(node)

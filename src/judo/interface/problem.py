@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 from enum import Enum
 from typing import Union
 
+from judo.interface.classify import ConstraintKind, classify
 from judo.interface.errors import ModelError
 from judo.interface.expressions import (
     At,
@@ -119,18 +120,6 @@ class DynamicEquation:
     state: int
     phase: int
     rhs: Expression
-
-
-class ConstraintKind(Enum):
-    """Where a constraint holds: along a whole phase, or between boundary values.
-
-    >>> from judo.interface import ConstraintKind
-    >>> ConstraintKind.PATH.value
-    'path'
-    """
-
-    PATH = "path"
-    BOUNDARY = "boundary"
 
 
 @dataclass
@@ -394,63 +383,6 @@ def at_fraction(problem: Problem, node: At) -> float:
             "of its span); .at() takes a time inside the phase"
         )
     return float(fraction)
-
-
-def classify(expression: Expression) -> tuple[ConstraintKind | None, int | None]:
-    """Say where an expression lives: along one phase (path), at boundaries, or nowhere.
-
-    Returns ``(kind, phase)``: ``(PATH, p)`` for a dynamic expression of phase p,
-    ``(BOUNDARY, None)`` for one built of ``initial``, ``final``, ``integral`` and static
-    variables, and ``(None, None)`` for one of constants and static variables only.
-    Raises :class:`ModelError` for an expression mixing the two, or dynamic terms of two phases.
-
-    >>> from judo.interface import Final, VariableRef, classify
-    >>> x = VariableRef(0, "x", phase=0)
-    >>> classify(x + 1)
-    (<ConstraintKind.PATH: 'path'>, 0)
-    >>> classify(Final(x, 0))
-    (<ConstraintKind.BOUNDARY: 'boundary'>, None)
-    """
-    path_terms: dict[int, Expression] = {}
-    boundary_term: Expression | None = None
-    stack = [expression]
-    seen: set[int] = set()
-    while stack:
-        node = stack.pop()
-        if id(node) in seen:
-            continue
-        seen.add(id(node))
-        if isinstance(node, (Initial, Final, Integral, At)):
-            if boundary_term is None:
-                boundary_term = node
-            continue  # the operand was checked when the boundary operator was built
-        if isinstance(node, Derivative):
-            raise ModelError(
-                f"{node} may only appear alone on the left of a dynamic equation "
-                f"`derivative({node.variable.name}) == f`"
-            )
-        if isinstance(node, (PhaseTime, VariableRef)) and node.phase is not None:
-            path_terms.setdefault(node.phase, node)
-        stack.extend(reversed(node.children()))  # left to right, so messages read in order
-    if len(path_terms) > 1:
-        names = " and ".join(f"`{term}`" for term in path_terms.values())
-        raise ModelError(
-            f"`{expression}` mixes {names}, which are defined on different phases; a path "
-            "expression lives on one phase. To relate phases, use initial(...) and final(...)"
-        )
-    if path_terms and boundary_term is not None:
-        (path_term,) = path_terms.values()
-        raise ModelError(
-            f"`{expression}` mixes the path term `{path_term}` (a function of time) with the "
-            f"boundary term `{boundary_term}` (a number); write it either along the phase, "
-            f"without initial/final/integral, or at a boundary, e.g. with final({path_term}) "
-            "in place of the path term"
-        )
-    if path_terms:
-        return ConstraintKind.PATH, next(iter(path_terms))
-    if boundary_term is not None:
-        return ConstraintKind.BOUNDARY, None
-    return None, None
 
 
 def conditioned_controls(problem: Problem) -> dict[int, str]:

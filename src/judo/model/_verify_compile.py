@@ -22,20 +22,24 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from judo.interface.calls import BinaryFunction, IfElse, Lookup
+from judo.interface.elementary import FUNCTIONS, OPERATORS
 from judo.interface.errors import UnsupportedError
-from judo.interface.evaluate import NUMPY_UNARY, evaluate
+from judo.interface.evaluate import evaluate
 from judo.interface.expressions import (
     At,
     Binary,
     Constant,
+    Derivative,
     Expression,
     Final,
     Initial,
+    Integral,
     NamedRef,
     PhaseTime,
     Unary,
     VariableRef,
 )
+from judo.interface.fold import Handler, fold
 from judo.interface.problem import Problem
 from judo.interface.solution import Solution
 
@@ -51,67 +55,6 @@ class _NotFinite(Exception):
     def __init__(self, time: float, state: str) -> None:
         super().__init__(time, state)
         self.time, self.state = time, state
-
-
-_MATH = {
-    "neg": "-",
-    "sin": "math.sin",
-    "cos": "math.cos",
-    "tan": "math.tan",
-    "exp": "math.exp",
-    "log": "math.log",
-    "sqrt": "math.sqrt",
-    "sinh": "math.sinh",
-    "cosh": "math.cosh",
-    "tanh": "math.tanh",
-    "arcsin": "math.asin",
-    "arccos": "math.acos",
-    "arctan": "math.atan",
-    "sign": "_sign",
-    "log10": "math.log10",
-    "erf": "math.erf",
-    "abs": "abs",
-    "atan2": "math.atan2",
-    "hypot": "math.hypot",
-    "fmin": "min",
-    "fmax": "max",
-}
-_NUMPY = {
-    "neg": "-",
-    "abs": "np.abs",
-    "erf": "_erf",
-    "atan2": "np.arctan2",
-    "hypot": "np.hypot",
-    "fmin": "np.fmin",
-    "fmax": "np.fmax",
-    **{
-        name: f"np.{name}"
-        for name in (
-            "sin",
-            "cos",
-            "tan",
-            "exp",
-            "log",
-            "sqrt",
-            "sinh",
-            "cosh",
-            "tanh",
-            "arcsin",
-            "arccos",
-            "arctan",
-            "sign",
-            "log10",
-        )
-    },
-}
-
-
-def _sign(value: float) -> float:
-    if value > 0:
-        return 1.0
-    if value < 0:
-        return -1.0
-    return 0.0 if value == 0 else float(value)  # NaN stays NaN, as numpy's and CasADi's sign
 
 
 class _RightHandSide:
@@ -177,104 +120,121 @@ def _compile(
     problem: Problem, solution: Solution, phase: int, states: list[int], controls: list[int]
 ) -> _RightHandSide:
     """The right-hand sides of ``states`` as generated functions ``(t, y, u) -> tuple``."""
-    position = {index: f"y[{k}]" for k, index in enumerate(states)}
-    position.update({index: f"u[{k}]" for k, index in enumerate(controls)})
+    functions = []
+    for scalar in (True, False):
+        source = _Source(problem, solution, phase, states, controls, scalar)
+        results = [fold(problem.dynamics[index].rhs, source.handlers, source.memo, _STOP)
+                   for index in states]
+        body = "\n".join(source.lines)
+        text = f"def f(t, y, u):\n{body}\n    return ({', '.join(results)},)\n"
+        namespace = source.namespace()
+        exec(compile(text, f"<judo verify {problem.phases[phase].name}>", "exec"), namespace)
+        functions.append(namespace["f"])
+    return _RightHandSide(*functions)
 
-    def span(index: int) -> tuple[float, float]:
-        return solution.phase_initial[index], solution.phase_final[index]
 
-    lookup: dict[int, object] = {**solution.trajectories, **solution.static_values}
-    lines: list[str] = []
-    names: dict[int, str] = {}
-    constants: list[float] = []
-    tables: list[Callable[..., Any]] = []
+# A boundary value is a number for the integration: the solution's, read by the evaluator.
+_STOP = (Initial, Final, At, Integral, Derivative)
 
-    def emit(node: Expression, functions: dict[str, str]) -> str:
-        key = id(node)
-        if key in names:
-            return names[key]
-        if isinstance(node, Constant):
-            return repr(float(node.value))
-        if isinstance(node, VariableRef):
-            if not node.is_dynamic:
-                return repr(float(solution.static_values[node.index]))
-            if node.index not in position:
-                raise UnsupportedError(
-                    f"verify: `{node}` of another phase in the dynamics of "
-                    f"phase {problem.phases[phase].name!r}"
-                )
-            return position[node.index]
-        if isinstance(node, PhaseTime):
-            return "t"
-        if isinstance(node, (Initial, Final, At)):
-            # A boundary value is a number for the integration: the solution's.
-            value = evaluate(node, lookup.__getitem__, None, span)
-            constants.append(float(value))
-            text = f"c[{len(constants) - 1}]"
-        elif isinstance(node, NamedRef):
-            return emit(node.expression, functions)
-        elif isinstance(node, Unary):
-            argument = emit(node.argument, functions)
-            text = f"{functions[node.function]}({argument})"
-        elif isinstance(node, BinaryFunction):
-            left, right = emit(node.left, functions), emit(node.right, functions)
-            text = f"{functions[node.function]}({left}, {right})"
-        elif isinstance(node, IfElse):
-            text = _if_else_text(node, lambda child: emit(child, functions), functions is _MATH)
-        elif isinstance(node, Lookup):
-            arguments = ", ".join(emit(argument, functions) for argument in node.arguments)
-            tables.append(node.table.evaluate)
-            text = f"tables[{len(tables) - 1}]({arguments})"
-        elif isinstance(node, Binary):
-            left, right = emit(node.left, functions), emit(node.right, functions)
-            if node.operator == "**" and functions is _MATH:
-                text = f"math.pow({left}, {right})"
-            else:
-                text = f"({left} {node.operator} {right})"
-        else:
-            raise UnsupportedError(f"verify: `{node}` cannot be re-simulated")
-        name = f"v{len(names)}"
-        lines.append(f"    {name} = {text}")
-        names[key] = name
+
+class _Source:
+    """The lines of one generated function (``scalar``: floats through :mod:`math`, else numpy
+    arrays), each node once, as a fold over the right-hand sides (see ``handlers``)."""
+
+    def __init__(
+        self,
+        problem: Problem,
+        solution: Solution,
+        phase: int,
+        states: list[int],
+        controls: list[int],
+        scalar: bool,
+    ) -> None:
+        self.problem, self.solution, self.phase, self.scalar = problem, solution, phase, scalar
+        self.position = {index: f"y[{k}]" for k, index in enumerate(states)}
+        self.position.update({index: f"u[{k}]" for k, index in enumerate(controls)})
+        self.prefix = "m" if scalar else "n"
+        self.lines: list[str] = []
+        self.memo: dict[int, str] = {}
+        self.constants: list[float] = []
+        self.tables: list[Callable[..., Any]] = []
+        self.handlers: dict[type, Handler] = {
+            Constant: lambda node, _: repr(float(node.value)),
+            VariableRef: self._variable,
+            PhaseTime: lambda node, _: "t",
+            NamedRef: lambda node, values: values[0],
+            Unary: lambda node, values: self._line(self._unary(node.function, values[0])),
+            Binary: lambda node, values: self._line(self._binary(node.operator, *values)),
+            BinaryFunction: lambda node, values: self._line(
+                f"{self.prefix}_{node.function}({values[0]}, {values[1]})"
+            ),
+            IfElse: lambda node, values: self._line(_if_else_text(node, values, scalar)),
+            Lookup: self._lookup,
+            Initial: self._boundary_value,
+            Final: self._boundary_value,
+            At: self._boundary_value,
+            Integral: self._refused,
+            Derivative: self._refused,
+        }
+
+    def namespace(self) -> dict[str, Any]:
+        """The globals of the generated function: the registry's functions, by prefix."""
+        implementation = "math" if self.scalar else "numpy"
+        namespace: dict[str, Any] = {"np": np, "c": self.constants, "tables": self.tables}
+        for name, function in FUNCTIONS.items():
+            namespace[f"{self.prefix}_{name}"] = getattr(function, implementation)
+        for operator in OPERATORS.values():
+            namespace[f"{self.prefix}_{operator.casadi}"] = operator.math or operator.numpy
+        return namespace
+
+    def _line(self, text: str) -> str:
+        name = f"v{len(self.lines)}"
+        self.lines.append(f"    {name} = {text}")
         return name
 
-    sources = []
-    for functions in (_MATH, _NUMPY):
-        lines.clear()
-        names.clear()
-        constants.clear()
-        tables.clear()
-        results = [emit(problem.dynamics[index].rhs, functions) for index in states]
-        body = "\n".join(lines)
-        sources.append(
-            (
-                f"def f(t, y, u):\n{body}\n    return ({', '.join(results)},)\n",
-                list(constants),
-                list(tables),
+    def _unary(self, function: str, argument: str) -> str:
+        prefix = FUNCTIONS[function].prefix
+        return f"{prefix}({argument})" if prefix else f"{self.prefix}_{function}({argument})"
+
+    def _binary(self, operator: str, left: str, right: str) -> str:
+        spec = OPERATORS[operator]
+        if self.scalar and spec.math is not None:  # math.pow raises where ** gives a complex
+            return f"m_{spec.casadi}({left}, {right})"
+        return f"({left} {operator} {right})"
+
+    def _variable(self, node: VariableRef, _: tuple[()]) -> str:
+        if not node.is_dynamic:
+            return repr(float(self.solution.static_values[node.index]))
+        if node.index not in self.position:
+            raise UnsupportedError(
+                f"verify: `{node}` of another phase in the dynamics of "
+                f"phase {self.problem.phases[self.phase].name!r}"
             )
-        )
-    functions = []  # type: ignore[assignment]
-    for source, values, lookups in sources:
-        namespace: dict[str, Any] = {
-            "math": math,
-            "np": np,
-            "c": values,
-            "tables": lookups,
-            "_sign": _sign,
-            "_erf": NUMPY_UNARY["erf"],
-        }
-        exec(compile(source, f"<judo verify {problem.phases[phase].name}>", "exec"), namespace)
-        functions.append(namespace["f"])  # type: ignore[attr-defined]
-    return _RightHandSide(*functions)  # type: ignore[arg-type]
+        return self.position[node.index]
+
+    def _lookup(self, node: Lookup, values: tuple[str, ...]) -> str:
+        self.tables.append(node.table.evaluate)
+        return self._line(f"tables[{len(self.tables) - 1}]({', '.join(values)})")
+
+    def _boundary_value(self, node: Expression, _: tuple[()]) -> str:
+        solution = self.solution
+        lookup: dict[int, object] = {**solution.trajectories, **solution.static_values}
+
+        def span(index: int) -> tuple[float, float]:
+            return solution.phase_initial[index], solution.phase_final[index]
+
+        self.constants.append(float(evaluate(node, lookup.__getitem__, None, span)))
+        return self._line(f"c[{len(self.constants) - 1}]")
+
+    def _refused(self, node: Expression, _: tuple[()]) -> str:
+        raise UnsupportedError(f"verify: `{node}` cannot be re-simulated")
 
 
-def _if_else_text(node: IfElse, emit: Callable[[Expression], str], scalar: bool) -> str:
+def _if_else_text(node: IfElse, values: tuple[str, ...], scalar: bool) -> str:
     """The source of an ``if_else``: its condition tested as ``lhs - rhs >= 0`` (or ``<= 0``),
     as the numpy evaluator and CasADi test it."""
-    condition = node.condition
-    difference = f"({emit(condition.lhs)} - {emit(condition.rhs)})"
-    holds = f"{difference} {condition.sense} 0"
-    if_true, if_false = emit(node.if_true), emit(node.if_false)
+    lhs, rhs, if_true, if_false = values
+    holds = f"({lhs} - {rhs}) {node.condition.sense} 0"
     if scalar:
         return f"({if_true} if {holds} else {if_false})"
     return f"np.where({holds}, {if_true}, {if_false})"

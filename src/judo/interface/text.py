@@ -1,0 +1,135 @@
+"""Printing expression trees: a fold with one handler per node type (see
+:mod:`judo.interface.fold`), installed as ``str()`` of every expression.
+
+>>> from judo.interface.expressions import VariableRef
+>>> x = VariableRef(0, "x", phase=0)
+>>> print(-(x + 1) ** 2, 2 / -x)
+-(x + 1.0) ** 2.0 2.0 / (-x)
+"""
+
+from __future__ import annotations
+
+from judo.interface.calls import BinaryFunction, IfElse, Lookup
+from judo.interface.elementary import FUNCTIONS, NEGATION_PRECEDENCE, OPERATORS
+from judo.interface.expressions import (
+    INSTALLED,
+    At,
+    Binary,
+    Constant,
+    Derivative,
+    Expression,
+    Final,
+    Initial,
+    Integral,
+    NamedRef,
+    PhaseTime,
+    Unary,
+    VariableRef,
+    _PhaseOperator,
+)
+from judo.interface.fold import Handler, fold
+
+__all__ = ["PRINTING", "text"]
+
+# An atom (a name, a call) needs no parentheses anywhere.
+_ATOM = 10.0
+# Negation binds tighter than products and looser than powers; it is parenthesised where 3 or
+# more is asked (the right operand of /, a power's operands): 2.5 sits between.
+_NEGATION = NEGATION_PRECEDENCE - 0.5
+
+
+def _wrapped(printed: tuple[str, float], required: float) -> str:
+    text, precedence = printed
+    return f"({text})" if precedence < required else text
+
+
+def _unary_text(node: Unary, values: tuple[tuple[str, float], ...]) -> tuple[str, float]:
+    prefix = FUNCTIONS[node.function].prefix
+    if prefix is not None:
+        # Python reads `-x ** 2` as `-(x ** 2)`, but a reader may not: a power under a minus
+        # gets parentheses.
+        return prefix + _wrapped(values[0], OPERATORS["**"].precedence + 1), _NEGATION
+    return f"{node.function}({values[0][0]})", _ATOM
+
+
+def _binary_text(node: Binary, values: tuple[tuple[str, float], ...]) -> tuple[str, float]:
+    precedence = OPERATORS[node.operator].precedence
+    # The right operand of - and / (and the left of **) binds tighter than its parent.
+    left_bias = 1 if node.operator == "**" else 0
+    right_bias = 0 if node.operator in ("+", "*") else 1
+    left, right = values
+    text = (
+        f"{_wrapped(left, precedence + left_bias)} {node.operator} "
+        f"{_wrapped(right, precedence + right_bias)}"
+    )
+    return text, precedence
+
+
+def _constant_text(node: Constant, _: tuple[()]) -> tuple[str, float]:
+    # A negative number is parenthesised as an operand: 2.0 * (-1.0).
+    return repr(node.value), 0.0 if node.value < 0 else _ATOM
+
+
+def _name_text(node: VariableRef | PhaseTime | NamedRef, _: tuple[()]) -> tuple[str, float]:
+    return node.name, _ATOM
+
+
+def _boundary_text(node: _PhaseOperator, values: tuple[tuple[str, float], ...]) -> tuple[str, float]:
+    return f"{node._label}({values[0][0]})", _ATOM
+
+
+def _at_text(node: At, values: tuple[tuple[str, float], ...]) -> tuple[str, float]:
+    argument, time = values
+    return f"{_wrapped(argument, OPERATORS['**'].precedence + 1)}.at({time[0]})", _ATOM
+
+
+def _derivative_text(node: Derivative, _: tuple[tuple[str, float], ...]) -> tuple[str, float]:
+    return f"derivative({node.variable.name})", _ATOM
+
+
+def _function_text(node: BinaryFunction, values: tuple[tuple[str, float], ...]) -> tuple[str, float]:
+    left, right = values
+    return f"{node.function}({left[0]}, {right[0]})", _ATOM
+
+
+def _if_else_text(node: IfElse, values: tuple[tuple[str, float], ...]) -> tuple[str, float]:
+    lhs, rhs, if_true, if_false = (text for text, _ in values)
+    return f"if_else({lhs} {node.condition.sense} {rhs}, {if_true}, {if_false})", _ATOM
+
+
+def _lookup_text(node: Lookup, values: tuple[tuple[str, float], ...]) -> tuple[str, float]:
+    return f"{node.table.name}({', '.join(text for text, _ in values)})", _ATOM
+
+
+# The printer's table: each node's text and precedence, from its children's.
+PRINTING: dict[type, Handler] = {
+    Constant: _constant_text,
+    VariableRef: _name_text,
+    PhaseTime: _name_text,
+    NamedRef: _name_text,
+    Unary: _unary_text,
+    Binary: _binary_text,
+    Initial: _boundary_text,
+    Final: _boundary_text,
+    Integral: _boundary_text,
+    At: _at_text,
+    Derivative: _derivative_text,
+    BinaryFunction: _function_text,
+    IfElse: _if_else_text,
+    Lookup: _lookup_text,
+}
+
+
+def text(expression: Expression) -> str:
+    """An expression as judo prints it, with the fewest parentheses that keep its meaning.
+
+    >>> from judo.interface.expressions import Constant, VariableRef
+    >>> from judo.interface.text import text
+    >>> x = VariableRef(0, "x", phase=0)
+    >>> text(-(x**2) * (x - 1) / Constant(-2.0))
+    '-x ** 2.0 * (x - 1.0) / (-2.0)'
+    """
+    return str(fold(expression, PRINTING)[0])
+
+
+INSTALLED["text"] = text
