@@ -22,7 +22,9 @@ CasADi and IPOPT.
 from judo import interface
 from judo._version import __version__ as __version__
 from judo.batch import BatchResult, CaseResult, solve_batch
+from judo.interface import elementary as _elementary
 from judo.interface.arrays import ExpressionArray
+from judo.interface.elementary import *  # noqa: F403  (judo.sin, ...: see __all__ below)
 from judo.interface.errors import (
     BatchError,
     InvalidBound,
@@ -38,8 +40,7 @@ from judo.interface.errors import (
     VariableNotOwned,
     WarmstartError,
 )
-from judo.interface import functions as _functions
-from judo.interface.functions import *  # noqa: F403  (judo.sin, ..., if_else, pi: see __all__ below)
+from judo.interface.functions import if_else, pi
 from judo.interface.solution import Trajectory
 from judo.interface.status import ResultStatus, TerminationStatus
 from judo.interface.tables import Interpolant, interpolant
@@ -94,13 +95,15 @@ __all__ = [
     "VariableNotOwned",
     "Verification",
     "WarmstartError",
+    "if_else",
+    "pi",
     "derivative",
     "dyn_dual",
     "dyn_value",
     "final",
     "initial",
     "integral",
-    "interesso",
+    "interesso",  # noqa: F405  (imported on first use, by __getattr__ below)
     "interface",
     "interpolant",
     "optimize",
@@ -114,7 +117,7 @@ __all__ = [
     "verify",
     "warmstart",
 ]
-__all__ += _functions.__all__  # the elementary functions, from their registry
+__all__ += _elementary.__all__  # the elementary functions, from their registry
 
 
 def __getattr__(name: str) -> object:

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 import scipy.special
 
-from judo.interface.errors import UnsupportedError
 from judo.interface.elementary import FUNCTIONS, OPERATORS
+from judo.interface.errors import UnsupportedError
 from judo.interface.evaluate import evaluate
 from judo.interface.expressions import (
     UNARY_FUNCTIONS,

@@ -153,7 +153,9 @@ def test_numpy_strict_comparison_from_the_left_gives_the_strict_message():
         np.float64(2.0) > X  # noqa: B015
 
 
-@pytest.mark.parametrize("name", [n for n in UNARY_FUNCTIONS if n != "abs"])  # abs is numpy's absolute
+@pytest.mark.parametrize(
+    "name", [n for n in UNARY_FUNCTIONS if n != "abs"]
+)  # abs is numpy's absolute
 def test_judo_functions_on_expressions(name):
     node = getattr(judo, name)(X)
     assert isinstance(node, Unary)

@@ -22,7 +22,7 @@ import re
 import weakref
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, cast
+from typing import cast
 
 import casadi
 
@@ -56,6 +56,7 @@ __all__ = [
     "function_name",
     "to_casadi",
 ]
+
 
 def _casadi(name: str) -> Callable[..., casadi.SX]:
     """CasADi's function of the registry's name: an attribute of ``casadi`` (or a dunder

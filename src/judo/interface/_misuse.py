@@ -19,7 +19,7 @@ import re
 import sys
 from types import FrameType
 
-__all__ = ["CHAINED", "advice", "stacklevel", "strict", "written"]
+__all__ = ["CHAINED", "advice", "no_truth", "no_value", "stacklevel", "strict", "written"]
 
 # A function of this line that compares or tests its arguments, with the name used in messages.
 _CALLS = (
@@ -187,3 +187,31 @@ CHAINED = (
     "it as `0 <= x and x <= 1`); use variable bounds, model.variable(..., lower=0, upper=1), "
     "or two constraints, model.constraint(x >= 0) and model.constraint(x <= 1)"
 )
+
+
+def no_truth(expression: str) -> str:
+    """Why a judo expression has no truth value (where no more specific advice applies).
+
+    >>> from judo.interface._misuse import no_truth
+    >>> no_truth("x")[:44]
+    'the truth value of the judo expression `x` i'
+    """
+    return (
+        f"the truth value of the judo expression `{expression}` is not defined: an expression "
+        "has no value until the model is solved. To constrain it, pass the comparison "
+        "to model.constraint(...)"
+    )
+
+
+def no_value(expression: str) -> str:
+    """Why a judo expression has no float value before solving.
+
+    >>> from judo.interface._misuse import no_value
+    >>> no_value("x")[:45]
+    'the judo expression `x` has no numeric value '
+    """
+    return (
+        f"the judo expression `{expression}` has no numeric value before solving; use judo's "
+        "functions (judo.sin, judo.exp, ...) instead of math's, and read values after "
+        "optimize() with dyn_value(model, expr)"
+    )

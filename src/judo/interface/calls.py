@@ -15,13 +15,12 @@ from __future__ import annotations
 
 from typing import Any, Protocol
 
-from judo.interface.errors import ModelError
 from judo.interface.comparison import Comparison
 from judo.interface.elementary import BINARY_FUNCTIONS, FUNCTIONS
+from judo.interface.errors import ModelError
 from judo.interface.expressions import Expression
 
 __all__ = ["BinaryFunction", "IfElse", "Lookup"]
-
 
 
 class Table(Protocol):
@@ -56,7 +55,6 @@ class BinaryFunction(Expression):
         return (self.left, self.right)
 
 
-
 class IfElse(Expression):
     """``if_true`` where ``condition`` holds, else ``if_false`` (both branches are evaluated).
 
@@ -87,7 +85,6 @@ class IfElse(Expression):
         return (self.condition.lhs, self.condition.rhs, self.if_true, self.if_false)
 
 
-
 class Lookup(Expression):
     """A lookup table (an :class:`~judo.interface.tables.Interpolant`) at its arguments.
 
@@ -113,4 +110,3 @@ class Lookup(Expression):
 
     def children(self) -> tuple[Expression, ...]:
         return self.arguments
-

@@ -23,7 +23,7 @@ from typing import Any
 
 from judo.interface.errors import ModelError
 
-__all__ = ["ConstraintKind", "classify"]
+__all__ = ["ConstraintKind", "at_phase", "classify"]
 
 
 class ConstraintKind(Enum):
@@ -100,3 +100,29 @@ def _kind(
     if boundary_term is not None:
         return ConstraintKind.BOUNDARY, None
     return None, None
+
+
+def at_phase(expression: Any, moment: Any) -> int:
+    """The phase of ``expression.at(moment)``: ``expression`` must be a path expression, and
+    ``moment`` not one (a number, or an expression of the phase's initial and final times).
+
+    >>> from judo.interface.classify import at_phase
+    >>> from judo.interface.expressions import Constant, VariableRef
+    >>> at_phase(VariableRef(0, "x", phase=1), Constant(2.0))
+    1
+    """
+    kind, phase = classify(expression)
+    if kind is not ConstraintKind.PATH or phase is None:
+        raise ModelError(
+            f"`{expression}`.at(...): `{expression}` is not a dynamic expression (it has the same "
+            "value everywhere, or is already a number such as final(x)); .at() takes an "
+            "expression of a phase's variables"
+        )
+    when, _ = classify(moment)
+    if when is ConstraintKind.PATH:
+        raise ModelError(
+            f"`{expression}`.at(`{moment}`): the time must be a number or an expression of the "
+            "phase's initial and final times, e.g. initial(t) + 0.5 * (final(t) - "
+            "initial(t)); not a function of time"
+        )
+    return phase

@@ -75,14 +75,15 @@ def evaluate(
     6.0
     """
     with np.errstate(all="ignore"):
-        return fold(expression, numpy_handlers(variable, times, phase_span), stop=_STOP)  # type: ignore[no-any-return]
+        return fold(expression, numpy_handlers(variable, times, phase_span), stop=_STOP)
 
 
+_Span = Callable[[int], tuple[float, float]]
 # The boundary operators read their operand at another time, in a fold of their own.
 _STOP = (Initial, Final, At, Integral, Derivative)
 
 
-def _span(phase_span: Callable[[int], tuple[float, float]] | None, node: Expression) -> Callable[[int], tuple[float, float]]:
+def _span(phase_span: _Span | None, node: Expression) -> _Span:
     if phase_span is None:
         raise UnsupportedError(f"evaluating `{node}` needs the phase's initial and final times")
     return phase_span

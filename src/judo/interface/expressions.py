@@ -27,8 +27,8 @@ from typing import Any, ClassVar, TypeVar, Union, cast
 import numpy as np
 
 from judo.interface._misuse import CHAINED as _CHAINED
-from judo.interface._misuse import advice, strict, written
-from judo.interface.classify import ConstraintKind, classify
+from judo.interface._misuse import advice, no_truth, no_value, strict, written
+from judo.interface.classify import at_phase
 from judo.interface.comparison import Comparison
 from judo.interface.elementary import BINARY_FUNCTIONS, FUNCTIONS, UNARY_FUNCTIONS
 from judo.interface.errors import ModelError
@@ -67,16 +67,13 @@ INSTALLED: dict[str, Callable[..., Any]] = {}
 _Operator = TypeVar("_Operator", bound=Callable[..., Any])
 
 
-def _is_array(value: object) -> bool:
-    """Whether ``value`` is a numpy array of at least one dimension (numbers or expressions)."""
-    return isinstance(value, np.ndarray) and value.ndim > 0
-
-
 def _defer_to_arrays(operator: _Operator) -> _Operator:
     """An operator that leaves an array operand to the array, which applies it per element."""
 
     def method(self: Expression, other: Any) -> Any:
-        return NotImplemented if _is_array(other) else operator(self, other)
+        # A numpy array of at least one dimension (numbers or expressions) applies it.
+        array = isinstance(other, np.ndarray) and other.ndim > 0
+        return NotImplemented if array else operator(self, other)
 
     method.__name__, method.__doc__ = operator.__name__, operator.__doc__
     return cast(_Operator, method)
@@ -172,20 +169,10 @@ class Expression:
     __hash__ = object.__hash__
 
     def __bool__(self) -> bool:
-        specific = advice(written(), str(self))
-        raise ModelError(
-            specific
-            or f"the truth value of the judo expression `{self}` is not defined: an expression "
-            "has no value until the model is solved. To constrain it, pass the comparison "
-            "to model.constraint(...)"
-        )
+        raise ModelError(advice(written(), str(self)) or no_truth(str(self)))
 
     def __float__(self) -> float:
-        raise ModelError(
-            f"the judo expression `{self}` has no numeric value before solving; use judo's "
-            "functions (judo.sin, judo.exp, ...) instead of math's, and read values after "
-            "optimize() with dyn_value(model, expr)"
-        )
+        raise ModelError(no_value(str(self)))
 
     def at(self, time: Any) -> Any:
         """The value of this dynamic expression at ``time`` inside its phase (an :class:`At`
@@ -214,21 +201,8 @@ class Expression:
             for index in np.ndindex(times.shape):
                 terms[index] = self.at(times[index])
             return INSTALLED["array"](terms)  # compares element by element
-        kind, phase = classify(self)
-        if kind is not ConstraintKind.PATH or phase is None:
-            raise ModelError(
-                f"`{self}`.at(...): `{self}` is not a dynamic expression (it has the same value "
-                "everywhere, or is already a number such as final(x)); .at() takes an expression "
-                "of a phase's variables"
-            )
         moment = as_expression(time)
-        when, _ = classify(moment)
-        if when is ConstraintKind.PATH:
-            raise ModelError(
-                f"`{self}`.at(`{moment}`): the time must be a number or an expression of the "
-                "phase's initial and final times, e.g. initial(t) + 0.5 * (final(t) - "
-                "initial(t)); not a function of time"
-            )
+        phase = at_phase(self, moment)
         return At(self, phase, moment)
 
     def __array_ufunc__(self, ufunc: Any, method: str, *inputs: Any, **kwargs: Any) -> Any:
@@ -523,5 +497,3 @@ def as_expression(value: object) -> Expression:
         f"cannot use {value!r} (of type {type(value).__name__}) in a judo expression; "
         "use numbers, judo variables, expressions and judo functions"
     )
-
-

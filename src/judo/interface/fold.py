@@ -31,7 +31,7 @@ class Node(Protocol):
 
 
 # A handler takes a node and the results of its children (none for a node in ``stop``).
-Handler = Callable[[Any, tuple[Any, ...]], Any]
+Handler = Callable[..., Any]
 
 
 def fold(
@@ -121,7 +121,7 @@ def node_types(base: type) -> list[type]:
     ['Constant', 'VariableRef', 'PhaseTime']
     """
     found: list[type] = []
-    stack = list(reversed(base.__subclasses__()))
+    stack: list[type] = list(reversed(base.__subclasses__()))
     while stack:
         kind = stack.pop()
         if kind not in found:

@@ -31,6 +31,9 @@ from judo.interface.fold import Handler, fold
 
 __all__ = ["PRINTING", "text"]
 
+# A node's text, and how tightly it binds (its precedence).
+_Printed = tuple[str, float]
+
 # An atom (a name, a call) needs no parentheses anywhere.
 _ATOM = 10.0
 # Negation binds tighter than products and looser than powers; it is parenthesised where 3 or
@@ -38,12 +41,12 @@ _ATOM = 10.0
 _NEGATION = NEGATION_PRECEDENCE - 0.5
 
 
-def _wrapped(printed: tuple[str, float], required: float) -> str:
+def _wrapped(printed: _Printed, required: float) -> str:
     text, precedence = printed
     return f"({text})" if precedence < required else text
 
 
-def _unary_text(node: Unary, values: tuple[tuple[str, float], ...]) -> tuple[str, float]:
+def _unary_text(node: Unary, values: tuple[_Printed, ...]) -> _Printed:
     prefix = FUNCTIONS[node.function].prefix
     if prefix is not None:
         # Python reads `-x ** 2` as `-(x ** 2)`, but a reader may not: a power under a minus
@@ -52,7 +55,7 @@ def _unary_text(node: Unary, values: tuple[tuple[str, float], ...]) -> tuple[str
     return f"{node.function}({values[0][0]})", _ATOM
 
 
-def _binary_text(node: Binary, values: tuple[tuple[str, float], ...]) -> tuple[str, float]:
+def _binary_text(node: Binary, values: tuple[_Printed, ...]) -> _Printed:
     precedence = OPERATORS[node.operator].precedence
     # The right operand of - and / (and the left of **) binds tighter than its parent.
     left_bias = 1 if node.operator == "**" else 0
@@ -65,39 +68,39 @@ def _binary_text(node: Binary, values: tuple[tuple[str, float], ...]) -> tuple[s
     return text, precedence
 
 
-def _constant_text(node: Constant, _: tuple[()]) -> tuple[str, float]:
+def _constant_text(node: Constant, _: tuple[()]) -> _Printed:
     # A negative number is parenthesised as an operand: 2.0 * (-1.0).
     return repr(node.value), 0.0 if node.value < 0 else _ATOM
 
 
-def _name_text(node: VariableRef | PhaseTime | NamedRef, _: tuple[()]) -> tuple[str, float]:
+def _name_text(node: VariableRef | PhaseTime | NamedRef, _: tuple[()]) -> _Printed:
     return node.name, _ATOM
 
 
-def _boundary_text(node: _PhaseOperator, values: tuple[tuple[str, float], ...]) -> tuple[str, float]:
+def _boundary_text(node: _PhaseOperator, values: tuple[_Printed, ...]) -> _Printed:
     return f"{node._label}({values[0][0]})", _ATOM
 
 
-def _at_text(node: At, values: tuple[tuple[str, float], ...]) -> tuple[str, float]:
+def _at_text(node: At, values: tuple[_Printed, ...]) -> _Printed:
     argument, time = values
     return f"{_wrapped(argument, OPERATORS['**'].precedence + 1)}.at({time[0]})", _ATOM
 
 
-def _derivative_text(node: Derivative, _: tuple[tuple[str, float], ...]) -> tuple[str, float]:
+def _derivative_text(node: Derivative, _: tuple[_Printed, ...]) -> _Printed:
     return f"derivative({node.variable.name})", _ATOM
 
 
-def _function_text(node: BinaryFunction, values: tuple[tuple[str, float], ...]) -> tuple[str, float]:
+def _function_text(node: BinaryFunction, values: tuple[_Printed, ...]) -> _Printed:
     left, right = values
     return f"{node.function}({left[0]}, {right[0]})", _ATOM
 
 
-def _if_else_text(node: IfElse, values: tuple[tuple[str, float], ...]) -> tuple[str, float]:
+def _if_else_text(node: IfElse, values: tuple[_Printed, ...]) -> _Printed:
     lhs, rhs, if_true, if_false = (text for text, _ in values)
     return f"if_else({lhs} {node.condition.sense} {rhs}, {if_true}, {if_false})", _ATOM
 
 
-def _lookup_text(node: Lookup, values: tuple[tuple[str, float], ...]) -> tuple[str, float]:
+def _lookup_text(node: Lookup, values: tuple[_Printed, ...]) -> _Printed:
     return f"{node.table.name}({', '.join(text for text, _ in values)})", _ATOM
 
 

@@ -123,8 +123,10 @@ def _compile(
     functions = []
     for scalar in (True, False):
         source = _Source(problem, solution, phase, states, controls, scalar)
-        results = [fold(problem.dynamics[index].rhs, source.handlers, source.memo, _STOP)
-                   for index in states]
+        results = [
+            fold(problem.dynamics[index].rhs, source.handlers, source.memo, _STOP)
+            for index in states
+        ]
         body = "\n".join(source.lines)
         text = f"def f(t, y, u):\n{body}\n    return ({', '.join(results)},)\n"
         namespace = source.namespace()

@@ -16,7 +16,8 @@ from __future__ import annotations
 
 import math
 
-from judo import DynModel, cos, derivative, exp, final, initial, integral, pi, sin, sqrt
+from judo import DynModel, derivative, final, initial, integral
+from judo.interface.functions import cos, exp, pi, sin, sqrt
 from judo.interface.optimizer import AbstractOptimizer
 from judo.problems._library import LibraryProblem
 

@@ -15,7 +15,8 @@ from __future__ import annotations
 
 import math
 
-from judo import DynModel, Phase, Variable, cos, derivative, exp, final, initial, integral, pi, sin
+from judo import DynModel, Phase, Variable, derivative, final, initial, integral
+from judo.interface.functions import cos, exp, pi, sin
 from judo.interface.optimizer import AbstractOptimizer
 from judo.problems._library import LibraryProblem
 

@@ -14,7 +14,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from judo import DynModel, derivative, exp, final, initial, integral, log, sin
+from judo import DynModel, derivative, final, initial, integral
+from judo.interface.functions import exp, log, sin
 from judo.problems._library import LibraryProblem
 from judo.problems.multiphase import GRAVITY, H0, M0, M_FINAL, SIGMA, T_MAX, C
 

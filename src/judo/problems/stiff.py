@@ -17,7 +17,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from judo import DynModel, derivative, exp, final, initial, integral
+from judo import DynModel, derivative, final, initial, integral
+from judo.interface.functions import exp
 from judo.problems._library import LibraryProblem
 
 __all__ = [
