@@ -145,8 +145,9 @@ def casadi_handlers() -> dict[type, Handler]:
 
     >>> from judo.interesso.compile import casadi_handlers
     >>> from judo.interface import Expression
-    >>> from judo.interface.fold import node_types
-    >>> set(node_types(Expression)) <= set(casadi_handlers())
+    >>> from judo.interface.fold import handler_for, node_types
+    >>> handlers = casadi_handlers()
+    >>> all(handler_for(handlers, kind) for kind in node_types(Expression))
     True
     """
     context = dict.fromkeys((VariableRef, PhaseTime, *_BOUNDARY), _refused)

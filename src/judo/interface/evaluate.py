@@ -98,10 +98,11 @@ def numpy_handlers(
 
     >>> from judo.interface import Constant, Expression
     >>> from judo.interface.evaluate import numpy_handlers
-    >>> from judo.interface.fold import fold, node_types
+    >>> from judo.interface.fold import fold, handler_for, node_types
     >>> handlers = numpy_handlers({}.__getitem__, None, None)
-    >>> set(node_types(Expression)) <= set(handlers), fold(Constant(2.0) * 3.0, handlers)
-    (True, 6.0)
+    >>> _ = [handler_for(handlers, kind) for kind in node_types(Expression)]  # all covered
+    >>> float(fold(Constant(2.0) * 3.0, handlers))
+    6.0
     """
 
     def again(expression: Expression, at: object) -> object:

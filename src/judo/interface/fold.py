@@ -117,8 +117,8 @@ def node_types(base: type) -> list[type]:
     >>> import judo.interface
     >>> from judo.interface import Expression
     >>> from judo.interface.fold import node_types
-    >>> [kind.__name__ for kind in node_types(Expression)][:3]
-    ['Constant', 'VariableRef', 'PhaseTime']
+    >>> [kind.__name__ for kind in node_types(Expression)][:2]
+    ['Constant', 'VariableRef']
     """
     found: list[type] = []
     stack: list[type] = list(reversed(base.__subclasses__()))

@@ -4,7 +4,7 @@
 >>> from judo.interface.expressions import VariableRef
 >>> x = VariableRef(0, "x", phase=0)
 >>> print(-(x + 1) ** 2, 2 / -x)
--(x + 1.0) ** 2.0 2.0 / (-x)
+-((x + 1.0) ** 2.0) 2.0 / (-x)
 """
 
 from __future__ import annotations
@@ -130,7 +130,7 @@ def text(expression: Expression) -> str:
     >>> from judo.interface.text import text
     >>> x = VariableRef(0, "x", phase=0)
     >>> text(-(x**2) * (x - 1) / Constant(-2.0))
-    '-x ** 2.0 * (x - 1.0) / (-2.0)'
+    '-(x ** 2.0) * (x - 1.0) / (-2.0)'
     """
     return str(fold(expression, PRINTING)[0])
 
