@@ -22,7 +22,9 @@ CasADi and IPOPT.
 from judo import interface
 from judo._version import __version__ as __version__
 from judo.batch import BatchResult, CaseResult, solve_batch
+from judo.interface import elementary as _elementary
 from judo.interface.arrays import ExpressionArray
+from judo.interface.elementary import *  # noqa: F403  (judo.sin, ...: see __all__ below)
 from judo.interface.errors import (
     BatchError,
     InvalidBound,
@@ -38,31 +40,7 @@ from judo.interface.errors import (
     VariableNotOwned,
     WarmstartError,
 )
-from judo.interface.functions import (
-    abs,  # noqa: A004  (numpy's name; Python's builtin abs(x) builds the same node)
-    arccos,
-    arcsin,
-    arctan,
-    arctan2,
-    atan2,
-    cos,
-    cosh,
-    erf,
-    exp,
-    fmax,
-    fmin,
-    hypot,
-    if_else,
-    log,
-    log10,
-    pi,
-    sign,
-    sin,
-    sinh,
-    sqrt,
-    tan,
-    tanh,
-)
+from judo.interface.functions import if_else, pi
 from judo.interface.solution import Trajectory
 from judo.interface.status import ResultStatus, TerminationStatus
 from judo.interface.tables import Interpolant, interpolant
@@ -117,49 +95,29 @@ __all__ = [
     "VariableNotOwned",
     "Verification",
     "WarmstartError",
-    "abs",
-    "arccos",
-    "arcsin",
-    "arctan",
-    "arctan2",
-    "atan2",
-    "cos",
-    "cosh",
+    "if_else",
+    "pi",
     "derivative",
     "dyn_dual",
     "dyn_value",
-    "erf",
-    "exp",
     "final",
-    "fmax",
-    "fmin",
-    "hypot",
-    "if_else",
     "initial",
     "integral",
-    "interesso",
+    "interesso",  # noqa: F405  (imported on first use, by __getattr__ below)
     "interface",
     "interpolant",
-    "log",
-    "log10",
     "optimize",
     "phase_final",
     "phase_initial",
-    "pi",
     "plot",
     "plot_accuracy",
     "plot_path",
-    "sign",
-    "sin",
-    "sinh",
     "solve_batch",
-    "sqrt",
-    "tan",
-    "tanh",
     "value",
     "verify",
     "warmstart",
 ]
+__all__ += _elementary.__all__  # the elementary functions, from their registry
 
 
 def __getattr__(name: str) -> object:
