@@ -308,11 +308,26 @@ def _parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--degree", type=int, help="the points' degree (default 4)")
     parser.add_argument("--intervals", type=int, help="intervals of the first mesh")
+    parser.add_argument(
+        "--random",
+        type=int,
+        metavar="N",
+        help="instead of the library, N instances of judo.problems.random's families",
+    )
+    parser.add_argument("--seed", type=int, default=0, help="the seed of --random (default 0)")
+    parser.add_argument(
+        "--units",
+        action="store_true",
+        help="with --random, solve each instance again in units 10^k, k = -3..3",
+    )
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the library from the command line; 0 when every row passes, else 1.
+
+    With ``--random N`` it solves N random instances instead
+    (:func:`judo.problems.random._runner.main`).
 
     >>> from judo.problems._runner import main
     >>> main(["--only", "lqr_scalar"])  # doctest: +ELLIPSIS
@@ -324,6 +339,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     from judo.problems import PROBLEMS
 
     arguments = _parser().parse_args(argv)
+    if arguments.random is not None:
+        from judo.problems.random import _runner as random_runner
+
+        return random_runner.main(
+            arguments.random, arguments.seed, arguments.units, arguments.max_wall_time
+        )
     problems = select(
         PROBLEMS, arguments.fast, arguments.held_out, arguments.tuning, arguments.only
     )

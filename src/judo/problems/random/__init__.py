@@ -64,7 +64,9 @@ def draw(family: str, seed: int) -> RandomInstance:
     KeyError: "no random family 'no such family'; the names are in judo.problems.random.FAMILIES"
     """
     if family not in FAMILIES:
-        raise KeyError(f"no random family {family!r}; the names are in judo.problems.random.FAMILIES")
+        raise KeyError(
+            f"no random family {family!r}; the names are in judo.problems.random.FAMILIES"
+        )
     return FAMILIES[family](seed)
 
 
@@ -77,6 +79,4 @@ def draw_many(count: int, seed: int = 0) -> list[RandomInstance]:
     [1000003, 1000004]
     """
     names = list(FAMILIES)
-    return [
-        draw(names[i % len(names)], seed * 1_000_003 + i) for i in range(count)
-    ]
+    return [draw(names[i % len(names)], seed * 1_000_003 + i) for i in range(count)]

@@ -184,12 +184,13 @@ class UnitModel:
         10.0
         """
         unit = self.units.of(name)
-        bounds = {
-            key: value / unit
-            for key, value in (("lower", lower), ("upper", upper))
-            if value is not None
-        }
-        return Quantity(self.dop.variable(name, defined_on=phase, **bounds), unit)
+        variable = self.dop.variable(
+            name,
+            defined_on=phase,
+            lower=None if lower is None else lower / unit,
+            upper=None if upper is None else upper / unit,
+        )
+        return Quantity(variable, unit)
 
     def dynamics(self, state: Quantity, rate: Any) -> None:
         """``d state / dt = rate`` (physical), written in the model's units.
@@ -337,7 +338,9 @@ class RandomInstance:
         >>> from judo.interface.testing import MockOptimizer
         >>> draw("zermelo_current", seed=4).build(MockOptimizer, time_unit=10.0).optimize()
         """
-        instance = self if time_unit is None and units is None else self.with_units(time_unit, units)
+        instance = (
+            self if time_unit is None and units is None else self.with_units(time_unit, units)
+        )
         model = UnitModel(optimizer, instance.units, instance.guess)
         instance.write(model)
         return model.dop

@@ -139,9 +139,7 @@ def riccati_cost(
     return float(x0 @ (0.5 * (p0 + p0.T)) @ x0)
 
 
-def min_energy_cost(
-    x0: float, v0: float, x_final: float, v_final: float, duration: float
-) -> float:
+def min_energy_cost(x0: float, v0: float, x_final: float, v_final: float, duration: float) -> float:
     """min int_0^T u^2 of x'' = u from (x0, v0) to (x_final, v_final) in time T.
 
     With the misses of the free motion e1 = x_T - x0 - v0 T, e2 = v_T - v0 and the

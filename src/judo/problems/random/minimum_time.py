@@ -56,14 +56,14 @@ def speed_limited_instance(
     vmax: float,
     upper: float,
     lower: float | None = None,
-    guess: Guess = Guess("none"),
+    guess: Guess | None = None,
     path: bool = False,
     seed: int = -1,
     rng: np.random.Generator | None = None,
 ) -> RandomInstance:
     """x' = v, v' = u, |u| <= accel, v <= vmax (a bound, or a path constraint if ``path``),
     rest to rest over ``distance``, min final(t) <= upper (>= lower): the instance of given
-    parameters (time unit 1 without ``rng``).
+    parameters (time unit 1 without ``rng``; no guess without ``guess``).
 
     The case of issue 32, which judo certified at T = 2.266737 against 2.266667:
 
@@ -99,7 +99,7 @@ def speed_limited_instance(
         ("x", "v"),
         "closed form: T* = d/vmax + vmax/a if vmax < sqrt(a d), else 2 sqrt(d/a)",
         TIME_FEATURES | {"state-constrained", "bang-bang"},
-        guess,
+        guess or Guess("none"),
     )
     return instance if rng is not None else instance.with_units(1.0)
 
@@ -132,8 +132,10 @@ def bang_bang_min_time(seed: int) -> RandomInstance:
     accel = 1.0 if rng.uniform() < 0.5 else log_uniform(rng, 0.1, 10.0)
     x0 = float(rng.choice([-1.0, 1.0])) * log_uniform(rng, 1e-2, 1e2)
     speed = math.sqrt(accel * abs(x0))
-    v0 = 0.0 if rng.uniform() < 0.2 else float(rng.choice([-1.0, 1.0])) * speed * log_uniform(
-        rng, 0.1, 3.0
+    v0 = (
+        0.0
+        if rng.uniform() < 0.2
+        else float(rng.choice([-1.0, 1.0])) * speed * log_uniform(rng, 0.1, 3.0)
     )
     duration = bang_bang_time(x0, v0, accel)
     upper, lower = draw_time_bounds(rng, duration)

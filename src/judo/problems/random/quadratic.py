@@ -7,6 +7,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from judo import initial, integral
@@ -277,6 +279,8 @@ def two_phase_min_energy(seed: int) -> RandomInstance:
     weight = log_uniform(rng, 0.1, 10.0)
     cost, switch = two_phase_cost(first, second, gains, duration, weight)
     guess = draw_guess(rng, switch)
+    if guess.final_time is not None:  # a rough guess of the switch, but within the horizon
+        guess = replace(guess, final_time=min(guess.final_time, 0.9 * duration))
     waypoint, x_final = x0 + first, x0 + first + second
 
     def write(m: UnitModel) -> None:
