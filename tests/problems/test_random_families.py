@@ -414,6 +414,30 @@ def test_units_change_no_verdict_and_scale_the_objective(instance, exponent):
     assert abs(physical[0] - physical[1]) <= allowance
 
 
+# Instances that pass in their own units and are certified wrong in others (found by
+# `python -m judo.problems --random 100 --seed 0 --units`): the state bound or the speed
+# limit, small in the model's units, is violated within IPOPT's absolute tolerance.
+KNOWN_UNIT_FALSE = [
+    ("bryson_denham", 75, 3, "issue 32: x <= l at 7e-6 in units 10^3, J 1.4e-3 low"),
+    ("speed_limited_min_time", 14, 1, "issue 32: speed-limited minimum time in units 10^1"),
+    ("speed_limited_min_time", 98, -2, "issue 32: speed-limited minimum time in units 10^-2"),
+]
+
+
+@pytest.mark.parametrize(
+    "family, seed, exponent",
+    [
+        pytest.param(
+            f, s, k, id=f"{f}#{s}@10^{k}", marks=pytest.mark.xfail(strict=True, reason=why)
+        )
+        for f, s, k, why in KNOWN_UNIT_FALSE
+    ],
+)
+def test_known_false_certificates_in_other_units(family, seed, exponent):
+    row = solve_instance(draw(family, seed).scaled(exponent), max_wall_time=WALL)
+    assert row.verdict != "FALSE CERTIFICATE", row
+
+
 def test_totals_table_counts_every_instance():
     start = time.perf_counter()
     outcomes = run(CI_SAMPLE[2:4], max_wall_time=WALL)
