@@ -374,7 +374,6 @@ CI_SEED, CI_COUNT, WALL = 0, 5 * len(FAMILIES), 10.0
 CI_SAMPLE = draw_many(CI_COUNT, seed=CI_SEED)
 # The exact cases where judo certifies a wrong optimum today (issue 32), kept as they are.
 KNOWN_FALSE = {
-    "speed_limited_min_time#0": "issue 32: state-constrained minimum time, T off by 4.7e-5",
     "energy_limited_min_time#53": "issue 32: a small integral budget (2e-5) violated by 4e-4",
 }
 
@@ -419,8 +418,12 @@ def test_units_change_no_verdict_and_scale_the_objective(instance, exponent):
 # limit, small in the model's units, is violated within IPOPT's absolute tolerance.
 KNOWN_UNIT_FALSE = [
     ("bryson_denham", 75, 3, "issue 32: x <= l at 7e-6 in units 10^3, J 1.4e-3 low"),
-    ("speed_limited_min_time", 14, 1, "issue 32: speed-limited minimum time in units 10^1"),
-    ("speed_limited_min_time", 98, -2, "issue 32: speed-limited minimum time in units 10^-2"),
+]
+# Certified wrong before the chattering remedy's effect counted in the accuracy (issue 32),
+# honest (or right) since.
+FIXED_UNIT_FALSE = [
+    ("speed_limited_min_time", 14, 1),
+    ("speed_limited_min_time", 98, -2),
 ]
 
 
@@ -438,6 +441,16 @@ def test_known_false_certificates_in_other_units(family, seed, exponent):
     assert row.verdict != "FALSE CERTIFICATE", row
 
 
+@pytest.mark.parametrize(
+    "family, seed, exponent",
+    FIXED_UNIT_FALSE,
+    ids=[f"{f}#{s}@10^{k}" for f, s, k in FIXED_UNIT_FALSE],
+)
+def test_formerly_false_certificates_in_other_units(family, seed, exponent):
+    row = solve_instance(draw(family, seed).scaled(exponent), max_wall_time=WALL)
+    assert row.verdict not in ("FALSE CERTIFICATE", "ERROR"), row
+
+
 def test_totals_table_counts_every_instance():
     start = time.perf_counter()
     outcomes = run(CI_SAMPLE[2:4], max_wall_time=WALL)
@@ -445,7 +458,6 @@ def test_totals_table_counts_every_instance():
     assert "| all | 2 |" in table and time.perf_counter() - start < 60
 
 
-@pytest.mark.xfail(strict=True, reason="issue 32: judo certifies T = 2.266737 against 2.266667")
 def test_the_issue_case():
     instance = speed_limited_instance(1.0, 1.0, 0.6, 10.0, guess=Guess("none", 3.0))
     assert instance.optimum == pytest.approx(1 / 0.6 + 0.6, rel=1e-15)
