@@ -178,9 +178,13 @@ class Optimizer(AbstractOptimizer):
             for k, phase in enumerate(problem.phases)
         )
         state = LoopState(
-            meshes, self.method, type(self.points), Tolerance(self.tolerance), problem
+            meshes,
+            self.method,
+            type(self.points),
+            Tolerance(self.tolerance),
+            problem,
+            previous=((None, None),) * len(meshes),
         )
-        state = state.replace(previous=((None, None),) * len(meshes))
         # The same model solved again with only its parameters' values changed: its last
         # NLP and solver, from its last point (nothing built).
         key = (id(problem), structure(problem), settings, self.tolerance)

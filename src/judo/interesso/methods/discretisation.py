@@ -4,15 +4,9 @@ A :class:`~judo.interesso.methods.base.Method` is a discretisation paired with t
 solves it makes on a mesh (:mod:`judo.interesso.methods.scheme`); the transcription sees only
 this half, and nothing here names a solve.
 
->>> from judo import DynModel, derivative, final, initial, integral
->>> from judo.interesso import IntegratedResiduals, Optimizer
->>> dop = DynModel(Optimizer(method=IntegratedResiduals("penalty"), tolerance=None))
->>> t = dop.phase("t"); _ = dop.constraint(initial(t) == 0); _ = dop.constraint(final(t) == 1)
->>> x, u = dop.variable("x", defined_on=t), dop.variable("u", defined_on=t)
->>> _ = dop.constraint(derivative(x) == u); _ = dop.constraint(initial(x) == 0)
->>> _ = dop.constraint(final(x) == 1); dop.objective("min", integral(u**2)); dop.optimize()
->>> round(dop.objective_value(), 3)  # u = 1, with the penalty's residual
-1.0
+>>> from judo.interesso.methods import Collocation, Discretisation
+>>> isinstance(Collocation(), Discretisation), Collocation().moves_knots
+(True, True)
 """
 
 from __future__ import annotations

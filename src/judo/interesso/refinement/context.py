@@ -52,7 +52,6 @@ class Loop:
         *,
         meshes: list[Mesh] | tuple[Mesh, ...] | None = None,
         family: type[Points] | None = None,
-        method: Method | None = None,
         start: Problem | None = None,
         warm: bool | None = None,
         options: Mapping[str, Any] | None = None,
@@ -66,12 +65,8 @@ class Loop:
             reuse,
             options,
         )
-        method = state.method if method is None else method
-        solved = method.scheme.solve_on_mesh(
-            state.start if start is None else start,
-            method,
-            on,
-            state.warm if warm is None else warm,
+        solved = state.method.solve_on_mesh(
+            state.start if start is None else start, on, state.warm if warm is None else warm
         )
         return solved, on.cost
 

@@ -84,7 +84,7 @@ def _attempts(state: LoopState, loop: Loop) -> list[_Attempt]:
     coarse = tuple(Mesh.uniform(max(2, m.intervals // 2), max(m.degrees)) for m in state.meshes)
     nlp_solver = loop.solver.settings.nlp_solver
     attempts = [
-        _Attempt(f"collocation on {other.__name__} points", state.meshes, other, {}),
+        _Attempt(f"{state.method.describe()} on {other.__name__} points", state.meshes, other, {}),
         _Attempt(
             nlp_solver.adaptive_name, state.meshes, family, nlp_solver.options({}, adaptive=True)
         ),
@@ -92,8 +92,6 @@ def _attempts(state: LoopState, loop: Loop) -> list[_Attempt]:
     ]
     if not nlp_solver.adaptive_barrier:
         del attempts[1]  # the NLP solver has no adaptive barrier
-    if state.method.describe() != "collocation":
-        attempts[0] = attempts[0]._replace(label=f"{other.__name__} points")
     return attempts
 
 

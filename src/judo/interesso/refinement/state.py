@@ -62,7 +62,7 @@ class LoopState:
     method: Method
     family: type[Points]
     tolerance: Tolerance
-    start: Problem | Any
+    start: Problem
     warm: bool = False
     pinning: bool = True
     previous: tuple[Assessed, ...] = ()
