@@ -113,14 +113,14 @@ class Unsmooth:
         if accuracy is None or accuracy.met is False or not solved.status.is_success:
             return None
         penalised = solved.solution.objective_value
-        plain = state.replace(
-            method=loop.user_method, start=warm_started(loop.problem, solved.solution), warm=True
-        )
+        start = warm_started(loop.problem, solved.solution)
+        plain = state.replace(method=loop.user_method, start=start, warm=True)
         again, cost = loop.solve(plain)
         shift = math.inf
         if again.usable:
             again.solution.accuracy = with_objective_change(again.solution, penalised)
-            shift = again.solution.accuracy.objective_change or 0.0
+            change = again.solution.accuracy.objective_change
+            shift = math.inf if change is None else change
         note = (
             f"solved again without the penalty on the control steps, on the same mesh: "
             f"{again.status}, the objective moved by {shift:.1e}"
@@ -134,17 +134,18 @@ class Unsmooth:
         if isinstance(state.method, Smoothed):
             lighter = state.replace(
                 method=Smoothed(state.method.method, 0.1 * state.method.weight),
-                start=warm_started(loop.problem, solved.solution),
+                start=start,
                 warm=True,
             )
             light, spent = loop.solve(lighter)
             cost += spent
             if light.usable and light.status.is_success:
-                moved = abs(light.solution.objective_value - penalised)
-                shift = min(shift, moved / max(1.0, abs(penalised)) / 0.9)
+                moved = abs(light.solution.objective_value - penalised) / max(1.0, abs(penalised))
+                effect = moved / 0.9
+                shift = min(shift, effect)
                 note += (
-                    f"; with a tenth of the penalty's weight it moved by {0.9 * shift:.1e}, "
-                    f"the penalty's effect {shift:.1e}"
+                    f"; with a tenth of the penalty's weight it moved by {moved:.1e}, "
+                    f"the penalty's effect {effect:.1e}"
                 )
         smoothing = dataclasses.replace(
             accuracy,
