@@ -154,12 +154,15 @@ def test_switches_and_two_argument_functions_solve_and_resimulate() -> None:
         # Continuous where it switches (a kink in x), as the language guide asks.
         return if_else(x >= 0.5, u - (x - 0.5), u) + 0.01 * atan2(x, 1.0) - 0.01 * fmin(x, 0.2)
 
-    # One solve on the first mesh: the solution crosses the kink at x = 0.5 inside an
-    # interval, where refinement stalls (to 1e-6 it ends OTHER_LIMIT at 8e-6, the kink being
-    # no control switch that the mesh could follow).
-    dop = _tracking(dynamics, tolerance=None)
+    # The solution crosses the kinks at x = 0.2 and x = 0.5: each becomes a free mesh boundary
+    # with the argument held at zero there (before, refinement to 1e-6 ended OTHER_LIMIT at
+    # 8e-6, the kinks inside intervals).
+    dop = _tracking(dynamics, tolerance=1e-6)
     assert dop.termination_status().name == "LOCALLY_SOLVED"
-    assert dop.verify().max_relative_deviation < 1e-4
+    assert dop.summary().accuracy.met
+    crossings = sorted(s.time for s in dop.solution.switches if str(s.kind) == "crossing")
+    assert len(crossings) == 2, dop.solution.switches
+    assert dop.verify().max_relative_deviation < 1e-7
 
 
 def test_the_derivatives_at_the_kinks_are_those_the_guide_documents() -> None:

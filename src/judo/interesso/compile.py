@@ -54,6 +54,7 @@ __all__ = [
     "PhaseFunctions",
     "at_points",
     "compile_boundary",
+    "compile_kinks",
     "compile_phase",
     "function_name",
     "to_casadi",
@@ -316,6 +317,33 @@ def _phase_function(
         [casadi.vertcat(*dynamics), casadi.vertcat(*path), casadi.vertcat(*integrands)],
         ["x", "u", "t", "p"],
         ["dynamics", "path", "integrands"],
+    )
+
+
+def compile_kinks(problem: Problem, phase: int, arguments: list[Expression]) -> casadi.Function:
+    """The kink arguments of a phase (:func:`judo.interesso.kinks.kink_arguments`) as one
+    CasADi function of ``(x, t, p)``, the arguments in their order.
+
+    >>> from judo.interesso.compile import compile_kinks
+    >>> from judo.interface import Problem
+    >>> problem = Problem(); _ = problem.add_phase("t"); x = problem.add_variable("x", phase=0)
+    >>> problem.add_dynamics(x, -x)  # x is a state
+    >>> float(compile_kinks(problem, 0, [x - 1])(3.0, 0.0, []))
+    2.0
+    """
+    x, u, t, p = _symbols(problem, phase)
+    leaves = _Leaves(problem, phase, x, u, t, p)
+    memo: dict[int, casadi.SX] = {}
+    values = []
+    for expression in arguments:
+        leaves.register(expression)
+        values.append(to_casadi(expression, leaves.ids.get, memo))
+    return casadi.Function(
+        function_name("kinks", problem.phases[phase].name, phase),
+        [x, t, p],
+        [casadi.vertcat(*values)],
+        ["x", "t", "p"],
+        ["arguments"],
     )
 
 

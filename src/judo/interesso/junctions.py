@@ -1,5 +1,6 @@
 """The switches of a whole solved problem: its controls' (:mod:`judo.interesso.switches`),
-the junctions of its path constraints, and the arcs of its states on their bounds.
+the junctions of its path constraints, the arcs of its states on their bounds, and the
+crossings of its kinks (:mod:`judo.interesso.kinks`).
 
 A path constraint's junction is where it becomes active or inactive (the controls kink there,
 as on a mixed constraint's boundary arc), found from the constraint's own values at the nodes;
@@ -21,9 +22,11 @@ import math
 
 import numpy as np
 
+from judo.interesso.kinks import crossings
 from judo.interesso.switches import find_switches
 from judo.interface.evaluate import evaluate
 from judo.interface.expressions import VariableRef, walk
+from judo.interface.problem import ConstraintKind
 from judo.interface.solution import (
     ConstraintSource,
     Switch,
@@ -61,9 +64,113 @@ def switches_of(problem, solution) -> list[Switch]:  # noqa: ANN001
                 phase,
             )
         )
+    found = _at_arcs(problem, solution, found)
     found.extend(_path_junctions(problem, solution))
     found.extend(_state_arcs(problem, solution))
+    found.extend(crossings(problem, solution))
     return sorted(found, key=lambda s: (s.phase, s.time))
+
+
+# A state within this of its bound, relative to 1 + max |x|, at every node of an interval
+# beside a control's jump is on a boundary arc there: the jump is the arc's junction. (Looser
+# than ON_BOUND: with the junction inside an interval, the discrete arc ripples below the bound,
+# measured 4e-7 on a speed limit, the control chattering between the nodes.)
+NEAR_ARC = 1e-5
+
+
+def _at_arcs(problem, solution, found: list[Switch]) -> list[Switch]:  # noqa: ANN001
+    """``found`` (a control's switches) with each jump from a bound onto a state's boundary
+    arc, or off one onto a bound, typed ``"arc junction"``: a state (or a path constraint of
+    the states alone) is on its bound at every node of the interval after the jump (before,
+    for a jump onto a bound)."""
+    typed = []
+    for switch in found:
+        source = switch.source
+        if switch.kind is SwitchKind.JUMP and isinstance(source, VariableSource):
+            bounds = (problem.variables[source.index].lower, problem.variables[source.index].upper)
+            entry = switch.before in bounds
+            arc = None
+            if entry or switch.after in bounds:
+                arc = _arc_beside(problem, solution, switch, 1 if entry else -1)
+            if arc is not None:
+                switch = dataclasses.replace(switch, kind=SwitchKind.ARC_JUNCTION, arc=arc)
+        typed.append(switch)
+    return typed
+
+
+def _arc_beside(
+    problem,  # noqa: ANN001
+    solution,  # noqa: ANN001
+    switch: Switch,
+    side: int,
+) -> tuple[VariableSource | ConstraintSource, float] | None:
+    """The state, or path constraint of the states alone, of the switch's phase on its bound
+    at every node of the interval next to the one holding the switch, on ``side`` (1: after,
+    -1: before), and the bound; None if there is none."""
+    phase = switch.phase
+    states = problem.states(phase)
+    trajectory = solution.trajectories.get(states[0]) if states else None
+    if trajectory is None or not hasattr(trajectory, "supports"):
+        return None
+    edges = np.asarray(trajectory.edges)
+    k = int(np.clip(np.searchsorted(edges, switch.time, side="right") - 1, 0, edges.size - 2))
+    k += side
+    if not 0 <= k < edges.size - 1:
+        return None
+    for index in states:
+        variable, values = problem.variables[index], solution.trajectories[index]
+        if not hasattr(values, "node_values"):
+            continue
+        scale = 1.0 + float(np.max(np.abs(np.concatenate(values.node_values))))
+        nodes = np.asarray(values.node_values[k], dtype=float)
+        for bound in (variable.lower, variable.upper):
+            if math.isfinite(bound) and np.all(np.abs(nodes - bound) <= NEAR_ARC * scale):
+                return VariableSource(index, variable.name), bound
+    controls = set(problem.controls(phase))
+    for constraint in problem.constraints:
+        if constraint.kind is not ConstraintKind.PATH or constraint.phase != phase:
+            continue
+        leaves = walk(constraint.function)
+        if any(isinstance(n, VariableRef) and n.index in controls for n in leaves):
+            continue
+        values = _constraint_values(constraint, solution, trajectory.supports)
+        if values is None:
+            continue
+        scale = 1.0 + float(np.max(np.abs(np.concatenate(values))))
+        for bound in constraint.set.bounds():
+            if math.isfinite(bound) and np.all(np.abs(values[k] - bound) <= NEAR_ARC * scale):
+                return ConstraintSource(constraint.key, constraint.name), bound
+    return None
+    edges = np.asarray(trajectory.edges)
+    k = int(np.clip(np.searchsorted(edges, switch.time, side="right") - 1, 0, edges.size - 2))
+    k += side
+    if not 0 <= k < edges.size - 1:
+        return False
+    for index in states:
+        variable, values = problem.variables[index], solution.trajectories[index]
+        if not hasattr(values, "node_values"):
+            continue
+        scale = 1.0 + float(np.max(np.abs(np.concatenate(values.node_values))))
+        nodes = np.asarray(values.node_values[k], dtype=float)
+        for bound in (variable.lower, variable.upper):
+            if math.isfinite(bound) and np.all(np.abs(nodes - bound) <= NEAR_ARC * scale):
+                return True
+    controls = set(problem.controls(phase))
+    for constraint in problem.constraints:
+        if constraint.kind is not ConstraintKind.PATH or constraint.phase != phase:
+            continue
+        if any(
+            isinstance(n, VariableRef) and n.index in controls for n in walk(constraint.function)
+        ):
+            continue
+        values = _constraint_values(constraint, solution, trajectory.supports)
+        if values is None:
+            continue
+        scale = 1.0 + float(np.max(np.abs(np.concatenate(values))))
+        for bound in constraint.set.bounds():
+            if math.isfinite(bound) and np.all(np.abs(values[k] - bound) <= NEAR_ARC * scale):
+                return True
+    return False
 
 
 # A state node is on its bound when within this much of it, relative to 1 + max |x| (IPOPT

@@ -40,6 +40,15 @@ class Mesh:
             among the phase's path constraints) held at ``value``, its active bound, at the
             interval's nodes, beside a free boundary at its junction (so that the boundary is
             the junction, where the controls kink).
+        state_pins: ``(interval, state, value)``: the state (by its position among the
+            phase's states) held at ``value``, its bound, at every state node of the
+            interval: a state's boundary arc beside a free boundary at its junction, the
+            control pinned at its bound on the other side (so that the boundary is where the
+            state reaches its bound).
+        kink_pins: ``(boundary, argument)``: a kink's argument (by its position among the
+            phase's, :func:`judo.interesso.kinks.kink_arguments`) held at zero at a free
+            boundary, so that the boundary is where the argument crosses zero and each
+            interval beside it holds one branch of the kinked function.
         guards: intervals on which the states' bounds hold between the nodes too (at
             degree + 1 Gauss points), where a state met its bound on the previous mesh: else
             the polynomial leaves the bound between nodes that touch it, and the objective
@@ -56,6 +65,8 @@ class Mesh:
     pins: tuple[tuple[int, int, float, str], ...] = ()
     guards: tuple[int, ...] = ()
     path_pins: tuple[tuple[int, int, float], ...] = ()
+    state_pins: tuple[tuple[int, int, float], ...] = ()
+    kink_pins: tuple[tuple[int, int], ...] = ()
 
     def __post_init__(self) -> None:
         edges = np.asarray(self.boundaries, dtype=float)
@@ -86,6 +97,14 @@ class Mesh:
         if any(not 0 <= k < edges.size - 1 for k, _, _ in path_pins):
             raise InvalidOption(f"Mesh: path_pins must name intervals, got {self.path_pins}")
         object.__setattr__(self, "path_pins", path_pins)
+        state_pins = tuple(sorted((int(k), int(i), float(v)) for k, i, v in self.state_pins))
+        if any(not 0 <= k < edges.size - 1 for k, _, _ in state_pins):
+            raise InvalidOption(f"Mesh: state_pins must name intervals, got {self.state_pins}")
+        object.__setattr__(self, "state_pins", state_pins)
+        kink_pins = tuple(sorted({(int(b), int(i)) for b, i in self.kink_pins}))
+        if any(b not in free for b, _ in kink_pins):
+            raise InvalidOption(f"Mesh: kink_pins must name free boundaries, got {self.kink_pins}")
+        object.__setattr__(self, "kink_pins", kink_pins)
         guards = tuple(sorted({int(k) for k in self.guards}))
         if any(not 0 <= k < edges.size - 1 for k in guards):
             raise InvalidOption(f"Mesh: guards must name intervals, got {self.guards}")
@@ -103,14 +122,16 @@ class Mesh:
         return edges[boundary] - 0.45 * left, edges[boundary] + 0.45 * right
 
     def unpinned(self) -> Mesh:
-        """The mesh with no free boundaries and no pins of controls or path constraints (its
-        guards kept).
+        """The mesh with no free boundaries and no pins of controls, path constraints, states
+        or kinks (its guards kept).
 
         >>> from judo.interesso import Mesh
         >>> Mesh((0.0, 0.5, 1.0), (3, 3), free=(1,), pins=((0, 0, 1.0, "nodes"),)).unpinned().free
         ()
         """
-        return dataclasses.replace(self, free=(), pins=(), path_pins=())
+        return dataclasses.replace(
+            self, free=(), pins=(), path_pins=(), state_pins=(), kink_pins=()
+        )
 
     def split_at(self, points: Sequence[float]) -> Mesh:
         """The mesh with a boundary at each of ``points`` (normalised times): an interval that

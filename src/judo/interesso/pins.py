@@ -18,6 +18,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from judo.interesso.kinks import ZERO, argument_values, kink_arguments
 from judo.interesso.mesh import Mesh
 
 __all__ = ["WRONG_SIGN", "pins_hold"]
@@ -38,7 +39,9 @@ def pins_hold(problem, solved, meshes: Sequence[Mesh]) -> bool:  # noqa: ANN001
 
     A path constraint held at its bound (``Mesh.path_pins``) likewise: its multiplier density
     (``solved.solution.duals``, IPOPT's sign) at the interval's nodes, against the largest of
-    the constraint's anywhere.
+    the constraint's anywhere. A kink's argument held at zero at a boundary
+    (``Mesh.kink_pins``) must cross zero there: of one sign on the nodes before it, of the
+    other after (else the pin, not the problem, put a zero there).
 
     Not checked: a node on a free boundary (the switching function is zero there, its sign
     noise), and a control that enters a path constraint (the constraint's multiplier shares
@@ -49,13 +52,15 @@ def pins_hold(problem, solved, meshes: Sequence[Mesh]) -> bool:  # noqa: ANN001
     >>> pins_hold(None, None, [Mesh.uniform(2, 3)])  # no pins: nothing to check
     True
     """
-    if not any(mesh.pins or mesh.path_pins for mesh in meshes):
+    if not any(mesh.pins or mesh.path_pins or mesh.state_pins or mesh.kink_pins for mesh in meshes):
         return True
     if solved is None or solved.lam_z is None:
         return True
-    for mesh, phase_map in zip(meshes, solved.transcription.phases):
+    for phase, (mesh, phase_map) in enumerate(zip(meshes, solved.transcription.phases)):
         grid = phase_map.grid
         if not _path_pins_hold(problem, solved, grid, phase_map):
+            return False
+        if not _kink_pins_hold(problem, solved.solution, grid.mesh, phase):
             return False
         in_path = set()
         if phase_map.functions is not None and phase_map.functions.path:
@@ -79,6 +84,35 @@ def pins_hold(problem, solved, meshes: Sequence[Mesh]) -> bool:  # noqa: ANN001
             scale = float(np.max(np.abs(values)))
             if scale > 0 and float(np.max(wrong)) > WRONG_SIGN * scale:
                 return False
+    return True
+
+
+def _kink_pins_hold(problem, solution, mesh: Mesh, phase: int) -> bool:  # noqa: ANN001
+    """Whether each kink pin of ``mesh`` is at a crossing of its argument on ``solution``."""
+    if not mesh.kink_pins or solution is None:
+        return True
+    arguments = kink_arguments(problem, phase)
+    states = problem.states(phase)
+    trajectory = solution.trajectories.get(states[0]) if states else None
+    if trajectory is None or not hasattr(trajectory, "supports"):
+        return True
+    for b, position in mesh.kink_pins:
+        if position >= len(arguments):
+            return False
+        sides = []
+        for k in (b - 1, b):
+            times = np.asarray(trajectory.supports[k], dtype=float)
+            inner = times[(times > times[0]) & (times < times[-1])]
+            values = argument_values(arguments[position].expression, solution, inner)
+            if values is None or not values.size:
+                return True  # nothing to judge by
+            sides.append(values)
+        scale = max(float(np.max(np.abs(side))) for side in sides)
+        signs = [np.sign(side[np.abs(side) > ZERO * scale]) for side in sides]
+        if not all(sign.size for sign in signs):
+            return False
+        if not (np.all(signs[0] == signs[0][0]) and np.all(signs[1] == -signs[0][0])):
+            return False
     return True
 
 

@@ -24,7 +24,13 @@ import numpy as np
 
 from judo.interesso.junctions import on_bound
 from judo.interesso.mesh import Mesh
-from judo.interface.solution import ConstraintSource, Switch, SwitchKind, VariableSource
+from judo.interface.solution import (
+    ConstraintSource,
+    KinkSource,
+    Switch,
+    SwitchKind,
+    VariableSource,
+)
 
 __all__ = [
     "apart_from_controls",
@@ -110,6 +116,7 @@ def freed(
     controls: dict[int, tuple[int, float, float]],
     paths: dict[int, tuple[int, float, float]] | None = None,
     kept: Sequence[float] = (),
+    states: dict[int, int] | None = None,
 ) -> Mesh:
     """The mesh with a free boundary at each switch already on a boundary, and the control
     pinned to its bound on the interval either side where it is at one: the switch point
@@ -121,7 +128,12 @@ def freed(
     control's row among the phase's controls and its bounds; ``paths``, by constraint key (a
     :class:`ConstraintSource`'s ``key``), each path constraint's row among the phase's and its
     bounds: at a path constraint's kink, the constraint is held
-    at its bound at the nodes of the active side (``Mesh.path_pins``). An interval that holds
+    at its bound at the nodes of the active side (``Mesh.path_pins``); at a crossing of a kink's
+    argument (a :class:`KinkSource`), the argument is held at zero at the boundary
+    (``Mesh.kink_pins``); at an arc junction, the control is held at its bound on the bang
+    side and the state (``states``: by variable index, its row among the phase's states;
+    ``Mesh.state_pins``) or the state constraint (``Mesh.path_pins``) at its bound on the
+    arc's side, so that the boundary is where the state reaches it. An interval that holds
     another switch is not pinned, and a boundary at one of ``kept`` is not freed.
 
     >>> from judo.interesso.mesh import Mesh
@@ -140,6 +152,8 @@ def freed(
     free = set(mesh.free)
     pins = {(k, i): (v, part) for k, i, v, part in mesh.pins}
     path_pins = {(k, i): v for k, i, v in mesh.path_pins}
+    kink_pins = set(mesh.kink_pins)
+    state_pins = {(k, i): v for k, i, v in mesh.state_pins}
     for switch, tau in zip(switches, taus):
         b = int(np.argmin(np.abs(edges - tau)))
         if not 0 < b < edges.size - 1 or any(abs(edges[b] - k) < 1e-12 for k in kept):
@@ -151,6 +165,11 @@ def freed(
         if not all(_alone(edges, k, taus) for k, _, _ in sides):
             continue
         source = switch.source
+        if isinstance(source, KinkSource):
+            if not any(pin[0] == b for pin in kink_pins):
+                free.add(b)
+                kink_pins.add((b, source.position))
+            continue
         if isinstance(source, ConstraintSource):
             pin = _path_pin(switch, sides, paths.get(source.key), path_pins)
             if pin is not None:
@@ -162,7 +181,15 @@ def freed(
         row, lower, upper = controls[source.index]
         bounds = (lower, upper)
         at_bound = [(k, v) for k, v, _ in sides if v in bounds]
+        arc = None
         if switch.kind is SwitchKind.BANG_BANG and len(at_bound) == 2:
+            held = [(k, row, v, "nodes") for k, v in at_bound]
+        elif switch.kind is SwitchKind.ARC_JUNCTION and len(at_bound) == 1:
+            # The bang side held at its bound, the arc's side on the state's.
+            arc_side = sides[1][0] if at_bound[0][0] == sides[0][0] else sides[0][0]
+            arc = _arc_pin(switch, arc_side, states or {}, paths, state_pins, path_pins)
+            if arc is None:
+                continue
             held = [(k, row, v, "nodes") for k, v in at_bound]
         elif switch.kind is SwitchKind.KINK and len(at_bound) == 1:
             bound = at_bound[0][1]
@@ -176,11 +203,48 @@ def freed(
             continue
         free.add(b)
         pins.update({pin[:2]: pin[2:] for pin in held})
+        if arc is not None:
+            kind, key, value = arc
+            (state_pins if kind == "state" else path_pins)[key] = value
     if free == set(mesh.free):
         return mesh
     flat = tuple((k, i, v, part) for (k, i), (v, part) in pins.items())
     path_held = tuple((k, i, v) for (k, i), v in path_pins.items())
-    return dataclasses.replace(mesh, free=tuple(free), pins=flat, path_pins=path_held)
+    state_held = tuple((k, i, v) for (k, i), v in state_pins.items())
+    return dataclasses.replace(
+        mesh,
+        free=tuple(free),
+        pins=flat,
+        path_pins=path_held,
+        state_pins=state_held,
+        kink_pins=tuple(kink_pins),
+    )
+
+
+def _arc_pin(
+    switch: Switch,
+    interval: int,
+    states: dict[int, int],
+    paths: dict[int, tuple[int, float, float]],
+    state_pins: dict[tuple[int, int], float],
+    path_pins: dict[tuple[int, int], float],
+) -> tuple[str, tuple[int, int], float] | None:
+    """The pin ``(kind, (interval, row), bound)`` that holds an arc junction's state
+    (``"state"``) or state constraint (``"path"``) at its bound on the arc's ``interval``, or
+    None: no arc, not a state or path constraint of the phase, or the interval already held
+    at another value."""
+    if switch.arc is None:
+        return None
+    source, bound = switch.arc
+    if isinstance(source, VariableSource) and source.index in states:
+        key, held, kind = (interval, states[source.index]), state_pins, "state"
+    elif isinstance(source, ConstraintSource) and source.key in paths:
+        key, held, kind = (interval, paths[source.key][0]), path_pins, "path"
+    else:
+        return None
+    if held.get(key, bound) != bound:
+        return None
+    return kind, key, bound
 
 
 def _path_pin(
@@ -398,7 +462,10 @@ def placeable(
         and not s.chattering
         and (not s.constraint or (junctions and s.kind is SwitchKind.KINK))
         and s.kind not in (SwitchKind.JUMP, SwitchKind.ARC_ENTRY, SwitchKind.ARC_EXIT)
-        and (s.kind is SwitchKind.BANG_BANG or not bang_bang_only)
+        and (
+            s.kind in (SwitchKind.BANG_BANG, SwitchKind.ARC_JUNCTION, SwitchKind.CROSSING)
+            or not bang_bang_only
+        )
     ]
 
 

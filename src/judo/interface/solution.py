@@ -34,6 +34,7 @@ __all__ = [
     "MeshRecord",
     "RefinementStep",
     "ConstraintSource",
+    "KinkSource",
     "Switch",
     "SwitchKind",
     "SwitchSource",
@@ -291,6 +292,11 @@ class SwitchKind(str, Enum):
     """A junction at which the control jumps from a bound onto an interior arc (or off it):
     reported, never put on the mesh."""
 
+    ARC_JUNCTION = "arc junction"
+    """A junction at which the control jumps from a bound onto a state's (or a state
+    constraint's) boundary arc, or off it onto a bound: put on the mesh as a free boundary
+    with the control pinned at its bound on the bang side."""
+
     ARC_ENTRY = "arc entry"
     """The first node of a state's (or a state constraint's) arc on its bound: reported, never
     put on the mesh."""
@@ -298,6 +304,12 @@ class SwitchKind(str, Enum):
     ARC_EXIT = "arc exit"
     """The last node of a state's (or a state constraint's) arc on its bound: reported, never
     put on the mesh."""
+
+    CROSSING = "crossing"
+    """The argument of a kink of the model's functions (``fmax``, ``fmin``, ``abs``, ``sign``
+    or an ``if_else`` condition), a function of the states, crosses zero: the dynamics or an
+    integrand kinks (or jumps) there in time. Put on the mesh as a free boundary at which the
+    argument is held at zero (a :class:`KinkSource`)."""
 
     def __str__(self) -> str:
         return str(self.value)
@@ -341,7 +353,27 @@ class ConstraintSource:
         return f"constraint {self.name}"
 
 
-SwitchSource: TypeAlias = VariableSource | ConstraintSource
+@dataclass(frozen=True)
+class KinkSource:
+    """The kink a :class:`Switch` of kind ``"crossing"`` was found at: the argument of a kink
+    of the model's functions, by its position among its phase's (see
+    :func:`judo.interesso.kinks.kink_arguments`); ``argument`` and ``function`` (the
+    argument's and the kinked function's text) are for messages.
+
+    >>> from judo.interface.solution import KinkSource
+    >>> print(KinkSource(0, "x", "fmax(x, 0.0)"))
+    x in fmax(x, 0.0)
+    """
+
+    position: int
+    argument: str
+    function: str
+
+    def __str__(self) -> str:
+        return f"{self.argument} in {self.function}"
+
+
+SwitchSource: TypeAlias = VariableSource | ConstraintSource | KinkSource
 """What a :class:`Switch` was found in."""
 
 
@@ -367,6 +399,9 @@ class Switch:
         chattering: the interior arc's nodes chatter
             (:func:`judo.interesso.switches.chattering`), which makes the estimate
             unreliable: such a switch is reported, not put on the mesh.
+        arc: of an ``"arc junction"``, what is on its bound on the arc's side (a state's
+            :class:`VariableSource` or a path constraint's :class:`ConstraintSource`) and
+            that bound; else None.
 
     ``control`` (the source as printed) and ``constraint`` (whether the source is a path
     constraint) are read from ``source``.
@@ -389,6 +424,7 @@ class Switch:
     phase: int = 0
     width: float = math.nan
     chattering: bool = False
+    arc: tuple[SwitchSource, float] | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "kind", SwitchKind(self.kind))
@@ -420,6 +456,8 @@ class Switch:
             # a number that was not one.
             bound = self.after if self.kind is SwitchKind.ARC_ENTRY else self.before
             change = f"on its bound {bound:.4g}"
+        elif self.kind is SwitchKind.CROSSING:
+            change = "below 0 -> above 0" if self.after > self.before else "above 0 -> below 0"
         text = f"{self.source}: {self.kind} {change} at t = {self.time:.10g}"
         return text + (" (onto a chattering arc: not placed)" if self.chattering else "")
 

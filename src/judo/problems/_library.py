@@ -34,6 +34,7 @@ FEATURES = frozenset(
         "lagrange",
         "bolza",
         "maximise",
+        "nonsmooth",  # dynamics or integrands with kinks in the states (fmax, abs, if_else)
     }
 )
 

@@ -8,11 +8,11 @@ the problem's units, gives a feasible trajectory, accurate on its own mesh and y
 optimum by many tolerances (issue 32: a speed limit certified 3e-5 off, Bryson-Denham 2e-5).
 So before a solve is reported met, :class:`Check` solves it again, warm-started, on its meshes
 with every interval halved, no control pinned and every free boundary fixed where the NLP put
-it. The solve is met where the two objectives agree within the tolerance (relative to
-``max(1, |J|)``, as the objective's change between meshes) and its own accuracy meets
-it, the change counted in its accuracy (``check``); the solve stays the one reported, with
-its mesh, its free boundaries and pins. Where they disagree, the solve is not met and refinement
-goes on from the check's solve.
+it (but those at a kink's crossing, see :func:`halved`). The solve is met where the two
+objectives agree within the tolerance (relative to ``max(1, |J|)``, as the objective's
+change between meshes) and its own accuracy meets it, the change counted in its accuracy
+(``check``); the solve stays the one reported, with its mesh, its free boundaries and pins.
+Where they disagree, the solve is not met and refinement goes on from the check's solve.
 
 >>> from judo.interesso.mesh import Mesh
 >>> from judo.interesso.refinement.check import halved
@@ -63,10 +63,24 @@ def _budget(loop: Loop, solved: MeshSolve) -> dict[str, float]:
 
 def halved(mesh: Mesh) -> Mesh:
     """``mesh`` with every interval split at its middle (both halves of its degree), without
-    pins or free boundaries (see the module's example)."""
+    pins or free boundaries (see the module's example), except the boundaries at a kink's
+    crossing (``Mesh.kink_pins``): they stay free with the argument held at zero, since the
+    argument, not the quadrature's profit, places them (fixed, the node there sits on the
+    kink, and IPOPT cycled on ``derivative(x) == u - 2 * fmax(x, 0)``).
+
+    >>> from judo.interesso import Mesh
+    >>> from judo.interesso.refinement.check import halved
+    >>> mesh = halved(Mesh((0.0, 0.4, 1.0), (3, 3), free=(1,), kink_pins=((1, 0),)))
+    >>> mesh.boundaries, mesh.free, mesh.kink_pins
+    ((0.0, 0.2, 0.4, 0.7, 1.0), (2,), ((2, 0),))
+    """
     edges = np.asarray(mesh.boundaries)
     middles = 0.5 * (edges[:-1] + edges[1:])
-    return mesh.unpinned().split_at(middles.tolist())
+    split = mesh.unpinned().split_at(middles.tolist())
+    if not mesh.kink_pins:
+        return split
+    pins = tuple((2 * b, i) for b, i in mesh.kink_pins)  # boundary b is the split's 2 b
+    return dataclasses.replace(split, free=tuple(b for b, _ in pins), kink_pins=pins)
 
 
 class Check:
@@ -110,9 +124,11 @@ class Check:
             again.solution.accuracy = with_objective_change(again.solution, objective)
             moved = again.solution.accuracy.objective_change
             change = math.inf if moved is None else moved
+        kinks = any(mesh.kink_pins for mesh in checked.meshes)
+        fixed = "fixed but at kinks" if kinks else "fixed"
         note = (
             f"checked on {intervals} intervals (every interval halved, no pins, the free "
-            f"boundaries fixed): {again.status}, the objective moved by {change:.1e}"
+            f"boundaries {fixed}): {again.status}, the objective moved by {change:.1e}"
         )
         if again.usable:
             checked = checked.replace(last_objective=again.solution.objective_value)

@@ -79,6 +79,7 @@ def next_meshes(
                 _control_rows(problem, p),
                 _path_rows(problem, phase_map),
                 kept,
+                {index: row for row, index in enumerate(problem.states(p))},
             )
         mesh = guarded(mesh, problem, solution, p, t0, tf, meshes[p], value)
         refined.append(mesh)

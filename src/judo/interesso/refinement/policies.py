@@ -69,7 +69,10 @@ class Unpin:
     def after(
         self, solved: MeshSolve, state: LoopState, loop: Loop, record: Sequence[Entry] = ()
     ) -> Decision | None:
-        pinned = any(mesh.pins or mesh.path_pins for mesh in state.meshes)
+        pinned = any(
+            mesh.pins or mesh.path_pins or mesh.state_pins or mesh.kink_pins
+            for mesh in state.meshes
+        )
         if not (state.pinning and pinned):
             return None
         if solved.usable and pins_hold(loop.problem, solved, state.meshes):

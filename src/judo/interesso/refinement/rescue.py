@@ -24,12 +24,14 @@ from collections.abc import Sequence
 from typing import NamedTuple
 
 from judo.interesso.accuracy import spurious
+from judo.interesso.kinks import crossings
 from judo.interesso.mesh import Mesh
 from judo.interesso.meshsolve import Cost, MeshSolve
 from judo.interesso.points import Gauss, Points, RadauIIA
 from judo.interesso.refinement.context import Loop
 from judo.interesso.refinement.state import Decision, Entry, LoopState
 from judo.interesso.starts import DURATION_FLOOR, warm_started
+from judo.interesso.switch_mesh import freed, mesh_with_switches, phase_taus
 from judo.interface.expressions import Constant
 from judo.interface.guesses import linked_time_guesses, phase_time_guess
 from judo.interface.problem import Objective, ObjectiveSense, Problem
@@ -102,7 +104,7 @@ class Rescue:
             solved = relaxed.solved or solved
         if state.iteration != 0 or (solved.usable and not spurious(solved.accuracy)):
             return relaxed
-        rescued = _rescued(solved, state, loop)
+        rescued = _at_kinks(solved, state, loop) or _rescued(solved, state, loop)
         if relaxed is None:
             return rescued
         return Decision(
@@ -265,6 +267,37 @@ def _attempts(state: LoopState, loop: Loop) -> list[_Attempt]:
         attempts.append(_Attempt(label, state.meshes, family, {}, fixed))
     attempts.append(_Attempt("a coarser first mesh", coarse, family, {}))
     return attempts
+
+
+def _at_kinks(failed: MeshSolve, state: LoopState, loop: Loop) -> Decision | None:
+    """A first solve that ran out of iterations where a kink's argument crosses zero inside
+    an interval (:mod:`judo.interesso.kinks`): IPOPT cycles as the nodes beside the kink change
+    branches. Solved again from its last iterate with a free boundary at each crossing, the
+    argument held at zero there; the refinement goes on from that mesh (None: no crossing, or
+    that solve failed too, and the other rescues are tried)."""
+    if failed.status is not TerminationStatus.ITERATION_LIMIT or failed.solution is None:
+        return None
+    problem, solution = loop.problem, failed.solution
+    found = crossings(problem, solution)
+    if not found:
+        return None
+    meshes = []
+    for p, mesh in enumerate(state.meshes):
+        t0, tf = solution.phase_initial[p], solution.phase_final[p]
+        own = [switch for switch in found if switch.phase == p]
+        placed = mesh_with_switches(mesh, phase_taus(own, p, t0, tf))
+        meshes.append(freed(placed, own, t0, tf, {}))
+    kinked = state.replace(meshes=tuple(meshes))
+    again, cost = loop.solve(kinked, start=warm_started(problem, solution), warm=True)
+    if not again.usable:
+        return None
+    where = ", ".join(f"t = {switch.time:.6g}" for switch in found)
+    note = (
+        f"the first solve ended {_described(failed)} with a kink's argument crossing zero "
+        f"inside an interval; solved again with a free boundary at each crossing ({where}): "
+        f"{again.status}"
+    )
+    return Decision(kinked, again, cost, (note,))
 
 
 def _rescued(failed: MeshSolve, state: LoopState, loop: Loop) -> Decision:

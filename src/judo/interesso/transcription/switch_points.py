@@ -36,6 +36,7 @@ __all__ = [
     "moves_knots",
     "node_pins",
     "scaled_columns",
+    "state_node_pins",
 ]
 
 
@@ -72,6 +73,18 @@ def node_pins(grid: Grid) -> list[tuple[int, slice, float]]:
         for k, row, value, part in grid.mesh.pins
         if part == "nodes"
     ]
+
+
+def state_node_pins(grid: Grid) -> list[tuple[int, slice, float]]:
+    """The mesh's state pins (``Mesh.state_pins``) as (state row, state node columns, value).
+
+    >>> from judo.interesso import Mesh
+    >>> from judo.interesso.grid import Grid
+    >>> from judo.interesso.transcription.switch_points import state_node_pins
+    >>> state_node_pins(Grid(Mesh((0.0, 0.5, 1.0), (2, 2), state_pins=((1, 0, 2.0),))))
+    [(0, slice(2, 5, None), 2.0)]
+    """
+    return [(row, slice(*grid.state_slices[k]), value) for k, row, value in grid.mesh.state_pins]
 
 
 def control_joins(grid: Grid, U: casadi.MX, names: list[str]) -> list[tuple[casadi.MX, Label]]:

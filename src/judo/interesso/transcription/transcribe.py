@@ -21,9 +21,11 @@ from judo.interesso.compile import (
     PhaseFunctions,
     collect_integrals,
     compile_boundary,
+    compile_kinks,
     compile_phase,
 )
 from judo.interesso.grid import Grid
+from judo.interesso.kinks import kink_arguments
 from judo.interesso.mesh import Mesh
 from judo.interesso.methods.collocation import Collocation
 from judo.interesso.methods.discretisation import Discretisation, PhaseDynamics, PhaseLimits
@@ -45,8 +47,10 @@ from judo.interesso.transcription.switch_points import (
     moves_knots,
     node_pins,
     scaled_columns,
+    state_node_pins,
 )
 from judo.interface.errors import InvalidModel
+from judo.interface.expressions import VariableRef, walk
 from judo.interface.guesses import linked_time_guesses
 from judo.interface.problem import Constraint, ObjectiveSense, Problem
 
@@ -261,7 +265,15 @@ class _Builder:
         Zu, u_slice = self._new(
             f"U_{phase}", (len(controls), grid.collocation_count), u_label, True
         )
-        self._add_node_bounds(phase, states, state_times, x_scale, span, boundary=True)
+        self._add_node_bounds(
+            phase,
+            states,
+            state_times,
+            x_scale,
+            span,
+            boundary=True,
+            pins=state_node_pins(grid) if self._moves_knots(grid) else None,
+        )
         self._add_node_bounds(
             phase,
             controls,
@@ -275,7 +287,7 @@ class _Builder:
         U = casadi.mtimes(casadi.diag(casadi.DM(u_scale)), Zu) if controls else Zu
         duration = tf - t0
         nodes = grid.collocation_count
-        knots, (tau, ratio) = self._add_knots(phase, grid)
+        knots, (tau, ratio), knot_symbols = self._add_knots(phase, grid)
         T = t0 + duration * tau
         p = self.static_symbols if self.static_symbols.numel() else casadi.MX(0, 1)
         Xc = X[:, list(grid.collocation_index)] if states else casadi.MX(0, nodes)
@@ -336,6 +348,7 @@ class _Builder:
             phase_map.method_variables = slice(variables, self.count)
         self._add_path_constraints(limits, path, nodes, grid, phase, functions.path)
         self._add_control_joins(grid, U, phase)
+        self._add_kink_pins(phase, grid, X, t0, duration, p, knot_symbols)
         self._add_guards(grid, X, states, x_scale, phase)
         self._add_end_constraints(phase, grid, functions, limits, X, t0, tf, p)
         if t0_free and tf_free:
@@ -362,6 +375,34 @@ class _Builder:
             for expression, label in control_joins(grid, U, names):
                 self._constrain(expression, np.zeros(1), np.zeros(1), label)
 
+    def _add_kink_pins(
+        self,
+        phase: int,
+        grid: Grid,
+        X: casadi.MX,
+        t0: casadi.MX,
+        duration: casadi.MX,
+        p: casadi.MX,
+        knots: casadi.MX | None,
+    ) -> None:
+        """Each kink argument of ``Mesh.kink_pins`` zero at its free boundary (the state's node
+        there, the boundary's time), for a method that moves the boundaries."""
+        mesh = grid.mesh
+        if not mesh.kink_pins or knots is None or X.size1() == 0:
+            return
+        arguments = kink_arguments(self.problem, phase)
+        function = compile_kinks(self.problem, phase, [a.expression for a in arguments])
+        name = self.problem.phases[phase].name
+        for b, position in mesh.kink_pins:
+            if position >= len(arguments):
+                continue
+            time = t0 + duration * knots[mesh.free.index(b)]
+            value = function(X[:, grid.state_slices[b][0]], time, p)[position]
+            label = Label(
+                (f"{arguments[position].function} at its kink at the boundary {b} of {name}",)
+            )
+            self._constrain(value, np.zeros(1), np.zeros(1), label)
+
     def _add_guards(
         self, grid: Grid, X: casadi.MX, states: list[int], x_scale: np.ndarray, phase: int
     ) -> None:
@@ -376,21 +417,26 @@ class _Builder:
 
     def _add_knots(
         self, phase: int, grid: Grid
-    ) -> tuple[slice, tuple[casadi.DM | casadi.MX, list[tuple[slice, casadi.MX]] | None]]:
+    ) -> tuple[
+        slice,
+        tuple[casadi.DM | casadi.MX, list[tuple[slice, casadi.MX]] | None],
+        casadi.MX | None,
+    ]:
         """The free boundaries of the phase's mesh as NLP variables (on normalised time, each
         within its :meth:`~judo.interesso.mesh.Mesh.free_window`), for a method that can move
-        them. Returns their NLP columns and :func:`knot_nodes` (the collocation nodes' times
-        and the moving intervals' width ratios; None without free boundaries)."""
+        them. Returns their NLP columns, :func:`knot_nodes` (the collocation nodes' times
+        and the moving intervals' width ratios; None without free boundaries) and their
+        symbols (None without)."""
         mesh = grid.mesh
         if not mesh.free or not self._moves_knots(grid):
-            return slice(0, 0), (casadi.DM(grid.collocation_tau).T, None)
+            return slice(0, 0), (casadi.DM(grid.collocation_tau).T, None), None
         name = self.problem.phases[phase].name
         label = Label(tuple(f"the boundary {b} of the mesh of {name}" for b in mesh.free))
         symbol, block = self._new(f"knots_{phase}", (len(mesh.free), 1), label)
         windows = np.array([mesh.free_window(b) for b in mesh.free])
         start = np.array([mesh.boundaries[b] for b in mesh.free])
         self.bounds.add(windows[:, 0], windows[:, 1], start)
-        return block, knot_nodes(grid, symbol)
+        return block, knot_nodes(grid, symbol), symbol
 
     def _add_times(self, phase: int):  # noqa: ANN202
         """The phase's initial and final times: constants when fixed, else NLP variables.
@@ -492,9 +538,19 @@ class _Builder:
             return
         lower, upper = (np.repeat(b[:, None], nodes, axis=1) for b in limits.path)
         if self._moves_knots(grid):
+            controls = set(self.problem.controls(phase))
+            edges = grid.mesh.boundaries
             for k, row, value in grid.mesh.path_pins:  # active beside a free junction
-                columns = slice(*grid.collocation_slices[k])
-                lower[row, columns] = upper[row, columns] = value
+                first, last = grid.collocation_slices[k]
+                lower[row, first:last] = upper[row, first:last] = value
+                function = self.problem.constraints[positions[row]].function
+                if any(isinstance(n, VariableRef) and n.index in controls for n in walk(function)):
+                    continue
+                # A state constraint on its arc: at the interval's start too, where that is a
+                # collocation node of the interval before (Radau's), so that the free boundary
+                # is where the state reaches its bound.
+                if first > 0 and abs(grid.collocation_tau[first - 1] - edges[k]) < 1e-12:
+                    lower[row, first - 1] = upper[row, first - 1] = value
         self._constrain(values, lower, upper, Label(limits.path_names, grid.collocation_tau, phase))
         self._keyed(positions)
 

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from judo.problems.random import minimum_time, quadratic
+from judo.problems.random import kinked, minimum_time, quadratic
 from judo.problems.random._instance import Guess, Quantity, RandomInstance, UnitModel, Units
 
 __all__ = [
@@ -49,6 +49,7 @@ FAMILIES: dict[str, Callable[[int], RandomInstance]] = {
     "energy_limited_min_time": minimum_time.energy_limited_min_time,
     "two_phase_min_energy": quadratic.two_phase_min_energy,
     "hypersensitive_linear": quadratic.hypersensitive_linear,
+    "kinked_decay": kinked.kinked_decay,
 }
 
 
