@@ -31,6 +31,7 @@ if TYPE_CHECKING:
 
     from judo.model.dynmodel import DynModel
     from judo.model.handles import Variable
+    from judo.mpc.simulate import ClosedLoop
 
 __all__ = ["failure_title", "plot", "plot_accuracy", "plot_path"]
 
@@ -142,7 +143,7 @@ def _per_variable(option: object, variables: Sequence[Variable], default: Any) -
 
 
 def plot(
-    model: DynModel,
+    model: DynModel | ClosedLoop,
     variables: Sequence[Variable] | None = None,
     *,
     labels: Sequence[str] | dict | None = None,
@@ -162,7 +163,8 @@ def plot(
     red vertical lines (``switches=False``: not). ``labels`` name the y axes (the
     variable names by default) and ``transforms`` map values before plotting (e.g.
     ``np.rad2deg``), each as a list in the variables' order or a dict keyed by variable. An
-    array variable (``model.variable("q", 4, ...)``) is one panel per element.
+    array variable (``model.variable("q", 4, ...)``) is one panel per element. A closed-loop
+    run (:class:`judo.mpc.ClosedLoop`) is drawn the same way: its states and held controls.
 
     >>> import pytest; _ = pytest.importorskip("matplotlib")
     >>> from judo import DynModel, derivative, plot
@@ -175,6 +177,7 @@ def plot(
     ('force (N)', 2)
     """
     _pyplot()  # matplotlib is there, or the error says how to install it
+    closed_loop = getattr(model, "is_closed_loop", False)
     given = list(model.variables() if variables is None else variables)
     # An array variable is one panel per element.
     chosen = [e for v in given for e in (v.flat if isinstance(v, np.ndarray) else [v])]
@@ -205,8 +208,8 @@ def plot(
         if mesh and edges is not None:
             for edge in edges:
                 axis.axvline(edge, lw=0.5, color="0.6", alpha=0.35, zorder=0)
-        if switches:
-            for switch in model.solution.switches:
+        if switches and not closed_loop:
+            for switch in model.solution.switches:  # type: ignore[union-attr]
                 source = switch.source
                 if isinstance(source, VariableSource) and source.index == variable.index:
                     axis.axvline(switch.time, ls=":", lw=1.0, color="tab:red", zorder=1)
@@ -239,8 +242,10 @@ def failure_title(model: DynModel) -> str | None:
     return f"solve {status.name}: not a solution, the point where the solver stopped"
 
 
-def _mark_failure(figure: Any, model: DynModel) -> None:
-    title = failure_title(model)
+def _mark_failure(figure: Any, model: DynModel | ClosedLoop) -> None:
+    # A closed loop says how many of its steps fell back; a model, whether its solve failed.
+    closed_loop = getattr(model, "failure_title", None)
+    title = closed_loop() if callable(closed_loop) else failure_title(model)  # type: ignore[arg-type]
     if title is not None:
         figure.suptitle(title, color="tab:red", fontsize="medium")
 

@@ -1,0 +1,310 @@
+"""An NLP transcribed once on a fixed mesh and solved again and again, warm-started primal and
+dual: the low-level handle a receding-horizon controller (:mod:`judo.mpc`) drives.
+
+Nothing is built after the constructor: every :meth:`FixedMeshNLP.solve` sets the
+parameters' columns from the problem's current values and calls the CasADi solver made
+once (``builds`` counts the solvers made: 2, a cold one and a warm one). The warm solver
+has IPOPT's warm-start options (:data:`WARM_IPOPT`), so that it starts from the given
+multipliers near the given point instead of moving to the centre of the feasible set.
+
+>>> from judo import DynModel, derivative, final, initial, integral, interesso
+>>> from judo.interesso.receding import FixedMeshNLP
+>>> dop = DynModel(interesso.Optimizer(intervals=4, tolerance=None))
+>>> t = dop.phase("t"); _ = dop.constraint(initial(t) == 0); _ = dop.constraint(final(t) == 1)
+>>> x0 = dop.parameter("x0", 1.0)
+>>> x, u = dop.variable("x", defined_on=t), dop.variable("u", defined_on=t)
+>>> _ = dop.constraint(derivative(x) == u); _ = dop.constraint(initial(x) == x0)
+>>> _ = dop.constraint(final(x) == 0); dop.objective("min", integral(u**2))
+>>> nlp = FixedMeshNLP(dop.optimizer, dop.problem)
+>>> solved = nlp.solve(nlp.cold_start(), warm=False)
+>>> solved.status.name, round(float(nlp.initial_controls(solved.iterate.z)[0]), 6)
+('LOCALLY_SOLVED', -1.0)
+>>> dop.set_value(x0, 2.0); again = nlp.solve(solved.iterate)
+>>> round(float(nlp.initial_controls(again.iterate.z)[0]), 6), nlp.builds
+(-2.0, 2)
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import casadi
+import numpy as np
+
+from judo.interesso import solvers
+from judo.interesso.compile import at_points
+from judo.interesso.meshsolve import MeshSolver, SolverSettings
+from judo.interesso.methods.collocation import Collocation
+from judo.interesso.solvers.nlpsol import CasadiNlpsol, quiet
+from judo.interesso.tolerance import Tolerance
+from judo.interesso.transcription.transcribe import transcribe
+from judo.interface.errors import InvalidOption, ModelError
+from judo.interface.problem import Problem
+from judo.interface.status import TerminationStatus
+
+if TYPE_CHECKING:
+    from judo.interesso.optimizer import Optimizer
+    from judo.interesso.transcription.rows import RowBlock
+
+__all__ = ["WARM_IPOPT", "FixedMeshNLP", "Iterate", "Resolved"]
+
+# IPOPT's options for a solve from a warm start: start from the given multipliers, push the
+# point and the multipliers off their bounds by little, and start the barrier small (a
+# large barrier would move the start to the centre of the feasible set and lose it).
+WARM_IPOPT: dict[str, Any] = {
+    "warm_start_init_point": "yes",
+    "warm_start_bound_push": 1e-9,
+    "warm_start_bound_frac": 1e-9,
+    "warm_start_slack_bound_push": 1e-9,
+    "warm_start_slack_bound_frac": 1e-9,
+    "warm_start_mult_bound_push": 1e-9,
+    "mu_init": 1e-6,
+}
+
+
+@dataclass(frozen=True)
+class Iterate:
+    """An NLP point with its multipliers: of the variables' bounds and of the constraints.
+
+    >>> import numpy as np
+    >>> from judo.interesso.receding import Iterate
+    >>> Iterate(np.ones(2), np.zeros(2), np.zeros(1)).z.tolist()
+    [1.0, 1.0]
+    """
+
+    z: np.ndarray
+    lam_x: np.ndarray
+    lam_g: np.ndarray
+
+
+@dataclass(frozen=True)
+class Resolved:
+    """One solve of a :class:`FixedMeshNLP`: the point reached, the status and its cost.
+
+    >>> import numpy as np
+    >>> from judo.interesso.receding import Iterate, Resolved
+    >>> from judo.interface import TerminationStatus
+    >>> point = Iterate(np.ones(1), np.zeros(1), np.zeros(0))
+    >>> Resolved(point, TerminationStatus.LOCALLY_SOLVED, "Solve_Succeeded", 3, 0.01, 2.0).usable
+    True
+    """
+
+    iterate: Iterate
+    status: TerminationStatus
+    message: str  # the solver's own return status, or the error it raised
+    iterations: int
+    seconds: float  # wall time of the solver call
+    objective: float  # the user's objective (in its sense) at the point
+
+    @property
+    def usable(self) -> bool:
+        """Whether the point is a local optimum (to the solver's tolerance or its relaxed
+        'acceptable' one)."""
+        return self.status.is_success or self.status is TerminationStatus.ALMOST_LOCALLY_SOLVED
+
+
+class FixedMeshNLP:
+    """The NLP of ``problem`` on the ``optimizer``'s first mesh, with its solvers made once.
+
+    Args:
+        optimizer: an ``interesso.Optimizer`` with collocation; its mesh (``intervals``,
+            ``points`` or ``mesh``), solver, options, scaling and tolerance are used, and no
+            refinement.
+        problem: a one-phase problem with fixed initial and final times.
+        options: solver options over the optimizer's, for both solvers (e.g. ``max_iter``).
+        expand: expand the NLP into CasADi's scalar graph (built once, evaluated at every
+            solve: on by default).
+
+    See the module's example.
+    """
+
+    def __init__(
+        self,
+        optimizer: Optimizer,
+        problem: Problem,
+        options: Mapping[str, Any] | None = None,
+        expand: bool = True,
+    ) -> None:
+        _check_problem(problem, optimizer)
+        solver = solvers.solver(optimizer.solver)
+        if not isinstance(solver, CasadiNlpsol):
+            raise InvalidOption(
+                f"FixedMeshNLP: the solver {optimizer.solver!r} is not a CasADi nlpsol plugin; "
+                "give the model an interesso.Optimizer(solver='ipopt')"
+            )
+        self.problem = problem
+        self.solver = solver
+        points = at_points(problem).get(0, ())
+        phase = problem.phases[0]
+        self.mesh = optimizer.mesh_for(0, phase.name).split_at(points)
+        family = type(optimizer.points)
+        self.nlp, self.transcription = transcribe(
+            problem, [self.mesh], optimizer.scaling, optimizer.method, None, family
+        )
+        self.phase = self.transcription.phases[0]
+        if self.phase.t0_free or self.phase.tf_free:
+            name = phase.name
+            raise ModelError(
+                f"a receding-horizon NLP needs fixed times: give constraint(initial({name}) == "
+                f"...) and constraint(final({name}) == ...) (the horizon is the phase's duration)"
+            )
+        self.parameter_columns = self.transcription.parameter_columns(problem)
+        self.builds = 0
+        settings = SolverSettings(
+            optimizer.solver, optimizer.solver_options, optimizer.scaling, expand, optimizer.verbose
+        )
+        base = {
+            **MeshSolver(settings).nlp_options(Tolerance(optimizer.tolerance)),
+            **(options or {}),
+        }
+        warm = {**WARM_IPOPT, **base} if solver.name == "ipopt" else base
+        self.verbose = optimizer.verbose
+        self._cold = self._create(base, expand)
+        self._warm = self._create(warm, expand)
+        self._first_control = self.phase.grid.control_end_rows()[0]
+        controls = [problem.variables[i] for i in self.phase.controls]
+        self._control_lower = np.array([c.lower for c in controls], dtype=float)
+        self._control_upper = np.array([c.upper for c in controls], dtype=float)
+        self._shifts: dict[float, tuple[np.ndarray, np.ndarray]] = {}
+
+    def _create(self, options: Mapping[str, Any], expand: bool) -> Any:
+        nlp = self.nlp
+        made = {
+            **self.solver.casadi_options(options, expand),
+            **self.solver.derivatives(nlp, expand),
+        }
+        problem = {"x": nlp.z, "f": casadi.densify(nlp.f), "g": nlp.g}
+        self.builds += 1
+        return self.solver.create(problem, made, options)
+
+    @property
+    def horizon(self) -> float:
+        """The phase's duration (its fixed final time less its initial time)."""
+        t0, tf = self.phase.times(self.nlp.z0)
+        return tf - t0
+
+    def cold_start(self) -> Iterate:
+        """The transcription's start (the problem's guesses) with zero multipliers."""
+        nlp = self.nlp
+        return Iterate(
+            np.array(nlp.z0, dtype=float), np.zeros(nlp.z.numel()), np.zeros(nlp.g.numel())
+        )
+
+    def solve(self, start: Iterate, warm: bool = True) -> Resolved:
+        """Solve from ``start`` with the problem's current parameter values, by the warm
+        solver (or the cold one); a solver that raises gives OTHER_ERROR and the start back."""
+        nlp = self.nlp
+        z0 = np.array(start.z, dtype=float)
+        for index, column in self.parameter_columns.items():
+            value = self.problem.variables[index].lower
+            nlp.lbz[column] = nlp.ubz[column] = z0[column] = value
+        function = self._warm if warm else self._cold
+        arguments = {
+            "x0": z0,
+            "lbx": nlp.lbz,
+            "ubx": nlp.ubz,
+            "lbg": nlp.lbg,
+            "ubg": nlp.ubg,
+            "lam_x0": start.lam_x,
+            "lam_g0": start.lam_g,
+        }
+        started = time.perf_counter()
+        try:
+            with quiet(self.solver.captures_output and not self.verbose):
+                result = function(**arguments)
+        except RuntimeError as error:  # the plugin raised inside its solve
+            seconds = time.perf_counter() - started
+            message = str(error).strip().splitlines()[-1] if str(error).strip() else "an error"
+            back = Iterate(z0, start.lam_x, start.lam_g)
+            return Resolved(back, TerminationStatus.OTHER_ERROR, message, 0, seconds, math.nan)
+        seconds = time.perf_counter() - started
+        stats = function.stats()
+        iterate = Iterate(
+            np.asarray(result["x"]).ravel(),
+            np.asarray(result["lam_x"]).ravel(),
+            np.asarray(result["lam_g"]).ravel(),
+        )
+        status = self.solver.status(stats)
+        objective = self.transcription.objective(float(result["f"]))
+        message = str(stats.get("return_status", "unknown"))
+        return Resolved(
+            iterate, status, message, int(stats.get("iter_count", 0)), seconds, objective
+        )
+
+    def initial_controls(self, z: np.ndarray) -> np.ndarray:
+        """The controls at the phase's initial time at the point ``z``: each control's
+        polynomial on the first interval, extrapolated where that time is not a node
+        (RadauIIA's), clipped to the control's bounds (which hold at the nodes only)."""
+        values = self.phase.control_values(z) @ self._first_control
+        return np.clip(values, self._control_lower, self._control_upper)
+
+    def shift(self, iterate: Iterate, seconds: float) -> Iterate:
+        """``iterate`` moved ``seconds`` earlier in time: each node's values (and their
+        multipliers) taken from the node ``seconds`` later, or the nearest one; the nodes
+        past the end keep the last node's. Exact when ``seconds`` is a whole number of
+        intervals of a uniform mesh."""
+        columns, rows = self._shift_indices(seconds)
+        return Iterate(iterate.z[columns], iterate.lam_x[columns], iterate.lam_g[rows])
+
+    def _shift_indices(self, seconds: float) -> tuple[np.ndarray, np.ndarray]:
+        delta = round(seconds / self.horizon, 12)
+        if delta not in self._shifts:
+            self._shifts[delta] = (
+                _shifted(self.transcription.columns, self.nlp.z.numel(), delta),
+                _shifted(self.transcription.rows, self.nlp.g.numel(), delta),
+            )
+        return self._shifts[delta]
+
+    def rates(self, z: np.ndarray) -> Callable[[float, np.ndarray, np.ndarray], np.ndarray]:
+        """The phase's dynamics ``(t, x, u) -> dx/dt`` (states and controls in the problem's
+        order), with the static variables at their values at ``z`` and the parameters at
+        their current values."""
+        functions = self.phase.functions
+        if functions is None:  # pragma: no cover - collocation always compiles them
+            raise ModelError("FixedMeshNLP.rates: the phase has no compiled dynamics")
+        statics = self.transcription.static_values(z)
+        for index in self.parameter_columns:
+            statics[index] = self.problem.variables[index].lower
+        p = np.array([statics[i] for i in self.problem.statics()], dtype=float)
+        dynamics = functions.function
+
+        def rates(t: float, x: np.ndarray, u: np.ndarray) -> np.ndarray:
+            return np.asarray(dynamics(x, u, t, p)[0], dtype=float).ravel()
+
+        return rates
+
+
+def _shifted(blocks: list[RowBlock], size: int, delta: float) -> np.ndarray:
+    """The index map of a shift by ``delta`` in tau: for each index, the one it takes its
+    value from (itself where a block has no times)."""
+    source = np.arange(size)
+    for block in blocks:
+        if block.taus is None or block.phase != 0:
+            continue
+        names, taus = len(block.names), np.asarray(block.taus, dtype=float)
+        columns = (block.stop - block.start) // names
+        if columns != taus.size or np.any(np.diff(taus) < 0):
+            continue
+        nearest = np.abs(taus[None, :] - (taus[:, None] + delta)).argmin(axis=1)
+        nearest[taus + delta > taus[-1]] = taus.size - 1
+        offsets = block.start + np.arange(columns * names).reshape(columns, names)
+        source[offsets] = offsets[nearest]
+    return source
+
+
+def _check_problem(problem: Problem, optimizer: Any) -> None:
+    """Refuse what a fixed-mesh re-solve cannot do, naming the fix."""
+    if len(problem.phases) != 1:
+        raise ModelError(
+            f"a receding-horizon NLP needs a model of one phase; this one has "
+            f"{len(problem.phases)} ({', '.join(p.name for p in problem.phases)})"
+        )
+    if not isinstance(getattr(optimizer, "method", None), Collocation):
+        raise InvalidOption(
+            "a receding-horizon NLP is solved by collocation: give the model an "
+            "interesso.Optimizer(method=Collocation()) (the default)"
+        )
