@@ -41,9 +41,23 @@ def build(
     return dop, {"p": p, "v": v, "u": u, "p0": p0, "v0": v0}
 
 
-def sampled_closed_loop(x0: np.ndarray, dt: float, steps: int) -> np.ndarray:
-    """The exact sampled-data closed loop of u_k = -K x_k held over each sample:
-    x_{k+1} = (Phi - Gamma K) x_k, Phi and Gamma from the exponential of [[A, B], [0, 0]] dt."""
+def mean_gain(dt: float) -> np.ndarray:
+    """The gain of the optimal control's mean over [0, dt]: u(t) = -K exp((A - B K) t) x0, so
+    its mean is -K M x0 with M = (1/dt) int_0^dt exp((A - B K) s) ds, from the exponential of
+    [[A - B K, I], [0, 0]] dt."""
+    n = A.shape[0]
+    block = np.zeros((2 * n, 2 * n))
+    block[:n, :n], block[:n, n:] = A - B @ K, np.eye(n)
+    return K @ expm(block * dt)[:n, n:] / dt
+
+
+def sampled_closed_loop(
+    x0: np.ndarray, dt: float, steps: int, gain: np.ndarray | None = None
+) -> np.ndarray:
+    """The exact sampled-data closed loop of u_k = -gain x_k (K by default) held over each
+    sample: x_{k+1} = (Phi - Gamma gain) x_k, Phi and Gamma from the exponential of
+    [[A, B], [0, 0]] dt."""
+    gain = K if gain is None else gain
     n, m = B.shape
     block = np.zeros((n + m, n + m))
     block[:n, :n], block[:n, n:] = A, B
@@ -51,5 +65,5 @@ def sampled_closed_loop(x0: np.ndarray, dt: float, steps: int) -> np.ndarray:
     phi, gamma = exponential[:n, :n], exponential[:n, n:]
     states = [np.asarray(x0, dtype=float)]
     for _ in range(steps):
-        states.append((phi - gamma @ K) @ states[-1])
+        states.append((phi - gamma @ gain) @ states[-1])
     return np.array(states)

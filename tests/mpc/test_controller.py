@@ -13,19 +13,22 @@ from judo.mpc import Controller, simulate
 from tests.mpc import lq
 
 
-def test_step_is_the_riccati_feedback() -> None:
+@pytest.mark.parametrize("hold", ["start", "mean"])
+def test_step_is_the_riccati_feedback(hold: str) -> None:
+    # At the step's time, u = -K x; its mean over the first interval (0.2), -K M x.
     dop, v = lq.build()
-    controller = Controller(dop, {v["p"]: v["p0"], v["v"]: v["v0"]})
+    controller = Controller(dop, {v["p"]: v["p0"], v["v"]: v["v0"]}, hold=hold)
+    gain = lq.K if hold == "start" else lq.mean_gain(0.2)
     for k, state in enumerate([(1.0, 0.0), (0.7, -0.4), (-0.3, 0.9)]):
         control = controller.step(state, time=0.2 * k)
-        expected = -lq.K @ np.array(state)
-        assert control == pytest.approx(expected, abs=1e-6)
+        assert control == pytest.approx(-gain @ np.array(state), abs=1e-6)
         assert controller.records[-1].status is TerminationStatus.LOCALLY_SOLVED
+    assert not np.allclose(lq.mean_gain(0.2), lq.K, atol=1e-3)  # the two differ
 
 
 def test_a_mapping_state_gives_the_same_control() -> None:
     dop, v = lq.build()
-    controller = Controller(dop, {v["p"]: v["p0"], v["v"]: v["v0"]})
+    controller = Controller(dop, {v["p"]: v["p0"], v["v"]: v["v0"]}, hold="start")
     first = controller.step({v["v"]: -0.4, v["p"]: 0.7}, time=0.0)
     assert first == pytest.approx(-lq.K @ np.array([0.7, -0.4]), abs=1e-6)
 
@@ -59,7 +62,7 @@ def test_warm_steps_take_fewer_iterations_than_the_cold_one() -> None:
 
 def test_an_infeasible_step_falls_back_to_the_shifted_last_control() -> None:
     dop, v = lq.build(position_upper=5.0)
-    controller = Controller(dop, {v["p"]: v["p0"], v["v"]: v["v0"]})
+    controller = Controller(dop, {v["p"]: v["p0"], v["v"]: v["v0"]}, hold="start")
     controller.step([1.0, 0.0], time=0.0)
     plan = controller.nlp.solve(controller.nlp.cold_start(), warm=False).iterate.z
     # The first plan's control at t = 0.2 (the second interval's start), read off its nodes.
@@ -112,6 +115,8 @@ def test_bad_arguments_name_the_fix() -> None:
         Controller(dop, {v["p"]: v["v"]})
     with pytest.raises(InvalidOption, match="iterations"):
         Controller(dop, {v["p"]: v["p0"]}, iterations=0)
+    with pytest.raises(InvalidOption, match="'mean' or 'start'"):
+        Controller(dop, {v["p"]: v["p0"]}, hold="end")
     controller = Controller(dop, {v["p"]: v["p0"], v["v"]: v["v0"]})
     with pytest.raises(ModelError, match="2 measured states"):
         controller.step([1.0], time=0.0)

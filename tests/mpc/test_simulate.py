@@ -12,18 +12,20 @@ from judo.mpc import Controller, simulate
 from tests.mpc import lq
 
 
-def controller() -> tuple[Controller, dict]:
+def controller(hold: str = "mean") -> tuple[Controller, dict]:
     dop, v = lq.build()
-    return Controller(dop, {v["p"]: v["p0"], v["v"]: v["v0"]}), v
+    return Controller(dop, {v["p"]: v["p0"], v["v"]: v["v0"]}, hold=hold), v
 
 
-def test_the_lq_loop_is_the_sampled_riccati_loop() -> None:
-    control, _ = controller()
+@pytest.mark.parametrize("hold", ["start", "mean"])
+def test_the_lq_loop_is_the_sampled_riccati_loop(hold: str) -> None:
+    control, _ = controller(hold)
     loop = simulate(control, [1.0, -0.5], steps=12)
     assert control.sample_time == pytest.approx(0.2)
-    expected = lq.sampled_closed_loop(np.array([1.0, -0.5]), 0.2, 12)
+    gain = lq.K if hold == "start" else lq.mean_gain(0.2)
+    expected = lq.sampled_closed_loop(np.array([1.0, -0.5]), 0.2, 12, gain)
     assert loop.states == pytest.approx(expected, abs=1e-6)
-    assert loop.controls[:, 0] == pytest.approx(-(expected[:-1] @ lq.K.T)[:, 0], abs=1e-6)
+    assert loop.controls[:, 0] == pytest.approx(-(expected[:-1] @ gain.T)[:, 0], abs=1e-6)
     assert loop.fallbacks == 0 and len(loop.records) == 12
 
 

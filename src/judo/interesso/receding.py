@@ -165,7 +165,12 @@ class FixedMeshNLP:
         self.verbose = optimizer.verbose
         self._cold = self._create(base, expand)
         self._warm = self._create(warm, expand)
-        self._first_control = self.phase.grid.control_end_rows()[0]
+        grid = self.phase.grid
+        self._first_control = grid.control_end_rows()[0]
+        # The mean over the first interval: its quadrature weights on [-1, 1], halved.
+        self._mean_control = np.zeros(grid.collocation_count)
+        first = slice(*grid.collocation_slices[0])
+        self._mean_control[first] = grid.intervals[0].quadrature_weights() / 2.0
         controls = [problem.variables[i] for i in self.phase.controls]
         self._control_lower = np.array([c.lower for c in controls], dtype=float)
         self._control_upper = np.array([c.upper for c in controls], dtype=float)
@@ -235,11 +240,14 @@ class FixedMeshNLP:
             iterate, status, message, int(stats.get("iter_count", 0)), seconds, objective
         )
 
-    def initial_controls(self, z: np.ndarray) -> np.ndarray:
+    def initial_controls(self, z: np.ndarray, mean: bool = False) -> np.ndarray:
         """The controls at the phase's initial time at the point ``z``: each control's
         polynomial on the first interval, extrapolated where that time is not a node
-        (RadauIIA's), clipped to the control's bounds (which hold at the nodes only)."""
-        values = self.phase.control_values(z) @ self._first_control
+        (RadauIIA's), or with ``mean`` its mean over the first interval (exact: the
+        interval's quadrature); clipped to the control's bounds (which hold at the nodes
+        only)."""
+        row = self._mean_control if mean else self._first_control
+        values = self.phase.control_values(z) @ row
         return np.clip(values, self._control_lower, self._control_upper)
 
     def shift(self, iterate: Iterate, seconds: float) -> Iterate:

@@ -2,12 +2,13 @@
 
 Each :meth:`Controller.step` writes the measured state into its parameters, re-solves the
 model's NLP on a fixed mesh warm-started primal and dual from the last plan shifted to the
-step's time, and returns the plan's controls at that time. The NLP and its solvers are made
+step's time, and returns the plan's controls for the coming sample (their mean over the plan's first
+interval, or their value at the step's time: ``hold``). The NLP and its solvers are made
 once, by the constructor (:class:`~judo.interesso.receding.FixedMeshNLP`); a step builds
 nothing (``builds`` stays 2).
 
 A step whose solve fails (infeasible, time or iteration limit, a solver error) never raises:
-it applies the **fallback**, the last successful plan's control at the step's time (the
+it applies the **fallback**, the last successful plan's control for the step's time (the
 shifted last control), or, before any success, the guess's control at the horizon's start,
 and its :class:`StepRecord` says so (``fallback`` True, the solver's ``status`` and
 ``message``). The next step starts again from that plan.
@@ -20,7 +21,7 @@ and its :class:`StepRecord` says so (``fallback`` True, the solver's ``status`` 
 >>> x = dop.variable("x", defined_on=t); u = dop.variable("u", defined_on=t)
 >>> _ = dop.constraint(derivative(x) == u); _ = dop.constraint(initial(x) == x0)
 >>> dop.objective("min", integral(x**2 + u**2))
->>> controller = Controller(dop, {x: x0})
+>>> controller = Controller(dop, {x: x0}, hold="start")
 >>> u0 = controller.step([1.0], time=0.0)  # -tanh(1) x for this horizon, to 1e-6
 >>> round(float(u0[0]), 6), controller.records[-1].status.name, controller.builds
 (-0.761594, 'LOCALLY_SOLVED', 2)
@@ -100,6 +101,13 @@ class Controller:
         measured: the model's parameters that hold the measured state, by the state they set
             (``{x: x0, v: v0}`` for ``constraint(initial(x) == x0)``, ...). Its order is the
             order of a state given as an array.
+        hold: what a step returns of its plan: ``"mean"`` (the default), each control's mean
+            over the plan's first interval, the value a zero-order hold of one interval a
+            sample should apply to give the plan's impulse; or ``"start"``, the plan's
+            controls at the step's time, for an actuator that follows the plan between
+            samples. (Collocation's controls are polynomials in each interval: on the
+            cart-pole swing-up of benchmarks/mpc.py, held from the start value they cost
+            108 in closed loop, held at the mean 77.)
         iterations: at most this many solver iterations per step (None: solve to the
             solver's tolerance). With a limit the controller is a real-time iteration: a
             step that stops at the limit applies its last iterate's control (its record
@@ -117,6 +125,7 @@ class Controller:
         model: DynModel,
         measured: Mapping[Variable, Variable],
         *,
+        hold: str = "mean",
         iterations: int | None = None,
         time_limit: float | None = None,
         solver_options: Mapping[str, Any] | None = None,
@@ -146,6 +155,9 @@ class Controller:
                     f"Controller(time_limit={time_limit!r}): give a positive number of seconds"
                 )
             options["max_wall_time"] = float(time_limit)
+        if hold not in ("mean", "start"):
+            raise InvalidOption(f"Controller(hold={hold!r}): give 'mean' or 'start'")
+        self.hold = hold
         self.iterations = iterations
         self.nlp = FixedMeshNLP(model.optimizer, model.problem, options)
         control_indices = model.problem.controls(0)
@@ -195,7 +207,7 @@ class Controller:
         self._start = (solved.iterate, time)
         if solved.usable:
             self._accepted = (solved.iterate, time)
-        control = self.nlp.initial_controls(solved.iterate.z)
+        control = self.nlp.initial_controls(solved.iterate.z, self.hold == "mean")
         self._record(time, values, control, solved, False, solved.message)
         return control
 
@@ -214,7 +226,8 @@ class Controller:
             plan, since = self.nlp.cold_start(), time
         else:
             plan, since = self._accepted
-        control = self.nlp.initial_controls(self.nlp.shift(plan, max(time - since, 0.0)).z)
+        shifted = self.nlp.shift(plan, max(time - since, 0.0))
+        control = self.nlp.initial_controls(shifted.z, self.hold == "mean")
         self._start = self._accepted
         status = TerminationStatus.OTHER_ERROR if solved is None else solved.status
         record = StepRecord(

@@ -14,7 +14,7 @@ The result is a :class:`ClosedLoop`, whose trajectories ``judo.plot`` draws.
 >>> x = dop.variable("x", defined_on=t); u = dop.variable("u", defined_on=t)
 >>> _ = dop.constraint(derivative(x) == u); _ = dop.constraint(initial(x) == x0)
 >>> dop.objective("min", integral(x**2 + u**2))
->>> loop = simulate(Controller(dop, {x: x0}), [1.0], steps=20)
+>>> loop = simulate(Controller(dop, {x: x0}, hold="start"), [1.0], steps=20)
 >>> loop.states.shape, loop.fallbacks, round(float(loop.dyn_value(x)(2.0)), 4)
 ((21, 1), 0, 0.2051)
 

@@ -1,0 +1,161 @@
+"""Model-predictive control of the cart-pole swing-up: judo's Controller against hand-written
+CasADi MPC and rockit's, one closed loop each (benchmarks/peers/mpc_scenario.py), in fresh
+processes interleaved.
+
+    python benchmarks/mpc.py [--repeats 5] [--tools judo casadi rockit judo-rti1 judo-rti2]
+
+Every tool solves the same NLP family: Radau IIA collocation of degree 3 on 20 intervals of
+the 2 s horizon, IPOPT with MUMPS, tol 1e-8, the measured state fixed, the swing-up's
+terminal state, sample 0.1 s; the same numpy plant (RK4) and the same push at 2.5 s. Per
+step, the wall time of the tool's whole step (parameters, shift, solve, control read back;
+not the plant), its IPOPT iterations and status. Reported per tool: the median over the warm
+steps (2 to 40) of a run, then the median and range over the runs; the first (cold) step;
+iterations; the closed-loop cost (the integral of u^2 applied) and the final state.
+
+- judo: ``judo.mpc.Controller`` on examples/mpc_cart_pole.py's model (RadauIIA(3));
+  ``judo-rti1``/``judo-rti2``: the same with ``iterations=1``/``2`` (real-time iterations).
+- casadi: benchmarks/peers/mpc_casadi.py, hand-written nlpsol on one SX graph, warm started
+  primal and dual (lam_x0, lam_g0) with the same IPOPT options as judo's warm solver.
+- rockit: benchmarks/peers/mpc_rockit.py, rockit-meco's ``to_function``, primal warm start,
+  in its own environment (``python -m venv /work/venv-rockit && /work/venv-rockit/bin/pip
+  install rockit-meco``; ``--rockit-python`` to point elsewhere).
+
+The measured tables are in benchmarks/README.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+BENCHMARKS = ROOT / "benchmarks"
+ROCKIT_PYTHON = "/work/venv-rockit/bin/python"
+TOOLS = ["judo", "casadi", "rockit", "judo-rti1", "judo-rti2"]
+
+
+def controller(tool: str):  # noqa: ANN201
+    """The step function ``(state, time) -> (control, iterations, status)`` of ``tool``, and
+    a function giving how many solvers it built (None where it cannot say)."""
+    if tool == "casadi":
+        from peers.mpc_casadi import CasadiMPC
+
+        peer = CasadiMPC()
+        return peer.step, lambda: None
+    if tool == "rockit":
+        from peers.mpc_rockit import RockitMPC
+
+        peer = RockitMPC()
+        return peer.step, lambda: None
+    sys.path.insert(0, str(ROOT / "examples"))
+    import mpc_cart_pole
+
+    from judo.mpc import Controller
+
+    iterations = {"judo": None, "judo-rti1": 1, "judo-rti2": 2}[tool]
+    dop, v = mpc_cart_pole.build(intervals=20, degree=3)
+    control = Controller(dop, v["measured"], iterations=iterations)
+
+    def step(state, time):  # noqa: ANN001, ANN202
+        u = control.step(state, time)
+        record = control.records[-1]
+        status = record.status.name + (" (fallback)" if record.fallback else "")
+        return float(u[0]), record.iterations, status
+
+    return step, lambda: control.builds
+
+
+def child(tool: str) -> None:
+    """One closed loop of ``tool`` in this process; prints its run as one JSON line."""
+    from peers import mpc_scenario
+
+    step, builds = controller(tool)
+    run = mpc_scenario.run(step)
+    run["builds"] = builds()
+    print("RUN " + json.dumps(run))
+
+
+def run_child(tool: str, rockit_python: str) -> dict | None:
+    python = rockit_python if tool == "rockit" else sys.executable
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT / "src"), str(BENCHMARKS)])}
+    done = subprocess.run(
+        [python, str(Path(__file__)), "--child", tool],
+        cwd=BENCHMARKS, env=env, capture_output=True, text=True, timeout=600,
+    )  # fmt: skip
+    lines = [line for line in done.stdout.splitlines() if line.startswith("RUN ")]
+    if done.returncode != 0 or not lines:
+        print(f"{tool}: failed: {(done.stderr.strip().splitlines() or ['no output'])[-1]}")
+        return None
+    return json.loads(lines[-1][4:])
+
+
+def summary(tool: str, runs: list[dict]) -> dict:
+    warm = [statistics.median(run["seconds"][1:]) for run in runs]
+    first = [run["seconds"][0] for run in runs]
+    last = runs[-1]
+    iterations = [i for run in runs for i in run["iterations"][1:]]
+    statuses = sorted({s for run in runs for s in run["statuses"]})
+    return dict(
+        tool=tool,
+        warm_ms=1e3 * statistics.median(warm),
+        warm_range=(1e3 * min(warm), 1e3 * max(warm)),
+        first_ms=1e3 * statistics.median(first),
+        iterations=statistics.median(iterations),
+        max_iterations=max(iterations),
+        cost=last["cost"],
+        final=last["states"][-1],
+        statuses=statuses,
+        builds=last["builds"],
+        controls=last["controls"],
+    )
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--tools", nargs="+", default=TOOLS, choices=TOOLS)
+    parser.add_argument("--rockit-python", default=ROCKIT_PYTHON)
+    parser.add_argument("--child", choices=TOOLS)
+    arguments = parser.parse_args()
+    if arguments.child:
+        child(arguments.child)
+        return
+    tools = list(arguments.tools)
+    if "rockit" in tools and not Path(arguments.rockit_python).exists():
+        print(f"rockit: skipped, no interpreter {arguments.rockit_python}")
+        tools.remove("rockit")
+    runs: dict[str, list[dict]] = {tool: [] for tool in tools}
+    for repeat in range(arguments.repeats):  # interleaved: every tool once a round
+        for tool in tools:
+            run = run_child(tool, arguments.rockit_python)
+            if run is not None:
+                runs[tool].append(run)
+        print(f"round {repeat + 1} of {arguments.repeats} done", flush=True)
+    rows = [summary(tool, found) for tool, found in runs.items() if found]
+    reference = next((row for row in rows if row["tool"] == "casadi"), None)
+    print("\n| tool | warm step, median (range) ms | first step ms | iterations, median (max) "
+          "| closed-loop cost | final r, theta | statuses | solvers built |")  # fmt: skip
+    print("|---|---:|---:|---:|---:|---|---|---:|")
+    for row in rows:
+        low, high = row["warm_range"]
+        r, _, theta, _ = row["final"]
+        print(
+            f"| {row['tool']} | {row['warm_ms']:.2f} ({low:.2f}-{high:.2f}) | "
+            f"{row['first_ms']:.1f} | {row['iterations']:g} ({row['max_iterations']}) | "
+            f"{row['cost']:.6f} | {r:.4f}, {theta:.4f} | {', '.join(row['statuses'])} | "
+            f"{row['builds'] if row['builds'] is not None else '-'} |"
+        )
+    if reference is not None:
+        print("\nper tool: median warm step / casadi's; largest |u - u_casadi| over the run")
+        for row in rows:
+            gap = max(abs(a - b) for a, b in zip(row["controls"], reference["controls"]))
+            print(f"  {row['tool']}: {row['warm_ms'] / reference['warm_ms']:.2f}, {gap:.2e} N")
+
+
+if __name__ == "__main__":
+    main()
