@@ -80,6 +80,7 @@ nav:
   - Statuses: guide/statuses.md
   - Results: guide/results.md
   - Batch and Dask: guide/batch.md
+  - Model-predictive control: guide/mpc.md
   - Tutorials:
       - The cart-pole tour: tutorials/cart_pole_tour.ipynb
       - The Space Shuttle reentry: tutorials/space_shuttle.ipynb
@@ -95,9 +96,11 @@ nav:
       - gallery/methanol.md
       - gallery/attitude_slew.md
       - gallery/river_crossing.md
+      - gallery/mpc_cart_pole.md
   - API reference:
       - judo: api/judo.md
       - judo.interesso: api/interesso.md
       - judo.interface: api/interface.md
       - judo.batch: api/batch.md
+      - judo.mpc: api/mpc.md
       - judo.problems: api/problems.md

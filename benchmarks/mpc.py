@@ -13,7 +13,9 @@ steps (2 to 40) of a run, then the median and range over the runs; the first (co
 iterations; the closed-loop cost (the integral of u^2 applied) and the final state.
 
 - judo: ``judo.mpc.Controller`` on examples/mpc_cart_pole.py's model (RadauIIA(3));
-  ``judo-rti1``/``judo-rti2``: the same with ``iterations=1``/``2`` (real-time iterations).
+  ``judo-rti1``/``judo-rti2``: the same with ``iterations=1``/``2`` (IPOPT stopped early);
+  ``judo-sqp``: the same model solved by CasADi's ``sqpmethod`` (exact Hessian, QP solver
+  qrqp) to convergence, ``judo-sqp-rti``: one SQP iteration a step (a real-time iteration).
 - casadi: benchmarks/peers/mpc_casadi.py, hand-written nlpsol on one SX graph, warm started
   primal and dual (lam_x0, lam_g0) with the same IPOPT options as judo's warm solver.
 - rockit: benchmarks/peers/mpc_rockit.py, rockit-meco's ``to_function``, primal warm start,
@@ -36,7 +38,16 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 BENCHMARKS = ROOT / "benchmarks"
 ROCKIT_PYTHON = "/work/venv-rockit/bin/python"
-TOOLS = ["judo", "casadi", "rockit", "judo-rti1", "judo-rti2"]
+TOOLS = ["judo", "casadi", "rockit", "judo-rti1", "judo-rti2", "judo-sqp", "judo-sqp-rti"]
+# CasADi's sqpmethod with its own QP solver qrqp, silent (the real-time iterations' solver).
+SQP = {
+    "qpsol": "qrqp",
+    "qpsol_options": {"print_iter": False, "print_header": False, "error_on_fail": False},
+    "print_header": False,
+    "print_iteration": False,
+    "print_status": False,
+    "print_time": False,
+}
 
 
 def controller(tool: str):  # noqa: ANN201
@@ -55,10 +66,16 @@ def controller(tool: str):  # noqa: ANN201
     sys.path.insert(0, str(ROOT / "examples"))
     import mpc_cart_pole
 
+    from judo import interesso
     from judo.mpc import Controller
 
-    iterations = {"judo": None, "judo-rti1": 1, "judo-rti2": 2}[tool]
+    iterations = {"judo-rti1": 1, "judo-rti2": 2, "judo-sqp-rti": 1}.get(tool)
     dop, v = mpc_cart_pole.build(intervals=20, degree=3)
+    if tool.startswith("judo-sqp"):
+        dop.optimizer = interesso.Optimizer(
+            points=interesso.RadauIIA(3), intervals=20, tolerance=None, solver="sqpmethod",
+            solver_options=SQP,
+        )  # fmt: skip
     control = Controller(dop, v["measured"], iterations=iterations)
 
     def step(state, time):  # noqa: ANN001, ANN202
@@ -137,6 +154,15 @@ def main() -> None:
                 runs[tool].append(run)
         print(f"round {repeat + 1} of {arguments.repeats} done", flush=True)
     rows = [summary(tool, found) for tool, found in runs.items() if found]
+    if "judo" in runs and "casadi" in runs:
+        # The two runs of a round are adjacent in time: their ratio cancels the machine's
+        # slow drift better than the ratio of the medians.
+        paired = [
+            statistics.median(j["seconds"][1:]) / statistics.median(c["seconds"][1:])
+            for j, c in zip(runs["judo"], runs["casadi"])
+        ]
+        print("judo / casadi, per round: " + ", ".join(f"{r:.2f}" for r in paired)
+              + f"; median {statistics.median(paired):.2f}")  # fmt: skip
     reference = next((row for row in rows if row["tool"] == "casadi"), None)
     print("\n| tool | warm step, median (range) ms | first step ms | iterations, median (max) "
           "| closed-loop cost | final r, theta | statuses | solvers built |")  # fmt: skip

@@ -7,7 +7,7 @@ import casadi
 import numpy as np
 import pytest
 
-from judo import InvalidOption, ModelError, TerminationStatus
+from judo import InvalidOption, ModelError, TerminationStatus, interesso
 from judo.interesso import receding
 from judo.mpc import Controller, simulate
 from tests.mpc import lq
@@ -120,3 +120,36 @@ def test_bad_arguments_name_the_fix() -> None:
     controller = Controller(dop, {v["p"]: v["p0"], v["v"]: v["v0"]})
     with pytest.raises(ModelError, match="2 measured states"):
         controller.step([1.0], time=0.0)
+
+
+def test_a_model_of_its_phase_time_is_refused() -> None:
+    dop, v = lq.build()
+    t = dop.phases()[0]
+    dop.constraint(v["v"] <= 10 + t)  # a path constraint of the time
+    with pytest.raises(ModelError, match="time-invariant"):
+        Controller(dop, {v["p"]: v["p0"], v["v"]: v["v0"]})
+
+
+SQP = {
+    "qpsol": "qrqp",
+    "qpsol_options": {"print_iter": False, "print_header": False, "error_on_fail": False},
+    "print_header": False,
+    "print_iteration": False,
+    "print_status": False,
+    "print_time": False,
+}
+
+
+def test_one_sqp_iteration_a_step_is_exact_on_an_lq_problem() -> None:
+    # A QP is solved by one SQP step from any point: the real-time iterations' closed loop
+    # is the sampled Riccati loop.
+    dop, v = lq.build()
+    dop.optimizer = interesso.Optimizer(
+        intervals=10, tolerance=None, solver="sqpmethod", solver_options=SQP
+    )
+    controller = Controller(dop, {v["p"]: v["p0"], v["v"]: v["v0"]}, iterations=1)
+    loop = simulate(controller, [1.0, -0.5], steps=8)
+    expected = lq.sampled_closed_loop(np.array([1.0, -0.5]), 0.2, 8, lq.mean_gain(0.2))
+    assert loop.states == pytest.approx(expected, abs=1e-6)
+    assert all(record.iterations <= 1 for record in loop.records[1:])
+    assert loop.fallbacks == 0

@@ -115,7 +115,10 @@ class FixedMeshNLP:
             ``points`` or ``mesh``), solver, options, scaling and tolerance are used, and no
             refinement.
         problem: a one-phase problem with fixed initial and final times.
-        options: solver options over the optimizer's, for both solvers (e.g. ``max_iter``).
+        options: solver options over the optimizer's, for both solvers (e.g.
+            ``max_wall_time``).
+        warm_options: solver options for the warm solver alone (e.g. ``max_iter`` for
+            real-time iterations, while a cold solve goes to convergence).
         expand: expand the NLP into CasADi's scalar graph (built once, evaluated at every
             solve: on by default).
 
@@ -128,6 +131,7 @@ class FixedMeshNLP:
         problem: Problem,
         options: Mapping[str, Any] | None = None,
         expand: bool = True,
+        warm_options: Mapping[str, Any] | None = None,
     ) -> None:
         _check_problem(problem, optimizer)
         solver = solvers.solver(optimizer.solver)
@@ -162,6 +166,7 @@ class FixedMeshNLP:
             **(options or {}),
         }
         warm = {**WARM_IPOPT, **base} if solver.name == "ipopt" else base
+        warm = {**warm, **(warm_options or {})}
         self.verbose = optimizer.verbose
         self._cold = self._create(base, expand)
         self._warm = self._create(warm, expand)
@@ -191,6 +196,15 @@ class FixedMeshNLP:
         """The phase's duration (its fixed final time less its initial time)."""
         t0, tf = self.phase.times(self.nlp.z0)
         return tf - t0
+
+    @property
+    def time_varying(self) -> bool:
+        """Whether the phase's dynamics, path constraints or integrands depend on its time."""
+        functions = self.phase.functions
+        if functions is None:  # pragma: no cover - collocation always compiles them
+            return False
+        function = functions.function
+        return any(function.which_depends("t", function.name_out(), 1, False))
 
     def cold_start(self) -> Iterate:
         """The transcription's start (the problem's guesses) with zero multipliers."""

@@ -96,8 +96,8 @@ class Controller:
         model: a one-phase model with fixed initial and final times (the horizon is their
             difference, moved to start at each step's time) whose optimizer is an
             ``interesso.Optimizer`` (its mesh is the fixed mesh of every step; it is not
-            refined). The model must be time-invariant: its functions of the phase's time
-            would be read on the model's own span, not the step's.
+            refined). The model must be time-invariant (refused otherwise): its functions
+            of the phase's time would be read on the model's own span, not the step's.
         measured: the model's parameters that hold the measured state, by the state they set
             (``{x: x0, v: v0}`` for ``constraint(initial(x) == x0)``, ...). Its order is the
             order of a state given as an array.
@@ -108,10 +108,12 @@ class Controller:
             samples. (Collocation's controls are polynomials in each interval: on the
             cart-pole swing-up of benchmarks/mpc.py, held from the start value they cost
             108 in closed loop, held at the mean 77.)
-        iterations: at most this many solver iterations per step (None: solve to the
-            solver's tolerance). With a limit the controller is a real-time iteration: a
-            step that stops at the limit applies its last iterate's control (its record
-            says ``ITERATION_LIMIT``, not a fallback) and the next step starts from it.
+        iterations: at most this many solver iterations per warm step (None: solve to
+            the solver's tolerance). With a limit the controller is a real-time iteration:
+            a step that stops at the limit applies its last iterate's control (its record
+            says ``ITERATION_LIMIT``, not a fallback) and the next step starts from it. The
+            first step (from the model's guess, by the cold solver) is solved to
+            convergence.
         time_limit: the longest wall time of one step's solve in seconds (IPOPT's
             ``max_wall_time``); a step that reaches it falls back.
         solver_options: further solver options of the steps' solves (over the model's
@@ -142,13 +144,14 @@ class Controller:
         self.model = model
         self.states, self.parameters = _checked_measured(model, measured)
         options = dict(solver_options or {})
+        warm_options: dict[str, Any] = {}
         if iterations is not None:
             if not (isinstance(iterations, int) and iterations >= 1):
                 raise InvalidOption(
                     f"Controller(iterations={iterations!r}): give a whole number >= 1, or None "
                     "to solve every step to the solver's tolerance"
                 )
-            options["max_iter"] = iterations
+            warm_options["max_iter"] = iterations
         if time_limit is not None:
             if not (isinstance(time_limit, (int, float)) and time_limit > 0):
                 raise InvalidOption(
@@ -159,7 +162,15 @@ class Controller:
             raise InvalidOption(f"Controller(hold={hold!r}): give 'mean' or 'start'")
         self.hold = hold
         self.iterations = iterations
-        self.nlp = FixedMeshNLP(model.optimizer, model.problem, options)
+        self.nlp = FixedMeshNLP(model.optimizer, model.problem, options, warm_options=warm_options)
+        if self.nlp.time_varying:
+            name = model.problem.phases[0].name
+            raise ModelError(
+                f"Controller: the model's dynamics, path constraints or integrands depend on its "
+                f"phase's time {name}, but each step moves the horizon to start at the step's "
+                f"time; write the model without {name} (a time-invariant model), or make the "
+                "time a state with derivative(...) == 1 and its initial value a measured parameter"
+            )
         control_indices = model.problem.controls(0)
         by_index = {v.index: v for v in model.variables()}
         self.controls: list[Variable] = [by_index[i] for i in control_indices]
