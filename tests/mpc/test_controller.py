@@ -153,3 +153,14 @@ def test_one_sqp_iteration_a_step_is_exact_on_an_lq_problem() -> None:
     assert loop.states == pytest.approx(expected, abs=1e-6)
     assert all(record.iterations <= 1 for record in loop.records[1:])
     assert loop.fallbacks == 0
+
+
+def test_a_step_on_a_changed_model_is_refused() -> None:
+    dop, v = lq.build()
+    controller = Controller(dop, {v["p"]: v["p0"], v["v"]: v["v0"]})
+    controller.step([1.0, 0.0], time=0.0)
+    dop.set_value(v["p0"], 3.0)  # a parameter's value may change
+    controller.step([1.0, 0.0], time=0.2)
+    dop.constraint(v["u"] <= 0.1)
+    with pytest.raises(ModelError, match="make a new Controller"):
+        controller.step([1.0, 0.0], time=0.4)

@@ -268,7 +268,18 @@ class FixedMeshNLP:
         """``iterate`` moved ``seconds`` earlier in time: each node's values (and their
         multipliers) taken from the node ``seconds`` later, or the nearest one; the nodes
         past the end keep the last node's. Exact when ``seconds`` is a whole number of
-        intervals of a uniform mesh."""
+        intervals of a uniform mesh.
+
+        >>> from judo import DynModel, derivative, final, initial, interesso
+        >>> from judo.interesso.receding import FixedMeshNLP
+        >>> dop = DynModel(interesso.Optimizer(intervals=2, tolerance=None))
+        >>> t = dop.phase("t"); _ = dop.constraint(initial(t) == 0)
+        >>> _ = dop.constraint(final(t) == 1); x = dop.variable("x", defined_on=t)
+        >>> _ = dop.constraint(derivative(x) == 1); dop.warmstart(x, lambda time: time)
+        >>> nlp = FixedMeshNLP(dop.optimizer, dop.problem)
+        >>> nlp.shift(nlp.cold_start(), 0.5).z.round(3).tolist()  # x = t at t + 0.5, then held
+        [0.5, 0.544, 0.705, 0.894, 1.0, 1.0, 1.0, 1.0, 1.0]
+        """
         columns, rows = self._shift_indices(seconds)
         return Iterate(iterate.z[columns], iterate.lam_x[columns], iterate.lam_g[rows])
 
@@ -305,7 +316,7 @@ def _shifted(blocks: list[RowBlock], size: int, delta: float) -> np.ndarray:
     value from (itself where a block has no times)."""
     source = np.arange(size)
     for block in blocks:
-        if block.taus is None or block.phase != 0:
+        if block.taus is None or block.phase != 0 or not block.names:
             continue
         names, taus = len(block.names), np.asarray(block.taus, dtype=float)
         columns = (block.stop - block.start) // names

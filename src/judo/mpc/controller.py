@@ -39,6 +39,7 @@ from numpy.typing import ArrayLike
 
 from judo.interesso.receding import FixedMeshNLP, Iterate, Resolved
 from judo.interface.errors import InvalidOption, ModelError
+from judo.interface.problem import Problem
 from judo.interface.status import TerminationStatus
 from judo.model.dynmodel import DynModel
 from judo.model.handles import Variable
@@ -171,6 +172,7 @@ class Controller:
                 f"time; write the model without {name} (a time-invariant model), or make the "
                 "time a state with derivative(...) == 1 and its initial value a measured parameter"
             )
+        self._made_for = _fingerprint(model.problem)
         control_indices = model.problem.controls(0)
         by_index = {v.index: v for v in model.variables()}
         self.controls: list[Variable] = [by_index[i] for i in control_indices]
@@ -206,6 +208,12 @@ class Controller:
         """
         values = self._state_values(state)
         time = float(time)
+        if _fingerprint(self.model.problem) != self._made_for:
+            raise ModelError(
+                "Controller.step: the model changed since the controller was made (a variable, "
+                "bound, constraint, equation or the objective), and its NLP is the old model's; "
+                "make a new Controller(model, ...) (only parameters' values may change)"
+            )
         if not np.all(np.isfinite(values)):
             return self._fall_back(values, time, None, "the measured state is not finite")
         for parameter, value in zip(self.parameters, values):
@@ -358,3 +366,19 @@ def _checked_measured(
                 f"dop.constraint(initial({state.name}) == parameter)"
             )
     return list(measured), list(measured.values())
+
+
+def _fingerprint(problem: Problem) -> tuple:
+    """What the controller's NLP was made from but the parameters' values, cheaply (by the
+    identity of the expressions, which a model never changes in place): a step refuses a
+    model changed since (``structure`` would cost a millisecond a step)."""
+    return (
+        len(problem.phases),
+        tuple(
+            (v.phase, v.parameter) + (() if v.parameter else (v.lower, v.upper, id(v.start)))
+            for v in problem.variables
+        ),
+        tuple((index, id(equation)) for index, equation in problem.dynamics.items()),
+        tuple((id(c.function), id(c.set)) for c in problem.constraints),
+        (problem.objective.sense, id(problem.objective.function)),
+    )

@@ -32,6 +32,7 @@ from numpy.typing import ArrayLike
 from scipy.integrate import solve_ivp
 
 from judo.interface.errors import ModelError
+from judo.interface.problem import Problem
 from judo.interface.solution import Trajectory
 from judo.model.handles import Variable
 from judo.mpc.controller import Controller, StepRecord
@@ -102,8 +103,8 @@ class ClosedLoop:
         return sum(record.fallback for record in self.records)
 
     @property
-    def problem(self):  # noqa: ANN201  (the model's Problem, for judo.plot's bounds)
-        """The controller's model's problem."""
+    def problem(self) -> Problem:
+        """The controller's model's problem (for ``judo.plot``'s bounds)."""
         return self.controller.model.problem
 
     def variables(self) -> list[Variable]:
