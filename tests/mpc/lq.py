@@ -28,6 +28,7 @@ def build(
     dop.constraint(initial(t) == 0)
     dop.constraint(final(t) == HORIZON)
     p0, v0 = dop.parameter("p0", 0.0), dop.parameter("v0", 0.0)
+    target = dop.parameter("target", 0.0)  # the position to hold (an equilibrium at rest)
     p = dop.variable("p", defined_on=t, upper=position_upper)
     v = dop.variable("v", defined_on=t)
     u = dop.variable("u", defined_on=t, lower=-control_bound, upper=control_bound)
@@ -35,10 +36,11 @@ def build(
     dop.constraint(derivative(v) == u)
     dop.constraint(initial(p) == p0)
     dop.constraint(initial(v) == v0)
-    running = Q[0, 0] * p**2 + Q[1, 1] * v**2 + R[0, 0] * u**2
-    terminal = P[0, 0] * final(p) ** 2 + 2 * P[0, 1] * final(p) * final(v) + P[1, 1] * final(v) ** 2
+    e, e_final = p - target, final(p) - target
+    running = Q[0, 0] * e**2 + Q[1, 1] * v**2 + R[0, 0] * u**2
+    terminal = P[0, 0] * e_final**2 + 2 * P[0, 1] * e_final * final(v) + P[1, 1] * final(v) ** 2
     dop.objective("min", integral(running) + terminal)
-    return dop, {"p": p, "v": v, "u": u, "p0": p0, "v0": v0}
+    return dop, {"p": p, "v": v, "u": u, "p0": p0, "v0": v0, "target": target}
 
 
 def mean_gain(dt: float) -> np.ndarray:

@@ -164,3 +164,13 @@ def test_a_step_on_a_changed_model_is_refused() -> None:
     dop.constraint(v["u"] <= 0.1)
     with pytest.raises(ModelError, match="make a new Controller"):
         controller.step([1.0, 0.0], time=0.4)
+
+
+def test_another_parameter_set_between_steps_is_used() -> None:
+    # A target position: the feedback is -K (x - (target, 0)).
+    dop, v = lq.build()
+    controller = Controller(dop, {v["p"]: v["p0"], v["v"]: v["v0"]}, hold="start")
+    controller.step([1.0, 0.0], time=0.0)
+    dop.set_value(v["target"], 0.5)
+    control = controller.step([1.0, 0.0], time=0.2)
+    assert control == pytest.approx(-lq.K @ np.array([0.5, 0.0]), abs=1e-6)
