@@ -92,8 +92,9 @@ def test_a_state_not_finite_falls_back() -> None:
     controller = Controller(dop, {v["p"]: v["p0"], v["v"]: v["v0"]})
     controller.step([1.0, 0.0], time=0.0)
     controller.step([np.nan, 0.0], time=0.2)
-    assert controller.records[-1].fallback
-    assert "not finite" in controller.records[-1].message
+    record = controller.records[-1]
+    assert record.fallback and record.status is TerminationStatus.OPTIMIZE_NOT_CALLED
+    assert "not finite" in record.message
 
 
 def test_real_time_iterations_stop_at_their_limit_and_still_control() -> None:

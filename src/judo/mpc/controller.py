@@ -248,19 +248,7 @@ class Controller:
         shifted = self.nlp.shift(plan, max(time - since, 0.0))
         control = self.nlp.initial_controls(shifted.z, self.hold == "mean")
         self._start = self._accepted
-        status = TerminationStatus.OTHER_ERROR if solved is None else solved.status
-        record = StepRecord(
-            time,
-            tuple(float(v) for v in values),
-            tuple(float(c) for c in control),
-            status,
-            True,
-            0 if solved is None else solved.iterations,
-            0.0 if solved is None else solved.seconds,
-            math.nan if solved is None else solved.objective,
-            message,
-        )
-        self.records.append(record)
+        self._record(time, values, control, solved, True, message)
         return control
 
     def _record(
@@ -268,20 +256,22 @@ class Controller:
         time: float,
         values: np.ndarray,
         control: np.ndarray,
-        solved: Resolved,
+        solved: Resolved | None,
         fallback: bool,
         message: str,
     ) -> None:
+        """Append the step's record; a step that did not solve (``solved`` None) says
+        OPTIMIZE_NOT_CALLED."""
         self.records.append(
             StepRecord(
                 time,
                 tuple(float(v) for v in values),
                 tuple(float(c) for c in control),
-                solved.status,
+                TerminationStatus.OPTIMIZE_NOT_CALLED if solved is None else solved.status,
                 fallback,
-                solved.iterations,
-                solved.seconds,
-                solved.objective,
+                0 if solved is None else solved.iterations,
+                0.0 if solved is None else solved.seconds,
+                math.nan if solved is None else solved.objective,
                 message,
             )
         )
