@@ -81,9 +81,11 @@ def controller(tool: str):  # noqa: ANN201
     def step(state, time):  # noqa: ANN001, ANN202
         u = control.step(state, time)
         record = control.records[-1]
+        step.solver_seconds.append(record.seconds)  # type: ignore[attr-defined]
         status = record.status.name + (" (fallback)" if record.fallback else "")
         return float(u[0]), record.iterations, status
 
+    step.solver_seconds = []  # type: ignore[attr-defined]
     return step, lambda: control.builds
 
 
@@ -132,13 +134,59 @@ def summary(tool: str, runs: list[dict]) -> dict:
     )
 
 
+def in_process(repeats: int) -> None:
+    """judo and the hand-written peer alternately in this one process, ``repeats`` loops
+    each: per loop the median warm step and the median solver call alone, and the ratios
+    of adjacent loops (one process: the same libraries, no start-up between them)."""
+    import time
+
+    from peers import mpc_scenario
+
+    rows: dict[str, list[tuple[float, float]]] = {"judo": [], "casadi": []}
+    for _ in range(repeats):
+        for tool in rows:
+            step, _builds = controller(tool)
+            calls: list[float] = []
+            if tool == "casadi":
+                peer = step.__self__  # the CasadiMPC whose warm solver is timed alone
+                solver = peer.warm
+
+                def timed(solver=solver, calls=calls, **arguments):  # noqa: ANN001, ANN003, ANN202
+                    started = time.perf_counter()
+                    result = solver(**arguments)
+                    calls.append(time.perf_counter() - started)
+                    return result
+
+                timed.stats = solver.stats  # type: ignore[attr-defined]
+                peer.warm = timed
+            run = mpc_scenario.run(step)
+            if tool == "judo":
+                calls = step.solver_seconds[1:]  # type: ignore[attr-defined]
+            rows[tool].append((statistics.median(run["seconds"][1:]), statistics.median(calls)))
+    for tool, found in rows.items():
+        steps = " ".join(f"{1e3 * a:.2f}" for a, _ in found)
+        solver_calls = " ".join(f"{1e3 * b:.2f}" for _, b in found)
+        print(f"{tool}: warm step ms {steps}; solver call ms {solver_calls}")
+    ratios = [j[0] / c[0] for j, c in zip(rows["judo"], rows["casadi"])]
+    calls = [j[1] / c[1] for j, c in zip(rows["judo"], rows["casadi"])]
+    print("judo / casadi, step: " + ", ".join(f"{r:.2f}" for r in ratios)
+          + f"; median {statistics.median(ratios):.2f}")  # fmt: skip
+    print("judo / casadi, solver call: " + ", ".join(f"{r:.2f}" for r in calls)
+          + f"; median {statistics.median(calls):.2f}")  # fmt: skip
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--tools", nargs="+", default=TOOLS, choices=TOOLS)
     parser.add_argument("--rockit-python", default=ROCKIT_PYTHON)
     parser.add_argument("--child", choices=TOOLS)
+    parser.add_argument("--in-process", action="store_true", help="judo and casadi alternately")
     arguments = parser.parse_args()
+    if arguments.in_process:
+        sys.path.insert(0, str(BENCHMARKS))
+        in_process(arguments.repeats)
+        return
     if arguments.child:
         child(arguments.child)
         return
