@@ -9,9 +9,9 @@ import pytest
 
 from judo import atan2, erf, fmax, fmin, hypot, if_else, interpolant, log10, sign
 from judo.interesso.compile import compile_phase, to_casadi
+from judo.interesso.resimulation import phase_dynamics
 from judo.interface import Problem, Solution, TerminationStatus
 from judo.interface.evaluate import evaluate
-from judo.model._verify_compile import _compile
 
 GRID_X = np.array([-1.0, -0.2, 0.3, 1.0, 2.5])
 GRID_Y = np.array([0.0, 0.5, 1.5, 2.0])
@@ -74,19 +74,20 @@ def test_casadi_numpy_and_verify_agree_on_every_new_function() -> None:
         leaves = {id(x): sx, id(y): sy}
         compiled[name] = casadi.Function("f", [sx, sy], [to_casadi(expression, leaves.get, {})])
     solution = Solution(TerminationStatus.LOCALLY_SOLVED)
-    rhs = _compile(problem, solution, 0, states, [x.index, y.index])
+    rhs = phase_dynamics(problem, solution, 0)
+    assert problem.controls(0) == [x.index, y.index]
     controls = np.vstack([xs, ys])
-    verify_vector = rhs.vector(np.zeros(xs.shape), np.zeros((len(states), len(xs))), controls)
+    verify_vector = rhs.mapped(np.zeros(xs.shape), np.zeros((len(states), len(xs))), controls)
     for row, (name, expression) in enumerate(expressions.items()):
         lookup = {0: lambda t: xs, 1: lambda t: ys}
         by_numpy = np.asarray(evaluate(expression, lookup.__getitem__, np.zeros(xs.shape)))
         by_casadi = np.array([float(compiled[name](a, b)) for a, b in zip(xs, ys)])
-        by_math = np.array(
-            [rhs._scalar(0.0, [0.0] * len(states), [a, b])[row] for a, b in zip(xs, ys)]
+        by_point = np.array(
+            [rhs(0.0, np.zeros(len(states)), np.array([a, b]))[row] for a, b in zip(xs, ys)]
         )
         np.testing.assert_allclose(by_numpy, by_casadi, rtol=1e-13, atol=1e-14, err_msg=name)
         np.testing.assert_allclose(verify_vector[row], by_casadi, rtol=1e-13, atol=1e-14)
-        np.testing.assert_allclose(by_math, by_casadi, rtol=1e-13, atol=1e-14, err_msg=name)
+        np.testing.assert_allclose(by_point, by_casadi, rtol=1e-13, atol=1e-14, err_msg=name)
 
 
 def test_a_spline_table_is_held_at_its_edges_where_casadi_would_give_zero() -> None:

@@ -23,21 +23,10 @@ def _backends() -> dict:
         "numpy": numpy_handlers({}.__getitem__, None, None),
         "casadi": casadi_handlers(),
         "printing": PRINTING,
-        "verify": _verify_table(),
     }
 
 
-def _verify_table() -> dict:
-    from judo import DynModel
-    from judo.interface.testing import MockOptimizer
-    from judo.model._verify_compile import _Source
-
-    model = DynModel(MockOptimizer)
-    model.optimize()
-    return _Source(model.problem, model.solution, 0, [], [], True).handlers
-
-
-@pytest.mark.parametrize("backend", ["numpy", "casadi", "printing", "verify"])
+@pytest.mark.parametrize("backend", ["numpy", "casadi", "printing"])
 def test_every_backend_handles_every_node_type(backend: str) -> None:
     import judo.interesso  # noqa: F401  (every module that may define node types)
 

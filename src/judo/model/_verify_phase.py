@@ -16,20 +16,25 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from judo.interface.problem import Problem
 from judo.interface.solution import Solution, Trajectory
-from judo.model._verify_compile import _compile, _NotFinite
 from judo.model._verify_report import StateDeviation, _reference
 from judo.model._verify_series import _Series
+
+if TYPE_CHECKING:
+    from judo.interesso.resimulation import Deviation
 
 __all__ = ["_PhaseCheck"]
 
 # The smallest relative tolerance solve_ivp accepts (100 machine epsilons), and a little more.
 _SMALLEST_RTOL = 2.3e-14
+
+# The right-hand side evaluations of one step of solve_ivp's explicit Runge-Kutta methods.
+_EVALUATIONS_PER_STEP = {"RK23": 3, "RK45": 6, "DOP853": 12}
 
 
 class _PhaseCheck:
@@ -84,11 +89,18 @@ class _PhaseCheck:
         self.references = _Series(states, self.edges)
         self.references.keep_exact()
         self.controls = _Series(inputs, self.edges)
+        degree = max(self.references.used_degree(), self.controls.used_degree())
+        self.references.truncate(degree)
+        self.controls.truncate(degree)
         # The simulated state minus the solved one is e + offset at each comparison time, and
         # an interval starts from e = (simulated minus solved state there) + start offset.
         self.offsets = self.references.values_at(self.tau) - self.solved
         self.start_offsets = at_starts - self.references.values_at(np.zeros(1))[:, :, 0]
-        self.rhs = _compile(problem, solution, phase, self.states, controls)
+        # Interesso's CasADi compiler makes the right-hand side; imported here, so that
+        # importing the model layer imports neither Interesso nor CasADi.
+        from judo.interesso.resimulation import phase_dynamics
+
+        self.rhs = phase_dynamics(problem, solution, phase)
 
     def run(self) -> tuple[list[StateDeviation], tuple[str, float] | None]:
         """The rows of the phase's states, and ``(message, time reached)`` if it failed."""
@@ -163,7 +175,7 @@ class _PhaseCheck:
         ``carried`` is (copies, states, intervals): the simulated minus the solved state at each
         interval's start, for each copy. The intervals (and copies) are independent, so they
         are stacked into one system in the normalised time ``tau`` of [0, 1] and the right-hand
-        side is evaluated on arrays, one numpy call per operation for all of them.
+        side is evaluated for all of them in one call of the mapped CasADi function.
         ``solve_ivp``'s steps control the root mean square of the scaled errors, so the
         tolerances are divided by the square root of the number of pieces: then each piece's
         error is controlled as tightly as if it were integrated alone.
@@ -172,31 +184,29 @@ class _PhaseCheck:
         if intervals == 0:
             return np.empty((copies, n, 0, self.tau.size))
         pieces = copies * intervals
-        starts, steps = np.tile(self.edges[:-1], copies), np.tile(self.steps, copies)
-        ends = np.tile(np.nextafter(self.edges[1:], -np.inf), copies)
+        deviation = self.rhs.deviation(pieces, self.references.degree)
+        self._set_pieces(deviation, np.tile(np.arange(intervals), copies))
+        inexact = not self.controls.exact.all()
         shrink = math.sqrt(pieces)
-        rhs, references, controls = self.rhs, self.references, self.controls
 
         def f(tau: float, y: np.ndarray) -> np.ndarray:
             # The vector is piece-major (a piece's states are adjacent), so the Jacobian is
-            # banded, which LSODA and Radau exploit.
-            deviation = y.reshape(pieces, n).T
-            basis = references.basis(tau)
-            times = np.minimum(starts + steps * tau, ends)
-            inputs = np.tile(controls.all_at(basis, times[:intervals]), copies)
-            state = np.tile(references.coefficients @ basis, copies) + deviation
-            derivative = steps * rhs.vector(times, state, inputs)
-            if not np.all(np.isfinite(derivative)):
-                k, j = np.argwhere(~np.isfinite(derivative))[0]
-                raise _Stopped(
-                    f"the right-hand side of derivative({self.names[k]}) is not finite",
-                    float(times[j]),
-                )
-            slope = np.tile(references.derivatives @ basis, copies)
-            return (derivative - slope).T.reshape(-1)
+            # block diagonal.
+            if inexact:
+                times = deviation.times(tau)[:intervals]
+                deviation.set_direct(np.tile(self.controls.inexact_values(times), copies).T)
+            rate = deviation(tau, y.reshape(pieces, n))
+            self._check(rate, deviation, tau)
+            return rate.reshape(-1)
+
+        def jacobian(tau: float, y: np.ndarray) -> Any:
+            from scipy.sparse import bsr_matrix
+
+            blocks = deviation.jacobian(tau, y.reshape(pieces, n))
+            diagonal = np.arange(pieces + 1)
+            return bsr_matrix((blocks, diagonal[:-1], diagonal), shape=(pieces * n, pieces * n))
 
         initial = (carried + self.start_offsets).transpose(0, 2, 1).reshape(-1)
-        options = _stiff_options(self.method, n, pieces)
         result, _ = _solve(
             f,
             initial,
@@ -204,9 +214,8 @@ class _PhaseCheck:
             self.method,
             max(rtol / shrink, _SMALLEST_RTOL),
             np.tile(atol, pieces) / shrink,
-            options,
-            starts[0],
-            steps[0],
+            (self.edges[0], self.steps[0]),
+            _implicit_options(self.method, jacobian, n),
         )
         result = result.reshape(copies, intervals, n, self.tau.size).transpose(0, 2, 1, 3)
         return result + self.offsets
@@ -215,35 +224,82 @@ class _PhaseCheck:
         """The deviations of the phase simulated interval by interval, the state carried on."""
         n = len(self.states)
         out = np.empty((n, self.intervals, self.tau.size))
+        deviation = self.rhs.deviation(1, self.references.degree)
         # The simulated minus the solved state at the interval's start: zero at the first, as
         # the simulation starts from the solved initial state.
         carried = np.zeros(n)
         first_step: float | None = None
         for k in range(self.intervals):
-            start, step = float(self.edges[k]), float(self.steps[k])
-            end = float(np.nextafter(self.edges[k + 1], -np.inf))
-            f = self.rhs.scalar_in_interval(
-                self.references, self.controls, k, start, step, end, self.names
-            )
-            result, largest = _solve(
+            self._set_pieces(deviation, np.array([k]))
+            inexact = not self.controls.exact[:, k].all()
+
+            def f(tau: float, e: np.ndarray, k: int = k, inexact: bool = inexact) -> np.ndarray:
+                if inexact:
+                    times = deviation.times(tau)
+                    deviation.set_direct(self.controls.inexact_values(times, [k]).T)
+                rate = deviation(tau, e.reshape(1, n))
+                self._check(rate, deviation, tau)
+                return rate[0]
+
+            def jacobian(tau: float, e: np.ndarray) -> np.ndarray:
+                return deviation.jacobian(tau, e.reshape(1, n))[0]
+
+            options = _implicit_options(self.method, jacobian, None)
+            if first_step is not None:
+                options["first_step"] = first_step
+            result, evaluations = _solve(
                 f,
                 carried + self.start_offsets[:, k],
                 self.tau,
                 self.method,
                 rtol,
                 atol,
-                {},
-                start,
-                step,
-                first_step,
+                (float(self.edges[k]), float(self.steps[k])),
+                options,
             )
             out[:, k] = result + self.offsets[:, k]
             carried = out[:, k, -1]
-            # The next interval starts with the largest step this one took, in time: neighbouring
-            # intervals of a refined mesh are about equally hard.
-            if k + 1 < self.intervals:
-                first_step = min(1.0, largest * step / float(self.steps[k + 1]))
+            first_step = self._next_first_step(k, evaluations)
         return out
+
+    def _next_first_step(self, k: int, evaluations: int) -> float | None:
+        """The first step of interval ``k + 1`` (in its ``tau``): the average step interval
+        ``k`` took, in time, for the explicit methods; None (``solve_ivp``'s own) otherwise.
+
+        Neighbouring intervals of a refined mesh are about equally hard, and from the default
+        first step, which is small, the step can grow only tenfold per step: several steps per
+        interval went to that growth. The steps taken are counted from the evaluations.
+        """
+        per_step = _EVALUATIONS_PER_STEP.get(self.method)
+        if per_step is None or k + 1 >= self.intervals:
+            return None
+        steps = max(1.0, (evaluations - 2) / per_step)
+        return min(1.0, float(self.steps[k]) / steps / float(self.steps[k + 1]))
+
+    def _set_pieces(self, deviation: Deviation, intervals: np.ndarray) -> None:
+        """Give ``deviation`` the series and the spans of these mesh intervals."""
+        starts, steps = self.edges[:-1][intervals], self.steps[intervals]
+        # The last time inside an interval: at its end boundary, a trajectory may already give
+        # the next interval's value, where the controls jump.
+        ends = np.nextafter(self.edges[1:], -np.inf)[intervals]
+        references, controls = self.references, self.controls
+        deviation.set_pieces(
+            np.column_stack([starts, steps, ends]),
+            references.coefficients[:, intervals].transpose(1, 0, 2),
+            references.derivatives[:, intervals].transpose(1, 0, 2),
+            controls.coefficients[:, intervals].transpose(1, 0, 2),
+            controls.exact[:, intervals].T.astype(float),
+        )
+
+    def _check(self, rate: np.ndarray, deviation: Deviation, tau: float) -> None:
+        """Stop at a right-hand side that is not finite, naming its state and the time."""
+        # A sum that overflows is checked in full.
+        if not deviation.finite() and not np.all(np.isfinite(rate)):
+            piece, k = np.argwhere(~np.isfinite(rate))[0]
+            raise _Stopped(
+                f"the right-hand side of derivative({self.names[k]}) is not finite",
+                float(deviation.times(tau)[piece]),
+            )
 
 
 class _Stopped(Exception):
@@ -261,59 +317,43 @@ def _solve(
     method: str,
     rtol: float,
     atol: np.ndarray,
+    piece: tuple[float, float],
     options: dict[str, Any],
-    start: float,
-    step: float,
-    first_step: float | None = None,
-) -> tuple[np.ndarray, float]:
-    """``y`` at the normalised times ``tau`` of one piece (components x times), and its
-    largest step.
+) -> tuple[np.ndarray, int]:
+    """``y`` at the normalised times ``tau`` of one piece (components x times), by
+    :func:`scipy.integrate.solve_ivp`, and the number of evaluations it made.
 
-    This is :func:`scipy.integrate.solve_ivp`'s loop, written out so that a piece can start
-    with the step its neighbour ended with: from the default first step, which is small, the
-    step can grow only tenfold per step, and several steps per interval went to that growth.
-    The dense output is computed only for the steps that hold a comparison time.
+    ``piece`` is the ``(start, length)`` in time of the piece, for the time an integration
+    that fails stopped at: the last time the right-hand side was evaluated.
     """
     # SciPy is imported here so that importing judo stays light.
-    import scipy.integrate
+    from scipy.integrate import solve_ivp
 
-    try:
-        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-            solver = getattr(scipy.integrate, method)(
-                f, 0.0, initial, 1.0, rtol=rtol, atol=atol, first_step=first_step, **options
-            )
-            out = np.empty((initial.size, tau.size))
-            done, largest = 0, 0.0
-            while solver.status == "running":
-                message = solver.step()
-                if solver.status == "failed":
-                    raise _Stopped(f"the integrator failed ({message})", start + step * solver.t)
-                largest = max(largest, solver.step_size)
-                upto = int(np.searchsorted(tau, solver.t, side="right"))
-                if upto > done:
-                    # A comparison time at the step's end needs no interpolation, and an
-                    # interpolant costs the higher-order methods extra evaluations.
-                    inside = upto - 1 if tau[upto - 1] == solver.t else upto
-                    if inside > done:
-                        out[:, done:inside] = solver.dense_output()(tau[done:inside])
-                    if inside < upto:
-                        out[:, upto - 1] = solver.y
-                    done = upto
-    except _NotFinite as stop:
-        raise _Stopped(
-            f"the right-hand side of derivative({stop.state}) is not finite", stop.time
-        ) from None
-    return out, largest
+    reached = [0.0]
+
+    def tracked(s: float, y: np.ndarray) -> np.ndarray:
+        reached[0] = s
+        return f(s, y)
+
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        result = solve_ivp(
+            tracked, (0.0, 1.0), initial, method, t_eval=tau, rtol=rtol, atol=atol, **options
+        )
+    if result.status != 0:
+        start, step = piece
+        raise _Stopped(f"the integrator failed ({result.message})", start + step * reached[0])
+    return result.y, int(result.nfev)
 
 
-def _stiff_options(method: str, n: int, pieces: int) -> dict[str, Any]:
-    """The Jacobian's structure of the stacked pieces, for the implicit methods."""
-    if method == "LSODA":
-        return {"lband": n - 1, "uband": n - 1}
+def _implicit_options(
+    method: str, jacobian: Callable[[float, np.ndarray], Any], band: int | None
+) -> dict[str, Any]:
+    """The Jacobian for the implicit methods: CasADi's, exact. LSODA takes stacked pieces as
+    a banded system (``band`` states per piece), whose Jacobian it estimates itself."""
     if method in ("Radau", "BDF"):
-        from scipy.sparse import block_diag
-
-        return {"jac_sparsity": block_diag([np.ones((n, n))] * pieces)}
+        return {"jac": jacobian}
+    if method == "LSODA":
+        return {"jac": jacobian} if band is None else {"lband": band - 1, "uband": band - 1}
     return {}
 
 

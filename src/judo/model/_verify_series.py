@@ -10,8 +10,7 @@
 
 from __future__ import annotations
 
-import math
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -47,7 +46,6 @@ class _Series:
 
         self.trajectories = list(trajectories)
         self.degree = degree
-        self._orders = np.arange(degree + 1, dtype=float)
         self.starts, self.steps = edges[:-1], np.diff(edges)
         # The last time inside an interval: at its end boundary, a trajectory may already give
         # the next interval's value, where the controls jump.
@@ -57,6 +55,7 @@ class _Series:
         halfway = (x[:-1] + x[1:]) / 2
         self.coefficients = np.zeros((count, intervals, degree + 1))
         self.exact = np.zeros((count, intervals), dtype=bool)
+        self.scales = np.ones((count, intervals))
         for c, trajectory in enumerate(self.trajectories):
             if intervals == 0:
                 break
@@ -73,10 +72,8 @@ class _Series:
             settled = np.max(np.abs(coefficients[:, -5:]), axis=1) <= 1e-15 * scale
             self.exact[c] = finite & reproduces & settled
             self.coefficients[c] = coefficients
-        # The derivatives in the normalised time tau = (x + 1) / 2 of each interval.
-        self.derivatives = np.zeros_like(self.coefficients)
-        if intervals:
-            self.derivatives[:, :, :-1] = 2 * chebyshev.chebder(self.coefficients, axis=2)
+            self.scales[c] = scale
+        self.derivatives = _derivatives(self.coefficients)
 
     def _times(self, x: np.ndarray) -> np.ndarray:
         """The times of the normalised points ``x`` (in [-1, 1]) of every interval."""
@@ -88,10 +85,21 @@ class _Series:
         self.coefficients[~self.exact] = 0.0
         self.derivatives[~self.exact] = 0.0
 
-    def basis(self, tau: float) -> np.ndarray:
-        """The Chebyshev polynomials T_0 ... T_degree at normalised time ``tau``."""
-        # T_k(cos theta) = cos(k theta): one numpy call, cheaper than the recurrence in Python.
-        return np.cos(self._orders * math.acos(min(max(2.0 * tau - 1.0, -1.0), 1.0)))
+    def used_degree(self) -> int:
+        """The highest degree of a coefficient above rounding (1e-15 of the scale) in any
+        exact series: a solved polynomial of degree 4 needs 5 terms, not 21."""
+        above = np.abs(self.coefficients) > 1e-15 * self.scales[:, :, None]
+        above &= self.exact[:, :, None]
+        degrees = np.nonzero(above.any(axis=(0, 1)))[0]
+        return int(degrees[-1]) if degrees.size else 0
+
+    def truncate(self, degree: int) -> None:
+        """Keep the terms up to ``degree``, and differentiate again: the derivative stays the
+        exact derivative of the series (what the deviation's equation needs), and the series
+        moves by rounding where :meth:`used_degree` chose the degree."""
+        self.degree = degree
+        self.coefficients = self.coefficients[:, :, : degree + 1].copy()
+        self.derivatives = _derivatives(self.coefficients)
 
     def values_at(self, tau: np.ndarray) -> np.ndarray:
         """The series at normalised times ``tau`` of every interval: (series, intervals, tau)."""
@@ -99,39 +107,26 @@ class _Series:
 
         return self.coefficients @ chebyshev.chebvander(2 * tau - 1, self.degree).T
 
-    def all_at(self, basis: np.ndarray, times: np.ndarray) -> np.ndarray:
-        """Every series on every interval, given the basis and each interval's time there.
-
-        Where a series is not exact, its trajectory is called at the interval's time.
-        """
-        out = self.coefficients @ basis
+    def inexact_values(
+        self, times: np.ndarray, intervals: Sequence[int] | None = None
+    ) -> np.ndarray:
+        """The trajectories at one time per interval (``times``, for ``intervals``, default
+        all), where their series are not exact; zero where they are (series x intervals)."""
+        chosen = np.arange(self.starts.size) if intervals is None else np.asarray(intervals)
+        out = np.zeros((len(self.trajectories), chosen.size))
         for c, trajectory in enumerate(self.trajectories):
-            inexact = ~self.exact[c]
+            inexact = ~self.exact[c, chosen]
             if inexact.any():
-                out[c, inexact] = trajectory(times[inexact])
+                out[c, inexact] = trajectory(np.asarray(times)[inexact])
         return out
 
-    def scalar(self, k: int, references: _Series) -> Callable[[float, float], tuple]:
-        """``(tau, t) -> (state references, their derivatives, controls)`` on interval ``k``.
 
-        ``self`` holds the controls. One matrix product gives all three as float lists.
-        """
-        n = len(references.trajectories)
-        matrix = np.concatenate(
-            [references.coefficients[:, k], references.derivatives[:, k], self.coefficients[:, k]]
-        )
-        inexact = [
-            (c, u)
-            for c, (u, exact) in enumerate(zip(self.trajectories, self.exact[:, k]))
-            if not exact
-        ]
-        basis = references.basis
+def _derivatives(coefficients: np.ndarray) -> np.ndarray:
+    """The series' derivatives in the normalised time ``tau = (x + 1) / 2`` of each interval,
+    with as many coefficients (the last zero)."""
+    from numpy.polynomial import chebyshev
 
-        def at(tau: float, t: float) -> tuple[list[float], list[float], list[float]]:
-            values = (matrix @ basis(tau)).tolist()
-            controls = values[2 * n :]
-            for c, trajectory in inexact:
-                controls[c] = float(trajectory(t))
-            return values[:n], values[n : 2 * n], controls
-
-        return at
+    derivatives = np.zeros_like(coefficients)
+    if coefficients.shape[1] and coefficients.shape[2] > 1:
+        derivatives[:, :, :-1] = 2 * chebyshev.chebder(coefficients, axis=2)
+    return derivatives

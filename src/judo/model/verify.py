@@ -1,10 +1,9 @@
 """Re-simulation: integrate the dynamics under the solved controls, interval by interval.
 
 A solver reports how well its own discretisation meets the dynamics; re-simulation checks the
-answer independently. The right-hand sides are compiled from the model's expressions into
-plain Python and numpy code (not the solver's compiled functions), and each phase is integrated
-with :func:`scipy.integrate.solve_ivp` on the mesh intervals of the solution, where the
-controls may jump, in two ways:
+answer independently of the transcription: each phase is integrated with
+:func:`scipy.integrate.solve_ivp` on the mesh intervals of the solution, where the controls may
+jump, in two ways:
 
 - the *local* check starts every interval from the solution's own state at the interval's
   start, so it measures the error one interval makes (what the solver's assessment bounds);
@@ -14,6 +13,12 @@ controls may jump, in two ways:
 
 Both are integrated at two tolerances, ``rtol`` and ``1e-2 * rtol``; the deviations are those of
 the tighter run and the difference between the runs estimates the integrator's own error.
+
+The right-hand side is compiled by Interesso's CasADi compiler (the transcription's own,
+:func:`judo.interesso.compile.to_casadi`, checked against judo's numpy evaluator on every
+function by the tests), with the Chebyshev series of the solved references and controls summed
+inside the compiled function (:mod:`judo.interesso.resimulation`); Interesso is imported only
+when a model is verified, so the model layer still imports no CasADi.
 
 >>> import numpy as np
 >>> from judo import DynModel, initial, final, derivative
@@ -85,8 +90,8 @@ def resimulate(
             the reference run uses 1e-2 of each.
         method: a ``solve_ivp`` method name. DOP853, the default, was the fastest on the seeds
             (LSODA as fast but with a 10-100 times larger error estimate, RK45 twice as slow,
-            Radau ten times slower); for stiff dynamics use Radau, BDF or LSODA, which are
-            given the Jacobian's block structure of the stacked intervals.
+            Radau ten times slower); for stiff dynamics use Radau or BDF, which are given
+            CasADi's exact Jacobian (block diagonal over the stacked intervals), or LSODA.
         samples: about the number of comparison times along each phase (at least one per
             interval: its end).
 
