@@ -5,8 +5,9 @@ The re-simulation integrates ``x' = f(t, x, u)`` under the solved controls with 
 ``solve_ivp``, which calls the right-hand side thousands of times with small arrays. The
 dynamics are compiled with the transcription's own compiler (:func:`~judo.interesso.compile.
 to_casadi`), the solution's static variables and boundary values (``initial``, ``final``,
-``at``) fixed as numbers, and called through CasADi's function buffers: a call then costs
-about two microseconds, against about seventy through ``Function.__call__``.
+``at``) fixed as numbers, and called through CasADi's function buffers (measured on a
+function of six states and two controls, on a loaded machine: 1.8 microseconds a call,
+against 68 through ``Function.__call__`` with numpy arrays).
 
 >>> import numpy as np
 >>> from judo import DynModel, derivative, final, initial
