@@ -56,9 +56,11 @@ def linear_interpolant(y_a: float, y_b: float) -> Callable[[Any], Any]:
 
 
 def build(
-    optimizer: OptimizerLike = interesso.Optimizer,
+    optimizer: OptimizerLike = interesso.Optimizer, *, altitude_parameter: bool = False
 ) -> tuple[DynModel, dict[str, Any]]:
-    """The shuttle reentry model, and its variables by name."""
+    """The shuttle reentry model, and its variables by name; with ``altitude_parameter``,
+    the initial altitude is a parameter ``"h0"`` (``dop.parameter``, 2.6e5 ft), for
+    ``dop.set_value`` and ``dop.dual`` (``examples/shuttle_sensitivity.py``)."""
     dop = DynModel(optimizer)
 
     # Independent variable (time)
@@ -79,7 +81,8 @@ def build(
     beta = dop.variable("beta", defined_on=t, lower=deg2rad(-90), upper=deg2rad(1))  # bank
 
     # Boundary conditions
-    dop.constraint(initial(h) == 2.6e5)
+    h0 = dop.parameter("h0", 2.6e5) if altitude_parameter else 2.6e5
+    dop.constraint(initial(h) == h0)
     dop.constraint(final(h) == 0.8e5)  # noqa: E702
     dop.constraint(initial(theta) == 0)
     dop.constraint(initial(phi) == 0)
@@ -116,8 +119,11 @@ def build(
 
     # Maximise crossrange (final latitude)
     dop.objective("max", final(theta))
-    variables = {"t": t, "h": h, "theta": theta, "phi": phi, "v": v, "gamma": gamma, "psi": psi,
-                 "alpha": alpha, "beta": beta}  # fmt: skip
+    variables: dict[str, Any] = {"t": t, "h": h, "theta": theta, "phi": phi, "v": v,
+                                 "gamma": gamma, "psi": psi, "alpha": alpha,
+                                 "beta": beta}  # fmt: skip
+    if altitude_parameter:
+        variables["h0"] = h0
     return dop, variables
 
 

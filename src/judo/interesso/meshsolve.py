@@ -32,7 +32,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from judo.interesso import solvers
+from judo.interesso import sensitivity, solvers
 from judo.interesso.accuracy import PhaseAccuracy, assess_phase, summarise
 from judo.interesso.diagnose import non_finite, worst_violations
 from judo.interesso.grid import Grid
@@ -40,7 +40,7 @@ from judo.interesso.mesh import Mesh
 from judo.interesso.nlp import NLPResult, solve_nlp
 from judo.interesso.periodic import unwrap_angles
 from judo.interesso.points import Points
-from judo.interesso.readback import read_costates, read_duals, read_solution
+from judo.interesso.readback import read_costates, read_duals, read_parameter_duals, read_solution
 from judo.interesso.solvers import NLPSolver
 from judo.interesso.tolerance import Tolerance
 from judo.interesso.transcription.transcribe import NLP, Transcription, transcribe
@@ -271,6 +271,7 @@ class MeshSolver:
             (transcribed - started) + result.build_time, result.solve_time, result.iterations
         )
         solution, accuracy = _read(problem, transcription, result, method, tolerance)
+        _read_sensitivities(solution, problem, nlp, transcription, result, method)
         summary = solution.summary
         summary.mesh = {
             data.name: mesh.describe() for data, mesh in zip(problem.phases, solved_meshes)
@@ -320,6 +321,23 @@ def _read(
     )
     solution.accuracy = summarise(accuracy, tolerance.value, estimate)
     return solution, accuracy
+
+
+def _read_sensitivities(
+    solution: Solution,
+    problem: Problem,
+    nlp: NLP,
+    transcription: Transcription,
+    result: NLPResult,
+    method: Discretisation,
+) -> None:
+    """The parameters' duals, and what computes the solution's sensitivities when asked
+    (:mod:`judo.interesso.sensitivity`), where the NLP minimises the user's objective."""
+    priced = method.prices_objective and sensitivity.objective_is_users(nlp)
+    solution.parameter_duals = read_parameter_duals(problem, transcription, result, priced)
+    if priced and usable(result.status):
+        columns = transcription.parameter_columns(problem)
+        solution.sensitivities = sensitivity.attach(nlp, transcription, result, columns)
 
 
 @dataclass

@@ -36,11 +36,11 @@ from judo.interesso.nlp import NLPResult
 from judo.interesso.solution import PiecewisePolynomial
 from judo.interesso.transcription.ends import state_end
 from judo.interesso.transcription.transcribe import Transcription
-from judo.interface.problem import Constraint, ConstraintKind, Problem
+from judo.interface.problem import Constraint, ConstraintKind, ObjectiveSense, Problem
 from judo.interface.solution import Solution, SolveSummary, Trajectory
 from judo.interface.status import ResultStatus
 
-__all__ = ["read_costates", "read_duals", "read_solution"]
+__all__ = ["read_costates", "read_duals", "read_parameter_duals", "read_solution"]
 
 
 def read_solution(problem: Problem, transcription: Transcription, result: NLPResult) -> Solution:
@@ -167,3 +167,23 @@ def _end_dual(
             columns = nodes.reshape((len(phase_map.states), -1), order="F")[row]
             value = float(result.lam_z[columns[node]] / phase_map.x_scale[row])
     return value
+
+
+def read_parameter_duals(
+    problem: Problem, transcription: Transcription, result: NLPResult, priced: bool
+) -> dict[int, float]:
+    """dJ*/dp for each parameter, by variable index, of the objective as the user wrote it
+    (of the maximum, for a maximisation): the multiplier of the bounds that hold the
+    parameter's NLP column at its value.
+
+    CasADi's multipliers make ``f + lam_g . g + lam_z . z`` stationary, so that, by the
+    envelope theorem, the NLP's optimal objective moves by ``-lam_z`` per unit of a fixed
+    column; the column is the parameter itself (unscaled), and the NLP minimises the
+    objective times -1 for a maximisation. ``priced``: whether the NLP's objective is the
+    user's (not a feasibility solve's or a penalty's); otherwise there are none.
+    """
+    if not priced or result.lam_z is None:
+        return {}
+    sign = -1.0 if problem.objective.sense is ObjectiveSense.MAX else 1.0
+    columns = transcription.parameter_columns(problem)
+    return {index: -sign * float(result.lam_z[column]) for index, column in columns.items()}

@@ -681,6 +681,10 @@ class Solution:
     # The duals by constraint key (Constraint.key): a number, or a Trajectory for a path one.
     duals: dict[int, Any] = field(default_factory=dict)
     switches: list[Switch] = field(default_factory=list)  # found in the controls, by time
+    # dJ*/dp of the objective as the user wrote it, by parameter index (judo.interface.
+    # sensitivity), and what differentiates the rest of the solution (a Sensitivities).
+    parameter_duals: dict[int, float] = field(default_factory=dict)
+    sensitivities: Any = None
 
     def __post_init__(self) -> None:
         self.summary.solution = self  # the summary reads the statuses and objective from here

@@ -25,15 +25,25 @@ from typing import Any
 import numpy as np
 
 from judo.interface.errors import ModelError, UnsupportedError
-from judo.interface.expressions import ExpressionLike, as_expression
+from judo.interface.expressions import ExpressionLike, Final, Initial, PhaseTime, as_expression
 from judo.interface.problem import ConstraintKind, Problem, classify
+from judo.interface.sensitivity import SolutionDerivative
 from judo.interface.solution import Solution, Trajectory
 from judo.model.handles import ConstraintRef, Phase, Variable, check_owned, owned_phase
 from judo.model.references import constraint_position
 from judo.model.results import ExpressionTrajectory, value_of
 from judo.model.vectors import ArrayTrajectory, is_array, map_elements
 
-__all__ = ["Solved", "dual", "dyn_dual", "dyn_value", "phase_final", "phase_initial", "value"]
+__all__ = [
+    "Solved",
+    "dual",
+    "dyn_dual",
+    "dyn_value",
+    "phase_final",
+    "phase_initial",
+    "sensitivity",
+    "value",
+]
 
 
 @dataclass(frozen=True)
@@ -115,8 +125,9 @@ def dyn_dual(solved: Solved, state: Variable) -> Trajectory:
     return solved.solution.costates[state.index]
 
 
-def dual(solved: Solved, constraint: ConstraintRef | np.ndarray) -> Any:
-    """The multiplier of a path or boundary constraint (see ``DynModel.dual``).
+def dual(solved: Solved, constraint: ConstraintRef | Variable | np.ndarray) -> Any:
+    """The multiplier of a path or boundary constraint, or a parameter's dJ*/dp (see
+    ``DynModel.dual``).
 
     >>> from judo import DynModel, derivative, final, initial, integral
     >>> from judo.interesso import Optimizer
@@ -131,6 +142,8 @@ def dual(solved: Solved, constraint: ConstraintRef | np.ndarray) -> Any:
     """
     if is_array(constraint):
         return map_elements(lambda c: dual(solved, c), constraint)  # type: ignore[arg-type]
+    if isinstance(constraint, Variable):
+        return parameter_dual(solved, constraint)
     position = constraint_position(solved.problem, constraint, solved.owner, "dual")
     data = solved.problem.constraints[position]  # the solution's duals are by its key
     if data.key not in solved.solution.duals:
@@ -192,3 +205,110 @@ def phase_final(solved: Solved, phase: Phase) -> float:
     2.0
     """
     return solved.solution.phase_final[owned_phase(phase, solved.owner, "phase_final").index]
+
+
+def _parameter(solved: Solved, parameter: object, where: str) -> Variable:
+    """``parameter`` checked to be a parameter of the solved model (else a ModelError)."""
+    if not (isinstance(parameter, Variable) and parameter.model is solved.owner):
+        raise ModelError(
+            f"{where}({parameter!r}): give a parameter of this model, from "
+            "model.parameter(name, value)"
+        )
+    if not solved.problem.variables[parameter.index].parameter:
+        raise ModelError(
+            f"{where}({parameter.name}): {parameter.name} is a variable the solve optimises, "
+            "not a parameter (the objective is stationary in it: its dual is 0); make it with "
+            "model.parameter(name, value) to price it"
+        )
+    return parameter
+
+
+def parameter_dual(solved: Solved, parameter: Variable) -> float:
+    """dJ*/dp of a parameter: the derivative of the optimal objective (see ``DynModel.dual``).
+
+    >>> from judo import DynModel, derivative, final, initial, integral
+    >>> from judo.interesso import Optimizer
+    >>> model = DynModel(Optimizer()); t = model.phase("t")
+    >>> _ = model.constraint(initial(t) == 0); _ = model.constraint(final(t) == 1)
+    >>> x = model.variable("x", defined_on=t); u = model.variable("u", defined_on=t)
+    >>> p = model.parameter("p", 3.0); _ = model.constraint(initial(x) == p)
+    >>> _ = model.constraint(derivative(x) == u); _ = model.constraint(final(x) == 0)
+    >>> model.objective("min", integral(u**2)); model.optimize()
+    >>> round(model.dual(p), 6)  # J*(p) = p^2, so dJ*/dp = 2 p
+    6.0
+    """
+    parameter = _parameter(solved, parameter, "dual")
+    duals = solved.solution.parameter_duals
+    if parameter.index not in duals:
+        raise UnsupportedError(
+            f"dual({parameter.name}): this solve has no multiplier for it (a feasibility or "
+            "penalty solve does not minimise your objective alone, and some solvers return "
+            "no multipliers); solve with interesso.Optimizer(method=Collocation())"
+        )
+    return duals[parameter.index]
+
+
+def _derivative(solved: Solved, parameter: Variable) -> SolutionDerivative:
+    sensitivities = solved.solution.sensitivities
+    if sensitivities is None:
+        status = solved.solution.termination_status.name
+        raise UnsupportedError(
+            f"sensitivity(..., {parameter.name}): this solve ({status}) has no sensitivities: "
+            "they need a local optimum of your objective (not a feasibility or penalty "
+            "solve); solve with interesso.Optimizer(method=Collocation()) to a LOCALLY_SOLVED "
+            "status"
+        )
+    try:
+        return sensitivities.derivative(parameter.index)
+    except UnsupportedError as error:
+        raise UnsupportedError(f"sensitivity(..., {parameter.name}): {error}") from error
+
+
+def sensitivity(
+    solved: Solved, expression: ExpressionLike | np.ndarray, parameter: Variable
+) -> Any:
+    """How a solved variable moves with a parameter (see ``DynModel.sensitivity``).
+
+    >>> from judo import DynModel, derivative, final, initial, integral
+    >>> from judo.interesso import Optimizer
+    >>> model = DynModel(Optimizer()); t = model.phase("t")
+    >>> _ = model.constraint(initial(t) == 0); _ = model.constraint(final(t) == 1)
+    >>> x = model.variable("x", defined_on=t); u = model.variable("u", defined_on=t)
+    >>> p = model.parameter("p", 3.0); _ = model.constraint(initial(x) == p)
+    >>> _ = model.constraint(derivative(x) == u); _ = model.constraint(final(x) == 0)
+    >>> model.objective("min", integral(u**2)); model.optimize()
+    >>> round(model.sensitivity(x, p)(0.25), 9), round(model.sensitivity(u, p)(0.5), 9)
+    (0.75, -1.0)
+    """
+    parameter = _parameter(solved, parameter, "sensitivity")
+    if is_array(expression):
+        derivative = _derivative(solved, parameter)
+        parts = map_elements(lambda e: _read_derivative(solved, derivative, e), expression)  # type: ignore[arg-type]
+        if parts.size and isinstance(parts.flat[0], Trajectory):
+            return ArrayTrajectory(parts)
+        return parts.astype(float)
+    node = as_expression(expression)
+    check_owned(node, solved.owner, "sensitivity")
+    return _read_derivative(solved, _derivative(solved, parameter), node)
+
+
+def _read_derivative(solved: Solved, derivative: SolutionDerivative, expression: Any) -> Any:
+    """The part of ``derivative`` that ``expression`` names (a variable, or the initial or
+    final value of a variable or of a phase's time)."""
+    node = as_expression(expression)
+    if isinstance(node, Variable) and node.model is solved.owner:
+        if node.is_dynamic:
+            return derivative.trajectories[node.index]
+        return derivative.static_values[node.index]
+    if isinstance(node, (Initial, Final)):
+        argument, first = node.argument, isinstance(node, Initial)
+        if isinstance(argument, PhaseTime):
+            times = derivative.phase_initial if first else derivative.phase_final
+            return times[argument.index]
+        if isinstance(argument, Variable) and argument.is_dynamic:
+            return (derivative.initial if first else derivative.final)[argument.index]
+    raise ModelError(
+        f"sensitivity(`{node}`, ...): give a variable, or initial(...) or final(...) of a "
+        "variable or of a phase; for an expression of them, combine their sensitivities by "
+        "the chain rule"
+    )

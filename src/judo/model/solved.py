@@ -170,9 +170,14 @@ class SolvedModel(ABC):
     def dual(self, constraint: ConstraintRef) -> float | Trajectory: ...
 
     @overload
+    def dual(self, constraint: Variable) -> float: ...
+
+    @overload
     def dual(self, constraint: np.ndarray) -> np.ndarray: ...
 
-    def dual(self, constraint: ConstraintRef | np.ndarray) -> float | Trajectory | np.ndarray:
+    def dual(
+        self, constraint: ConstraintRef | Variable | np.ndarray
+    ) -> float | Trajectory | np.ndarray:
         """The multiplier of a boundary constraint (a float) or of a path constraint (a
         :class:`~judo.interface.solution.Trajectory`, its density in time; the reference's
         ``kind`` says which), for an array of constraints an array of them, for the
@@ -181,6 +186,28 @@ class SolvedModel(ABC):
         moves by ``delta`` (integrated over time for a path constraint). Path constraints'
         multipliers come from collocation only: the residual methods impose path constraints at
         their Gauss points as well as at the nodes.
+
+        Of a parameter (:meth:`~judo.model.dynmodel.DynModel.parameter`), it is ``dJ*/dp``,
+        the derivative of the optimal objective itself as you wrote it (of the maximum, for a
+        maximisation; no sign to mind), read from the multiplier of the bounds that hold the
+        parameter at its value: no further solve. It is the derivative of the transcribed
+        problem on the solve's final mesh, so it agrees with the continuous problem's to
+        about the solve's accuracy. A parameter the problem does not use has dual 0. Where an
+        active set changes at the parameter's value (a bound that is just touched) it is the
+        derivative on one side; ``docs/guide/sensitivity.md`` says more.
+
+        >>> from judo import DynModel, derivative, final, initial, integral
+        >>> from judo.interesso import Optimizer
+        >>> model = DynModel(Optimizer()); t = model.phase("t")
+        >>> _ = model.constraint(initial(t) == 0); _ = model.constraint(final(t) == 1)
+        >>> x = model.variable("x", defined_on=t); u = model.variable("u", defined_on=t)
+        >>> p = model.parameter("p", 3.0); _ = model.constraint(initial(x) == p)
+        >>> _ = model.constraint(derivative(x) == u); _ = model.constraint(final(x) == 0)
+        >>> model.objective("min", integral(u**2)); model.optimize()
+        >>> round(model.dual(p), 6)  # J*(p) = p^2, so dJ*/dp = 2 p
+        6.0
+
+        Of a constraint:
 
         >>> from judo import DynModel, derivative, final, initial, integral
         >>> from judo.interesso import Optimizer
@@ -194,6 +221,50 @@ class SolvedModel(ABC):
         -1.0
         """
         return reading.dual(self._solved(), constraint)
+
+    @overload
+    def sensitivity(self, expression: np.ndarray, parameter: Variable) -> Any: ...
+
+    @overload
+    def sensitivity(
+        self, expression: ExpressionLike, parameter: Variable
+    ) -> float | Trajectory: ...
+
+    def sensitivity(
+        self, expression: ExpressionLike | np.ndarray, parameter: Variable
+    ) -> float | Trajectory | Any:
+        """How the solution moves with a parameter: ``dx*(t)/dp`` of a dynamic variable (a
+        state or a control) as a callable of time like :meth:`dyn_value`, or, as a float like
+        :meth:`value`, ``ds*/dp`` of a static variable, ``d x*(t_f*)/dp`` of
+        ``final(x)`` (``initial(x)`` alike) and ``d t_f*/dp`` of ``final(t)`` for a phase
+        ``t``; of an array of variables, an array of them.
+
+        It comes from the solve's KKT system at the solution, factorised once (on the first
+        call) and solved once per parameter: no further solve of the problem. A trajectory's
+        is taken at a fixed time, inside the solved phase's span; on a phase with a free
+        final time, ``final(x)`` also moves with that time, so that
+        ``sensitivity(final(x), p) = sensitivity(x, p)(t_f) + x'(t_f) sensitivity(final(t),
+        p)``. It is the derivative of the transcribed problem on the solve's final mesh, with
+        the solution's active set held: a control that rides a bound stays on it, so where
+        the set changes with the parameter (a bound just touched, the ends of a bang-bang
+        arc moving past a node) it is a one-sided derivative. A singular KKT matrix (a
+        singular arc, a control the objective does not price) is an
+        :class:`~judo.interface.errors.UnsupportedError` that says so. An expression of
+        variables is not taken: combine their sensitivities by the chain rule.
+
+        >>> from judo import DynModel, derivative, final, initial, integral
+        >>> from judo.interesso import Optimizer
+        >>> model = DynModel(Optimizer()); t = model.phase("t")
+        >>> _ = model.constraint(initial(t) == 0); _ = model.constraint(final(t) == 1)
+        >>> x = model.variable("x", defined_on=t); u = model.variable("u", defined_on=t)
+        >>> p = model.parameter("p", 3.0); _ = model.constraint(initial(x) == p)
+        >>> _ = model.constraint(derivative(x) == u); _ = model.constraint(final(x) == 0)
+        >>> model.objective("min", integral(u**2)); model.optimize()
+        >>> dx = model.sensitivity(x, p)  # x*(t) = p (1 - t), so dx*/dp = 1 - t
+        >>> round(dx(0.25), 9), round(model.sensitivity(u, p)(0.5), 9)
+        (0.75, -1.0)
+        """
+        return reading.sensitivity(self._solved(), expression, parameter)
 
     @overload
     def value(self, expression: np.ndarray) -> np.ndarray: ...
