@@ -71,22 +71,45 @@ class Point:
     g: np.ndarray | None = None
 
 
+# A bound within this much of its value (relative to max(1, |bound|), in the NLP's scaled
+# units) is held active whatever its multiplier: an interior point solve ends a weakly active
+# bound (multiplier zero in the limit) with slack and multiplier both of the order of the
+# root of its barrier parameter, 1e-5 on the bang-bang minimum time of the tests, where the
+# multiplier test alone released the control at the switch and the KKT matrix, with no
+# curvature in that control, was nearly singular (derivatives of 1e5).
+NEAR = 1e-4
+
+
 def active(
     values: np.ndarray, lower: np.ndarray, upper: np.ndarray, multipliers: np.ndarray
 ) -> np.ndarray:
-    """Which of the bounds ``lower <= values <= upper`` are active: fixed ones, and those
-    whose multiplier (positive at an upper bound) is larger than the slack to that bound.
+    """Which of the bounds ``lower <= values <= upper`` are active: fixed ones, those whose
+    multiplier (positive at an upper bound) is larger than the slack to that bound, and those
+    within :data:`NEAR` of it (with a multiplier of its side).
 
     >>> import numpy as np
     >>> from judo.interesso.sensitivity import active
-    >>> v, lo, hi = np.array([1.0, 0.5, 0.0]), np.array([0.0, 0.0, 0.0]), np.ones(3)
-    >>> active(v, lo, hi, np.array([0.3, 1e-9, -2.0])).tolist()
-    [True, False, True]
+    >>> v, lo, hi = np.array([1.0, 0.5, 0.0, 1e-5]), np.zeros(4), np.ones(4)
+    >>> active(v, lo, hi, np.array([0.3, 1e-9, -2.0, -1e-7])).tolist()
+    [True, False, True, True]
     """
     with np.errstate(invalid="ignore"):
-        upper_active = (multipliers > 0) & (upper - values < multipliers)
-        lower_active = (multipliers < 0) & (values - lower < -multipliers)
+        upper_slack, lower_slack = upper - values, values - lower
+        upper_near = upper_slack <= NEAR * np.maximum(1.0, np.abs(upper))
+        lower_near = lower_slack <= NEAR * np.maximum(1.0, np.abs(lower))
+        upper_active = (multipliers > 0) & ((upper_slack < multipliers) | upper_near)
+        lower_active = (multipliers < 0) & ((lower_slack < -multipliers) | lower_near)
     return (lower == upper) | upper_active | lower_active
+
+
+# The regularisation of the multipliers' block: with active constraints that are not
+# independent (the bang-bang minimum time of the tests holds every control node at a bound,
+# and its two end conditions then fix the one free time twice, consistently), the KKT matrix
+# is singular while the derivative of the solution is still unique; [H J'; J -delta I] is
+# not, and a few steps of iterative refinement on the unregularised matrix recover it.
+DELTA = 1e-10
+REFINEMENTS = 10
+RESIDUAL = 1e-8  # the largest residual accepted, relative to the system's size
 
 
 @dataclass
@@ -101,6 +124,7 @@ class KKT:
     jacobian: scipy.sparse.csc_matrix  # of the constraints
     bound: np.ndarray
     rows: np.ndarray
+    _matrix: Any = field(default=None, repr=False)
     _factor: Any = field(default=None, repr=False)
 
     @classmethod
@@ -114,26 +138,46 @@ class KKT:
             active(g, point.lbg, point.ubg, point.lam_g),
         )
 
-    def factor(self) -> Any:
-        """The matrix ``[H_FF J_AF^T; J_AF 0]`` factorised (SuperLU), made on first use."""
+    def factor(self) -> tuple[Any, Any]:
+        """The matrix ``[H_FF J_AF^T; J_AF 0]`` and its regularised factorisation (SuperLU of
+        the matrix with ``-DELTA`` on the multipliers' diagonal), made on first use."""
         if self._factor is None:
             free = ~self.bound
             h = self.hessian[free][:, free]
             j = self.jacobian[self.rows][:, free]
             zeros = scipy.sparse.csc_matrix((j.shape[0], j.shape[0]))
-            matrix = scipy.sparse.bmat([[h, j.T], [j, zeros]], format="csc")
+            self._matrix = scipy.sparse.bmat([[h, j.T], [j, zeros]], format="csc")
+            shift = scipy.sparse.diags(np.r_[np.zeros(h.shape[0]), np.full(j.shape[0], DELTA)])
             try:
-                self._factor = scipy.sparse.linalg.splu(matrix)
+                self._factor = scipy.sparse.linalg.splu((self._matrix - shift).tocsc())
             except RuntimeError as error:  # "Factor is exactly singular"
                 raise UnsupportedError(_SINGULAR) from error
-        return self._factor
+        return self._matrix, self._factor
+
+    def solve(self, rhs: np.ndarray) -> np.ndarray:
+        """A solution of the unregularised system, by iterative refinement to rounding
+        (raises if its residual is over :data:`RESIDUAL`)."""
+        matrix, factor = self.factor()
+        solution = factor.solve(rhs)
+        best, least = solution, np.inf
+        for _ in range(REFINEMENTS):
+            residual = rhs - matrix @ solution
+            norm = float(np.linalg.norm(residual))
+            if not np.isfinite(norm) or norm >= least:
+                break  # no longer improving: at rounding, or diverging
+            best, least = solution, norm
+            solution = solution + factor.solve(residual)
+        scale = float(np.linalg.norm(rhs) + np.linalg.norm(best)) + 1.0
+        if not least <= RESIDUAL * scale:
+            raise UnsupportedError(_SINGULAR)
+        return np.asarray(best)
 
 
 _SINGULAR = (
     "the solution's KKT matrix is singular, so the solution does not move smoothly with the "
     "parameter: a variable that the objective and active constraints leave undetermined (a "
-    "singular arc, a control without cost), or active constraints that are not independent. "
-    "Compare solves at nearby values (model.set_value) instead"
+    "singular arc, a control without cost), or active constraints that contradict each "
+    "other. Compare solves at nearby values (model.set_value) instead"
 )
 
 
@@ -148,9 +192,7 @@ def kkt_direction(kkt: KKT, column: int) -> np.ndarray:
             kkt.jacobian[kkt.rows][:, kkt.bound] @ held[kkt.bound],
         ]
     )
-    solved = kkt.factor().solve(rhs)
-    if not np.all(np.isfinite(solved)):
-        raise UnsupportedError(_SINGULAR)
+    solved = kkt.solve(rhs)
     direction = held
     direction[free] = solved[: int(free.sum())]
     return direction

@@ -1,0 +1,178 @@
+"""``dop.sensitivity(x, p)``: the solution's derivative from the KKT system, against closed
+forms and central differences of re-solves on the same mesh."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from judo import final, initial
+from judo.interface.errors import ModelError, UnsupportedError
+from judo.model.vectors import ArrayTrajectory
+from tests.examples.test_seed_examples import load
+from tests.sensitivity import problems
+
+FIXED = {"tolerance": None, "intervals": 10, "solver_options": {"tol": 1e-12}}
+
+
+def test_the_integrators_states_and_controls_move_as_in_closed_form() -> None:
+    dop, v = problems.integrator(3.0)  # x* = p (1 - t), u* = -p
+    dop.optimize()
+    times = np.linspace(0, 1, 7)
+    assert dop.sensitivity(v["x"], v["p"])(times) == pytest.approx(1 - times, abs=1e-9)
+    assert dop.sensitivity(v["u"], v["p"])(times) == pytest.approx(-np.ones(7), abs=1e-9)
+    assert dop.sensitivity(initial(v["x"]), v["p"]) == pytest.approx(1.0, abs=1e-9)
+    assert dop.sensitivity(final(v["x"]), v["p"]) == pytest.approx(0.0, abs=1e-9)
+    assert dop.sensitivity(v["p"], v["p"]) == 1.0
+    assert dop.sensitivity(v["unused"], v["p"]) == 0.0
+    assert dop.sensitivity(final(v["t"]), v["p"]) == 0.0
+
+
+@pytest.mark.parametrize("p", [0.5, -1.0])
+def test_the_lq_trajectories_against_the_closed_forms_derivative(p: float) -> None:
+    dop, v = problems.lq(p)
+    dop.optimize()
+    times = np.linspace(0, 1, 11)
+    state = problems.complex_step(lambda q: problems.lq_optimum(q, times)[1], p)
+    control = problems.complex_step(lambda q: problems.lq_optimum(q, times)[2], p)
+    # The solve's own accuracy (tolerance 1e-6) bounds how close the discrete problem's
+    # derivative is to the continuous one's.
+    assert dop.sensitivity(v["x"], v["a"])(times) == pytest.approx(state, abs=1e-6)
+    assert dop.sensitivity(v["u"], v["a"])(times) == pytest.approx(control, abs=1e-6)
+
+
+def test_the_lq_trajectories_against_central_differences_on_a_fixed_mesh() -> None:
+    p, step = 0.5, 1e-4
+    dop, v = problems.lq(p, **FIXED)
+    dop.optimize()
+    times = np.linspace(0, 1, 13)
+    ends = []
+    for q in (p - step, p + step):
+        other, w = problems.lq(q, **FIXED)
+        other.optimize()
+        ends.append((other.dyn_value(w["x"])(times), other.dyn_value(w["u"])(times)))
+    for k, name in enumerate(("x", "u")):
+        difference = (ends[1][k] - ends[0][k]) / (2 * step)
+        # Within the central difference's own error (step^2 times a third derivative of
+        # order one, and 1e-12 / step from the solves).
+        assert dop.sensitivity(v[name], v["a"])(times) == pytest.approx(difference, abs=1e-7)
+
+
+def test_an_active_control_bound_moves_the_arcs_and_the_final_time() -> None:
+    p = 2.0
+    dop, v = problems.minimum_time(p)  # u* = p then -p, switching at tf/2 = 1 / sqrt(p)
+    dop.optimize()
+    limit = v["limit"]
+    assert dop.sensitivity(final(v["t"]), limit) == pytest.approx(-(p**-1.5), rel=1e-6)
+    switch = 1 / math.sqrt(p)
+    before = np.linspace(0, 0.9 * switch, 8)
+    after = np.linspace(1.1 * switch, 1.9 * switch, 8)
+    # On the arcs, the control rides its bound: du/dp = +1, then -1 at a fixed time (to
+    # 2e-6 in the interval beside the switch, whose nodes IPOPT left 1.5e-5 off the bound).
+    assert dop.sensitivity(v["u"], limit)(before) == pytest.approx(np.ones(8), abs=1e-5)
+    assert dop.sensitivity(v["u"], limit)(after) == pytest.approx(-np.ones(8), abs=1e-5)
+    # x* = p t^2 / 2 before the switch; after it, x* = d - p (tf - t)^2 / 2, so
+    # dx*/dp = -(tf - t)^2 / 2 - p (tf - t) dtf/dp.
+    tf, dtf = 2 / math.sqrt(p), -(p**-1.5)
+    moved = -((tf - after) ** 2) / 2 - p * (tf - after) * dtf
+    assert dop.sensitivity(v["x"], limit)(before) == pytest.approx(before**2 / 2, abs=1e-6)
+    assert dop.sensitivity(v["x"], limit)(after) == pytest.approx(moved, abs=1e-6)
+    # The end conditions hold: the final values do not move.
+    assert dop.sensitivity(final(v["x"]), limit) == pytest.approx(0.0, abs=1e-9)
+    assert dop.sensitivity(final(v["v"]), limit) == pytest.approx(0.0, abs=1e-9)
+
+
+def test_two_phases_move_together() -> None:
+    p = 0.4
+    dop, v = problems.two_phases(p)  # u* = -(1 + p) / 2; x1* = 1 - (1 + p) t / 2
+    dop.optimize()
+    jump = v["jump"]
+    assert dop.sensitivity(v["u1"], jump)(0.5) == pytest.approx(-0.5, abs=1e-8)
+    assert dop.sensitivity(v["u2"], jump)(1.5) == pytest.approx(-0.5, abs=1e-8)
+    assert dop.sensitivity(v["x1"], jump)(0.5) == pytest.approx(-0.25, abs=1e-8)
+    assert dop.sensitivity(final(v["x1"]), jump) == pytest.approx(-0.5, abs=1e-8)
+    assert dop.sensitivity(initial(v["x2"]), jump) == pytest.approx(0.5, abs=1e-8)
+
+
+def test_an_array_of_variables_gives_an_array() -> None:
+    dop, v = problems.integrator(3.0)
+    dop.optimize()
+    both = dop.sensitivity(np.array([v["x"], v["u"]]), v["p"])
+    assert isinstance(both, ArrayTrajectory)
+    assert both(0.5) == pytest.approx([0.5, -1.0], abs=1e-9)
+    ends = dop.sensitivity(np.array([initial(v["x"]), final(v["x"])]), v["p"])
+    assert ends == pytest.approx([1.0, 0.0], abs=1e-9)
+
+
+@pytest.mark.slow
+def test_the_shuttles_trajectory_against_central_differences() -> None:
+    space_shuttle = load("space_shuttle")
+    dop, v = space_shuttle.build(altitude_parameter=True)
+    dop.optimize()
+    h0, mesh = v["h0"], dop.summary().mesh
+    # At the intervals' midpoints: the controls are discontinuous at the mesh boundaries,
+    # which move with the final time, so a difference across one measures the jump.
+    edges = dop.dyn_value(v["alpha"]).edges
+    times = (edges[:-1] + edges[1:]) / 2
+    names = ("h", "theta", "v", "gamma", "psi", "alpha", "beta")
+    sensitivity = {name: dop.sensitivity(v[name], h0)(times) for name in names}
+    sensitivity["theta(tf)"] = dop.sensitivity(final(v["theta"]), h0)
+    sensitivity["tf"] = dop.sensitivity(final(v["t"]), h0)
+    assert sensitivity["theta(tf)"] == pytest.approx(dop.dual(h0), rel=1e-5)
+
+    def solved(value: float) -> dict[str, np.ndarray]:
+        dop.set_value(h0, value)
+        dop.optimize()
+        assert dop.summary().mesh == mesh  # the same mesh, so the same NLP
+        values = {name: dop.dyn_value(v[name])(times) for name in names}
+        values["theta(tf)"] = np.array(dop.value(final(v["theta"])))
+        values["tf"] = np.array(dop.phase_final(v["t"]))
+        return values
+
+    def central(step: float) -> dict[str, np.ndarray]:
+        low, high = solved(2.6e5 - step), solved(2.6e5 + step)
+        return {name: (high[name] - low[name]) / (2 * step) for name in names + ("theta(tf)", "tf")}
+
+    # Richardson's extrapolation of two central differences (error step^4): the one of
+    # 100 ft alone is off by its step^2 term, 2e-5 of alpha's largest (measured).
+    near, far = central(100.0), central(200.0)
+    for name, derivative in sensitivity.items():
+        reference = (4 * near[name] - far[name]) / 3
+        scale = float(np.max(np.abs(reference)))
+        # Measured: within 6e-8 of each state's largest, 3e-6 of beta's.
+        assert derivative == pytest.approx(reference, abs=1e-5 * scale), name
+
+
+def test_an_expression_is_refused_with_the_chain_rule_named() -> None:
+    dop, v = problems.integrator(3.0)
+    dop.optimize()
+    with pytest.raises(ModelError, match="chain rule"):
+        dop.sensitivity(v["x"] + v["u"], v["p"])
+
+
+def test_a_variable_is_not_a_parameter_to_differentiate_by() -> None:
+    dop, v = problems.integrator(3.0)
+    dop.optimize()
+    with pytest.raises(ModelError, match="not a parameter"):
+        dop.sensitivity(v["x"], v["u"])
+
+
+def test_a_singular_kkt_matrix_is_an_error_that_says_so() -> None:
+    from judo import DynModel, derivative, integral, interesso
+
+    dop = DynModel(interesso.Optimizer())
+    t = dop.phase("t")
+    dop.constraint(initial(t) == 0)
+    dop.constraint(final(t) == 1)
+    x = dop.variable("x", defined_on=t)
+    u = dop.variable("u", defined_on=t)
+    w = dop.variable("w", defined_on=t, lower=-1, upper=1)  # free: priced by nothing
+    p = dop.parameter("p", 1.0)
+    dop.constraint(derivative(x) == u + 0 * w)
+    dop.constraint(initial(x) == p)
+    dop.objective("min", integral(u**2))
+    dop.optimize()
+    with pytest.raises(UnsupportedError, match="singular"):
+        dop.sensitivity(x, p)
