@@ -130,3 +130,15 @@ def test_a_feasibility_solve_has_no_parameter_duals() -> None:
     dop.optimize()
     with pytest.raises(UnsupportedError, match="Collocation"):
         dop.dual(p)
+
+
+def test_a_failed_solve_has_no_parameter_duals() -> None:
+    dop, v = problems.integrator(2.0)
+    dop.constraint(v["u"] >= 0)  # x(0) = 2 and x(1) = 0 with x' = u >= 0: infeasible
+    dop.optimize()
+    status = dop.termination_status().name
+    assert status == "LOCALLY_INFEASIBLE"
+    with pytest.raises(UnsupportedError, match=status):
+        dop.dual(v["p"])
+    with pytest.raises(UnsupportedError, match=status):
+        dop.sensitivity(v["x"], v["p"])

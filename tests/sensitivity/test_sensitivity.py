@@ -176,3 +176,39 @@ def test_a_singular_kkt_matrix_is_an_error_that_says_so() -> None:
     dop.optimize()
     with pytest.raises(UnsupportedError, match="singular"):
         dop.sensitivity(x, p)
+
+
+def _touching(p: float):  # noqa: ANN202
+    from judo import DynModel, derivative, integral, interesso
+
+    # min int (u - p)^2 with u <= 0: u* = min(p, 0), x* = u* t.
+    dop = DynModel(interesso.Optimizer())
+    t = dop.phase("t")
+    dop.constraint(initial(t) == 0)
+    dop.constraint(final(t) == 1)
+    x = dop.variable("x", defined_on=t)
+    u = dop.variable("u", defined_on=t, upper=0)
+    target = dop.parameter("target", p)
+    dop.constraint(derivative(x) == u)
+    dop.constraint(initial(x) == 0)
+    dop.objective("min", integral((u - target) ** 2))
+    dop.optimize()
+    return dop, x, u, target
+
+
+@pytest.mark.parametrize("p, slope", [(-1.0, 1.0), (-0.01, 1.0), (0.01, 0.0), (1.0, 0.0)])
+def test_a_control_bound_held_or_not_by_the_parameter(p: float, slope: float) -> None:
+    dop, x, u, target = _touching(p)
+    times = np.linspace(0, 1, 5)
+    assert dop.sensitivity(u, target)(times) == pytest.approx(np.full(5, slope), abs=1e-6)
+    assert dop.sensitivity(x, target)(times) == pytest.approx(slope * times, abs=1e-6)
+
+
+def test_where_the_active_set_changes_the_derivative_is_one_sided() -> None:
+    # At p = 0 the bound is active with a zero multiplier; IPOPT's point sits 4e-4 inside
+    # it (the root of its barrier parameter), and the derivative is that side's.
+    dop, x, u, target = _touching(0.0)
+    times = np.linspace(0, 1, 5)
+    slope = dop.sensitivity(u, target)(0.5)
+    assert slope == pytest.approx(0.0, abs=1e-6) or slope == pytest.approx(1.0, abs=1e-6)
+    assert dop.sensitivity(x, target)(times) == pytest.approx(slope * times, abs=1e-6)

@@ -332,10 +332,10 @@ def _read_sensitivities(
     method: Discretisation,
 ) -> None:
     """The parameters' duals, and what computes the solution's sensitivities when asked
-    (:mod:`judo.interesso.sensitivity`), where the NLP minimises the user's objective."""
+    (:mod:`judo.interesso.sensitivity`): at a local optimum of the user's objective only."""
     priced = method.prices_objective and sensitivity.objective_is_users(nlp)
-    solution.parameter_duals = read_parameter_duals(problem, transcription, result, priced)
     if priced and usable(result.status):
+        solution.parameter_duals = read_parameter_duals(problem, transcription, result, True)
         columns = transcription.parameter_columns(problem)
         solution.sensitivities = sensitivity.attach(nlp, transcription, result, columns)
 

@@ -240,10 +240,12 @@ def parameter_dual(solved: Solved, parameter: Variable) -> float:
     parameter = _parameter(solved, parameter, "dual")
     duals = solved.solution.parameter_duals
     if parameter.index not in duals:
+        status = solved.solution.termination_status.name
         raise UnsupportedError(
-            f"dual({parameter.name}): this solve has no multiplier for it (a feasibility or "
-            "penalty solve does not minimise your objective alone, and some solvers return "
-            "no multipliers); solve with interesso.Optimizer(method=Collocation())"
+            f"dual({parameter.name}): this solve ({status}) has no multiplier for it: it is "
+            "read at a local optimum of your objective alone (not after a failed solve, nor "
+            "from a feasibility or penalty method's NLP, or one with judo's smoothing of a "
+            "kink); solve with interesso.Optimizer(method=Collocation()) to LOCALLY_SOLVED"
         )
     return duals[parameter.index]
 
@@ -254,9 +256,10 @@ def _derivative(solved: Solved, parameter: Variable) -> SolutionDerivative:
         status = solved.solution.termination_status.name
         raise UnsupportedError(
             f"sensitivity(..., {parameter.name}): this solve ({status}) has no sensitivities: "
-            "they need a local optimum of your objective (not a feasibility or penalty "
-            "solve); solve with interesso.Optimizer(method=Collocation()) to a LOCALLY_SOLVED "
-            "status"
+            "they are taken at a local optimum of your objective alone (not after a failed "
+            "solve, nor from a feasibility or penalty method's NLP, or one with judo's "
+            "smoothing of a kink); solve with interesso.Optimizer(method=Collocation()) to "
+            "LOCALLY_SOLVED"
         )
     try:
         return sensitivities.derivative(parameter.index)

@@ -245,12 +245,16 @@ class SolvedModel(ABC):
         final time, ``final(x)`` also moves with that time, so that
         ``sensitivity(final(x), p) = sensitivity(x, p)(t_f) + x'(t_f) sensitivity(final(t),
         p)``. It is the derivative of the transcribed problem on the solve's final mesh, with
-        the solution's active set held: a control that rides a bound stays on it, so where
-        the set changes with the parameter (a bound just touched, the ends of a bang-bang
-        arc moving past a node) it is a one-sided derivative. A singular KKT matrix (a
-        singular arc, a control the objective does not price) is an
-        :class:`~judo.interface.errors.UnsupportedError` that says so. An expression of
-        variables is not taken: combine their sensitivities by the chain rule.
+        the solution's active set held: a control that rides a bound stays on it (its
+        derivative is the bound's), and the switch of a bang-bang arc stays at its node.
+        A bound active with a vanishing multiplier is held or released as an increasing
+        parameter needs; where the active set changes at exactly this value, the solver's
+        point lies within about the root of its barrier parameter of the change, and the
+        derivative is the one-sided derivative of the side it lies on
+        (``docs/guide/sensitivity.md``). A singular KKT matrix (a singular arc, a control
+        the objective does not price) is an :class:`~judo.interface.errors.UnsupportedError`
+        that says so. An expression of variables is not taken: combine their sensitivities
+        by the chain rule.
 
         >>> from judo import DynModel, derivative, final, initial, integral
         >>> from judo.interesso import Optimizer
