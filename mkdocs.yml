@@ -80,6 +80,7 @@ nav:
   - Statuses: guide/statuses.md
   - Results: guide/results.md
   - Batch and Dask: guide/batch.md
+  - Sensitivities: guide/sensitivity.md
   - Tutorials:
       - The cart-pole tour: tutorials/cart_pole_tour.ipynb
       - The Space Shuttle reentry: tutorials/space_shuttle.ipynb
@@ -95,6 +96,7 @@ nav:
       - gallery/methanol.md
       - gallery/attitude_slew.md
       - gallery/river_crossing.md
+      - gallery/shuttle_sensitivity.md
   - API reference:
       - judo: api/judo.md
       - judo.interesso: api/interesso.md

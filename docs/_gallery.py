@@ -37,6 +37,7 @@ EXAMPLES = [
     "attitude_slew",
     "river_crossing",
     "methanol",
+    "shuttle_sensitivity",
 ]
 _TEMP = tempfile.TemporaryDirectory(prefix="judo-gallery-")
 # The examples run in the background from the start of the build (two at a time), while

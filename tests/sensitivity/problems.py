@@ -116,3 +116,26 @@ def two_phases(p: float, **options: Any) -> tuple[DynModel, dict[str, Any]]:
     dop.constraint(initial(x2) == final(x1) + jump)
     dop.objective("min", integral(u1**2) + integral(u2**2))
     return dop, {"x1": x1, "u1": u1, "x2": x2, "u2": u2, "jump": jump}
+
+
+def bang_bang(p: float, **options: Any) -> tuple[DynModel, dict[str, Any]]:
+    """x'' = u, |u| <= 1, from rest to x(tf) = p with v(tf) = 1/2, min tf: u* = 1 until
+    t1 = sqrt(p + 1/8), then -1 (the refinement puts the switch on a free mesh boundary);
+    tf* = 2 t1 - 1/2, and after the switch x*(t) = p - (tf - t) / 2 - (tf - t)^2 / 2."""
+    dop = DynModel(interesso.Optimizer(**options))
+    t = dop.phase("t")
+    dop.constraint(initial(t) == 0)
+    dop.constraint(final(t) <= 10)
+    x = dop.variable("x", defined_on=t)
+    v = dop.variable("v", defined_on=t)
+    u = dop.variable("u", defined_on=t, lower=-1, upper=1)
+    distance = dop.parameter("distance", p)
+    dop.constraint(derivative(x) == v)
+    dop.constraint(derivative(v) == u)
+    dop.constraint(initial(x) == 0)
+    dop.constraint(initial(v) == 0)
+    dop.constraint(final(x) == distance)
+    dop.constraint(final(v) == 0.5)
+    dop.objective("min", final(t))
+    dop.warmstart(x, lambda time: time / 2)
+    return dop, {"t": t, "x": x, "v": v, "u": u, "distance": distance}

@@ -23,11 +23,11 @@ def test_the_integrators_states_and_controls_move_as_in_closed_form() -> None:
     times = np.linspace(0, 1, 7)
     assert dop.sensitivity(v["x"], v["p"])(times) == pytest.approx(1 - times, abs=1e-9)
     assert dop.sensitivity(v["u"], v["p"])(times) == pytest.approx(-np.ones(7), abs=1e-9)
-    assert dop.sensitivity(initial(v["x"]), v["p"]) == pytest.approx(1.0, abs=1e-9)
-    assert dop.sensitivity(final(v["x"]), v["p"]) == pytest.approx(0.0, abs=1e-9)
-    assert dop.sensitivity(v["p"], v["p"]) == 1.0
-    assert dop.sensitivity(v["unused"], v["p"]) == 0.0
-    assert dop.sensitivity(final(v["t"]), v["p"]) == 0.0
+    assert dop.value_sensitivity(initial(v["x"]), v["p"]) == pytest.approx(1.0, abs=1e-9)
+    assert dop.value_sensitivity(final(v["x"]), v["p"]) == pytest.approx(0.0, abs=1e-9)
+    assert dop.value_sensitivity(v["p"], v["p"]) == 1.0
+    assert dop.value_sensitivity(v["unused"], v["p"]) == 0.0
+    assert dop.value_sensitivity(final(v["t"]), v["p"]) == 0.0
 
 
 @pytest.mark.parametrize("p", [0.5, -1.0])
@@ -65,7 +65,7 @@ def test_an_active_control_bound_moves_the_arcs_and_the_final_time() -> None:
     dop, v = problems.minimum_time(p)  # u* = p then -p, switching at tf/2 = 1 / sqrt(p)
     dop.optimize()
     limit = v["limit"]
-    assert dop.sensitivity(final(v["t"]), limit) == pytest.approx(-(p**-1.5), rel=1e-6)
+    assert dop.value_sensitivity(final(v["t"]), limit) == pytest.approx(-(p**-1.5), rel=1e-6)
     switch = 1 / math.sqrt(p)
     before = np.linspace(0, 0.9 * switch, 8)
     after = np.linspace(1.1 * switch, 1.9 * switch, 8)
@@ -80,8 +80,8 @@ def test_an_active_control_bound_moves_the_arcs_and_the_final_time() -> None:
     assert dop.sensitivity(v["x"], limit)(before) == pytest.approx(before**2 / 2, abs=1e-6)
     assert dop.sensitivity(v["x"], limit)(after) == pytest.approx(moved, abs=1e-6)
     # The end conditions hold: the final values do not move.
-    assert dop.sensitivity(final(v["x"]), limit) == pytest.approx(0.0, abs=1e-9)
-    assert dop.sensitivity(final(v["v"]), limit) == pytest.approx(0.0, abs=1e-9)
+    assert dop.value_sensitivity(final(v["x"]), limit) == pytest.approx(0.0, abs=1e-9)
+    assert dop.value_sensitivity(final(v["v"]), limit) == pytest.approx(0.0, abs=1e-9)
 
 
 def test_two_phases_move_together() -> None:
@@ -92,8 +92,8 @@ def test_two_phases_move_together() -> None:
     assert dop.sensitivity(v["u1"], jump)(0.5) == pytest.approx(-0.5, abs=1e-8)
     assert dop.sensitivity(v["u2"], jump)(1.5) == pytest.approx(-0.5, abs=1e-8)
     assert dop.sensitivity(v["x1"], jump)(0.5) == pytest.approx(-0.25, abs=1e-8)
-    assert dop.sensitivity(final(v["x1"]), jump) == pytest.approx(-0.5, abs=1e-8)
-    assert dop.sensitivity(initial(v["x2"]), jump) == pytest.approx(0.5, abs=1e-8)
+    assert dop.value_sensitivity(final(v["x1"]), jump) == pytest.approx(-0.5, abs=1e-8)
+    assert dop.value_sensitivity(initial(v["x2"]), jump) == pytest.approx(0.5, abs=1e-8)
 
 
 def test_an_array_of_variables_gives_an_array() -> None:
@@ -102,7 +102,7 @@ def test_an_array_of_variables_gives_an_array() -> None:
     both = dop.sensitivity(np.array([v["x"], v["u"]]), v["p"])
     assert isinstance(both, ArrayTrajectory)
     assert both(0.5) == pytest.approx([0.5, -1.0], abs=1e-9)
-    ends = dop.sensitivity(np.array([initial(v["x"]), final(v["x"])]), v["p"])
+    ends = dop.value_sensitivity(np.array([initial(v["x"]), final(v["x"])]), v["p"])
     assert ends == pytest.approx([1.0, 0.0], abs=1e-9)
 
 
@@ -118,8 +118,8 @@ def test_the_shuttles_trajectory_against_central_differences() -> None:
     times = (edges[:-1] + edges[1:]) / 2
     names = ("h", "theta", "v", "gamma", "psi", "alpha", "beta")
     sensitivity = {name: dop.sensitivity(v[name], h0)(times) for name in names}
-    sensitivity["theta(tf)"] = dop.sensitivity(final(v["theta"]), h0)
-    sensitivity["tf"] = dop.sensitivity(final(v["t"]), h0)
+    sensitivity["theta(tf)"] = dop.value_sensitivity(final(v["theta"]), h0)
+    sensitivity["tf"] = dop.value_sensitivity(final(v["t"]), h0)
     assert sensitivity["theta(tf)"] == pytest.approx(dop.dual(h0), rel=1e-5)
 
     def solved(value: float) -> dict[str, np.ndarray]:
@@ -150,6 +150,19 @@ def test_an_expression_is_refused_with_the_chain_rule_named() -> None:
     dop.optimize()
     with pytest.raises(ModelError, match="chain rule"):
         dop.sensitivity(v["x"] + v["u"], v["p"])
+
+
+def test_a_number_and_a_trajectory_are_read_by_their_own_methods() -> None:
+    dop, v = problems.integrator(3.0)
+    dop.optimize()
+    with pytest.raises(ModelError, match="value_sensitivity"):
+        dop.sensitivity(final(v["x"]), v["p"])
+    with pytest.raises(ModelError, match="value_sensitivity"):
+        dop.sensitivity(v["p"], v["p"])
+    with pytest.raises(ModelError, match="function of time"):
+        dop.value_sensitivity(v["x"], v["p"])
+    with pytest.raises(ModelError, match="chain rule"):
+        dop.value_sensitivity(final(v["x"]) * 2, v["p"])
 
 
 def test_a_variable_is_not_a_parameter_to_differentiate_by() -> None:
@@ -212,3 +225,20 @@ def test_where_the_active_set_changes_the_derivative_is_one_sided() -> None:
     slope = dop.sensitivity(u, target)(0.5)
     assert slope == pytest.approx(0.0, abs=1e-6) or slope == pytest.approx(1.0, abs=1e-6)
     assert dop.sensitivity(x, target)(times) == pytest.approx(slope * times, abs=1e-6)
+
+
+def test_a_switch_on_a_free_mesh_boundary_moves_with_the_parameter() -> None:
+    p = 1.0
+    dop, v = problems.bang_bang(p)
+    dop.optimize()
+    distance = v["distance"]
+    switch = math.sqrt(p + 0.125)
+    tf, dtf = 2 * switch - 0.5, 1 / switch  # tf* = 2 sqrt(p + 1/8) - 1/2
+    assert dop.dual(distance) == pytest.approx(dtf, rel=1e-6)
+    assert dop.value_sensitivity(final(v["t"]), distance) == pytest.approx(dtf, rel=1e-6)
+    before = np.linspace(0.05, 0.9, 6) * switch
+    after = switch + np.linspace(0.1, 0.95, 6) * (tf - switch)
+    # x* = t^2 / 2 before the switch; after it, dx*/dp = 1 - dtf / 2 - (tf - t) dtf.
+    assert dop.sensitivity(v["x"], distance)(before) == pytest.approx(np.zeros(6), abs=1e-6)
+    moved = 1 - dtf / 2 - (tf - after) * dtf
+    assert dop.sensitivity(v["x"], distance)(after) == pytest.approx(moved, abs=1e-6)

@@ -107,13 +107,6 @@ class KKTSensitivities(Sensitivities):
         """The solution's derivative with respect to the parameter of index ``parameter``."""
         if parameter not in self.columns:
             raise UnsupportedError(f"variable {parameter} is not a parameter of this solve")
-        for phase in self.transcription.phases:
-            if phase.knots.stop > phase.knots.start:
-                raise UnsupportedError(
-                    "this solve moved its mesh boundaries (free knots), so its nodes move with "
-                    "the parameter; solve with check=True (the default), whose final solve "
-                    "holds the mesh"
-                )
         if parameter not in self._derivatives:
             dz = self.kkt().direction(self.columns[parameter])
             self._derivatives[parameter] = solution_derivative(
@@ -149,6 +142,7 @@ def _add_phase(
     derivative.phase_initial.append(dt0)
     derivative.phase_final.append(dtf)
     grid = phase_map.grid
+    edges = _edge_moves(phase_map, dz, (t0, tf), (dt0, dtf))
     parts = (
         (phase_map.states, phase_map.state_values, PiecewisePolynomial.for_state),
         (phase_map.controls, phase_map.control_values, PiecewisePolynomial.for_control),
@@ -156,34 +150,50 @@ def _add_phase(
     for indices, values, make in parts:
         nominal, moved = values(z), values(dz)
         for row, index in enumerate(indices):
-            at_tau = make(grid, moved[row], t0, tf)  # d/dp at a fixed fraction of the phase
-            derivative.initial[index] = float(at_tau(t0))
-            derivative.final[index] = float(at_tau(tf))
+            at_nodes = make(grid, moved[row], t0, tf)  # d/dp of each node's value
+            derivative.initial[index] = float(at_nodes(t0))
+            derivative.final[index] = float(at_nodes(tf))
             trajectory = make(grid, nominal[row], t0, tf)
-            derivative.trajectories[index] = _at_fixed_time(
-                trajectory, at_tau, (t0, tf), (dt0, dtf)
-            )
+            derivative.trajectories[index] = _at_fixed_time(trajectory, at_nodes, edges)
+
+
+def _edge_moves(
+    phase_map: PhaseMap,
+    dz: np.ndarray,
+    span: tuple[float, float],
+    moves: tuple[float, float],
+) -> np.ndarray:
+    """d/dp of each mesh boundary's physical time: the phase's ends move it, and so does the
+    NLP where the boundary is free (a switch placed on the mesh, its fraction of the phase
+    an NLP variable)."""
+    (t0, tf), (dt0, dtf) = span, moves
+    mesh = phase_map.grid.mesh
+    fractions = np.asarray(mesh.boundaries, dtype=float)
+    fraction_moves = np.zeros(fractions.size)
+    if phase_map.knots.stop > phase_map.knots.start:
+        fraction_moves[list(mesh.free)] = dz[phase_map.knots]
+    return dt0 + fractions * (dtf - dt0) + (tf - t0) * fraction_moves
 
 
 def _at_fixed_time(
-    trajectory: PiecewisePolynomial,
-    at_tau: PiecewisePolynomial,
-    span: tuple[float, float],
-    moves: tuple[float, float],
+    trajectory: PiecewisePolynomial, at_nodes: PiecewisePolynomial, edge_moves: np.ndarray
 ) -> PiecewisePolynomial:
-    """``dx(t)/dp`` at a fixed time from ``dx/dp`` at a fixed fraction ``tau`` of the phase:
-    ``dx(t)/dp = dx/dp|_tau - x'(t) (dt0 + tau (dtf - dt0))``. On each interval the product
-    has the polynomial's own degree, so its values at the same nodes represent it exactly."""
-    (t0, tf), (dt0, dtf) = span, moves
-    if dt0 == 0.0 and dtf == 0.0:
-        return at_tau
+    """``dx(t)/dp`` at a fixed time from the derivatives of the node values, whose times
+    move with the mesh's boundaries: ``dx(t_j)/dp = dX_j/dp - x'(t_j) dt_j/dp``, with
+    ``dt_j/dp`` linear between the moves of its interval's edges. On each interval the
+    product has the polynomial's own degree, so its values at the same nodes represent it
+    exactly."""
+    if not np.any(edge_moves):
+        return at_nodes
     values = []
-    for supports, nodal, moved in zip(
-        trajectory.supports, trajectory.node_values, at_tau.node_values
+    edges = trajectory.edges
+    for k, (supports, nodal, moved) in enumerate(
+        zip(trajectory.supports, trajectory.node_values, at_nodes.node_values)
     ):
         rates = _differentiation_matrix(supports) @ nodal
-        tau = (supports - t0) / (tf - t0)
-        values.append(moved - rates * (dt0 + tau * (dtf - dt0)))
+        local = (supports - edges[k]) / (edges[k + 1] - edges[k])
+        node_moves = edge_moves[k] * (1 - local) + edge_moves[k + 1] * local
+        values.append(moved - rates * node_moves)
     return PiecewisePolynomial(trajectory.edges, trajectory.supports, values)
 
 

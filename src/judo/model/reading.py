@@ -43,6 +43,7 @@ __all__ = [
     "phase_initial",
     "sensitivity",
     "value",
+    "value_sensitivity",
 ]
 
 
@@ -270,7 +271,8 @@ def _derivative(solved: Solved, parameter: Variable) -> SolutionDerivative:
 def sensitivity(
     solved: Solved, expression: ExpressionLike | np.ndarray, parameter: Variable
 ) -> Any:
-    """How a solved variable moves with a parameter (see ``DynModel.sensitivity``).
+    """How a solved dynamic variable moves with a parameter, a trajectory (see
+    ``DynModel.sensitivity``); of an array of them, an ArrayTrajectory.
 
     >>> from judo import DynModel, derivative, final, initial, integral
     >>> from judo.interesso import Optimizer
@@ -283,35 +285,72 @@ def sensitivity(
     >>> round(model.sensitivity(x, p)(0.25), 9), round(model.sensitivity(u, p)(0.5), 9)
     (0.75, -1.0)
     """
-    parameter = _parameter(solved, parameter, "sensitivity")
+    derivative = _derivative(solved, _parameter(solved, parameter, "sensitivity"))
     if is_array(expression):
-        derivative = _derivative(solved, parameter)
-        parts = map_elements(lambda e: _read_derivative(solved, derivative, e), expression)  # type: ignore[arg-type]
-        if parts.size and isinstance(parts.flat[0], Trajectory):
-            return ArrayTrajectory(parts)
+        parts = map_elements(lambda e: _trajectory(solved, derivative, e), expression)  # type: ignore[arg-type]
+        return ArrayTrajectory(parts)
+    return _trajectory(solved, derivative, expression)
+
+
+def value_sensitivity(
+    solved: Solved, expression: ExpressionLike | np.ndarray, parameter: Variable
+) -> Any:
+    """How a solved static variable, or the initial or final value of a variable or of a
+    phase's time, moves with a parameter: a float (see ``DynModel.value_sensitivity``); of an
+    array of them, an array.
+
+    >>> from judo import DynModel, derivative, final, initial, integral
+    >>> from judo.interesso import Optimizer
+    >>> model = DynModel(Optimizer()); t = model.phase("t")
+    >>> _ = model.constraint(initial(t) == 0); _ = model.constraint(final(t) == 1)
+    >>> x = model.variable("x", defined_on=t); u = model.variable("u", defined_on=t)
+    >>> p = model.parameter("p", 3.0); _ = model.constraint(initial(x) == p)
+    >>> _ = model.constraint(derivative(x) == u); _ = model.constraint(final(x) == 0)
+    >>> model.objective("min", integral(u**2)); model.optimize()
+    >>> round(model.value_sensitivity(initial(x), p), 9), model.value_sensitivity(p, p)
+    (1.0, 1.0)
+    """
+    derivative = _derivative(solved, _parameter(solved, parameter, "value_sensitivity"))
+    if is_array(expression):
+        parts = map_elements(lambda e: _number(solved, derivative, e), expression)  # type: ignore[arg-type]
         return parts.astype(float)
+    return _number(solved, derivative, expression)
+
+
+def _trajectory(solved: Solved, derivative: SolutionDerivative, expression: Any) -> Trajectory:
     node = as_expression(expression)
     check_owned(node, solved.owner, "sensitivity")
-    return _read_derivative(solved, _derivative(solved, parameter), node)
+    if isinstance(node, Variable) and node.is_dynamic:
+        return derivative.trajectories[node.index]
+    if isinstance(node, (Variable, Initial, Final)):
+        raise ModelError(
+            f"sensitivity(`{node}`, ...): it is a number, not a trajectory; read it with "
+            "model.value_sensitivity(...)"
+        )
+    raise ModelError(
+        f"sensitivity(`{node}`, ...): give a dynamic variable; for an expression of "
+        "variables, combine their sensitivities by the chain rule"
+    )
 
 
-def _read_derivative(solved: Solved, derivative: SolutionDerivative, expression: Any) -> Any:
-    """The part of ``derivative`` that ``expression`` names (a variable, or the initial or
-    final value of a variable or of a phase's time)."""
+def _number(solved: Solved, derivative: SolutionDerivative, expression: Any) -> float:
     node = as_expression(expression)
-    if isinstance(node, Variable) and node.model is solved.owner:
-        if node.is_dynamic:
-            return derivative.trajectories[node.index]
-        return derivative.static_values[node.index]
+    check_owned(node, solved.owner, "value_sensitivity")
+    if isinstance(node, Variable):
+        if not node.is_dynamic:
+            return derivative.static_values[node.index]
+        raise ModelError(
+            f"value_sensitivity(`{node}`, ...): {node.name} is a function of time; read it "
+            f"with model.sensitivity({node.name}, ...), or at a boundary with final(...)"
+        )
     if isinstance(node, (Initial, Final)):
         argument, first = node.argument, isinstance(node, Initial)
         if isinstance(argument, PhaseTime):
-            times = derivative.phase_initial if first else derivative.phase_final
-            return times[argument.index]
+            return (derivative.phase_initial if first else derivative.phase_final)[argument.index]
         if isinstance(argument, Variable) and argument.is_dynamic:
             return (derivative.initial if first else derivative.final)[argument.index]
     raise ModelError(
-        f"sensitivity(`{node}`, ...): give a variable, or initial(...) or final(...) of a "
-        "variable or of a phase; for an expression of them, combine their sensitivities by "
-        "the chain rule"
+        f"value_sensitivity(`{node}`, ...): give a static variable, or initial(...) or "
+        "final(...) of a variable or of a phase; for an expression of them, combine their "
+        "sensitivities by the chain rule"
     )

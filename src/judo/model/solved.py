@@ -194,7 +194,8 @@ class SolvedModel(ABC):
         problem on the solve's final mesh, so it agrees with the continuous problem's to
         about the solve's accuracy. A parameter the problem does not use has dual 0. Where an
         active set changes at the parameter's value (a bound that is just touched) it is the
-        derivative on one side; ``docs/guide/sensitivity.md`` says more.
+        derivative on one side; ``docs/guide/sensitivity.md`` says more, and
+        :meth:`sensitivity` and :meth:`value_sensitivity` give how the solution moves.
 
         >>> from judo import DynModel, derivative, final, initial, integral
         >>> from judo.interesso import Optimizer
@@ -223,38 +224,33 @@ class SolvedModel(ABC):
         return reading.dual(self._solved(), constraint)
 
     @overload
-    def sensitivity(self, expression: np.ndarray, parameter: Variable) -> Any: ...
+    def sensitivity(self, expression: np.ndarray, parameter: Variable) -> ArrayTrajectory: ...
 
     @overload
-    def sensitivity(
-        self, expression: ExpressionLike, parameter: Variable
-    ) -> float | Trajectory: ...
+    def sensitivity(self, expression: ExpressionLike, parameter: Variable) -> Trajectory: ...
 
     def sensitivity(
         self, expression: ExpressionLike | np.ndarray, parameter: Variable
-    ) -> float | Trajectory | Any:
+    ) -> Trajectory | ArrayTrajectory:
         """How the solution moves with a parameter: ``dx*(t)/dp`` of a dynamic variable (a
-        state or a control) as a callable of time like :meth:`dyn_value`, or, as a float like
-        :meth:`value`, ``ds*/dp`` of a static variable, ``d x*(t_f*)/dp`` of
-        ``final(x)`` (``initial(x)`` alike) and ``d t_f*/dp`` of ``final(t)`` for a phase
-        ``t``; of an array of variables, an array of them.
+        state or a control), a callable of time like :meth:`dyn_value` (of an array of them,
+        an :class:`~judo.model.vectors.ArrayTrajectory`); :meth:`value_sensitivity` gives the
+        numbers (statics, ``final(x)``, ``final(t)``) and :meth:`dual` ``dJ*/dp``.
 
         It comes from the solve's KKT system at the solution, factorised once (on the first
-        call) and solved once per parameter: no further solve of the problem. A trajectory's
-        is taken at a fixed time, inside the solved phase's span; on a phase with a free
-        final time, ``final(x)`` also moves with that time, so that
-        ``sensitivity(final(x), p) = sensitivity(x, p)(t_f) + x'(t_f) sensitivity(final(t),
-        p)``. It is the derivative of the transcribed problem on the solve's final mesh, with
-        the solution's active set held: a control that rides a bound stays on it (its
-        derivative is the bound's), and the switch of a bang-bang arc stays at its node.
-        A bound active with a vanishing multiplier is held or released as an increasing
-        parameter needs; where the active set changes at exactly this value, the solver's
-        point lies within about the root of its barrier parameter of the change, and the
-        derivative is the one-sided derivative of the side it lies on
-        (``docs/guide/sensitivity.md``). A singular KKT matrix (a singular arc, a control
-        the objective does not price) is an :class:`~judo.interface.errors.UnsupportedError`
-        that says so. An expression of variables is not taken: combine their sensitivities
-        by the chain rule.
+        call) and solved once per parameter: no further solve of the problem. It is taken at
+        a fixed time, inside the solved phase's span (NaN outside it, as a trajectory is).
+        It is the derivative of the transcribed problem on the solve's final mesh, with the
+        solution's active set held: a control that rides a bound stays on it (its
+        derivative is the bound's), a switch that the refinement put on the mesh moves with
+        the parameter, and one between fixed nodes stays at its node. A bound active with a
+        vanishing multiplier is held or released as an increasing parameter needs; where the
+        active set changes at exactly this value, the solver's point lies within about the
+        root of its barrier parameter of the change, and the derivative is the one-sided
+        derivative of the side it lies on (``docs/guide/sensitivity.md``). A singular KKT
+        matrix (a singular arc, a control the objective does not price) is an
+        :class:`~judo.interface.errors.UnsupportedError` that says so. An expression of
+        variables is not taken: combine their sensitivities by the chain rule.
 
         >>> from judo import DynModel, derivative, final, initial, integral
         >>> from judo.interesso import Optimizer
@@ -269,6 +265,37 @@ class SolvedModel(ABC):
         (0.75, -1.0)
         """
         return reading.sensitivity(self._solved(), expression, parameter)
+
+    @overload
+    def value_sensitivity(self, expression: np.ndarray, parameter: Variable) -> np.ndarray: ...
+
+    @overload
+    def value_sensitivity(self, expression: ExpressionLike, parameter: Variable) -> float: ...
+
+    def value_sensitivity(
+        self, expression: ExpressionLike | np.ndarray, parameter: Variable
+    ) -> float | np.ndarray:
+        """How a number of the solution moves with a parameter, as :meth:`value` reads it:
+        ``ds*/dp`` of a static variable (1 for the parameter itself, 0 for another), ``d
+        t_f*/dp`` of ``final(t)`` for a phase ``t`` (``initial(t)`` alike), and ``d
+        x*(t_f*)/dp`` of ``final(x)``, which moves with the final time too:
+        ``value_sensitivity(final(x), p) = sensitivity(x, p)(t_f) + x'(t_f)
+        value_sensitivity(final(t), p)``; of an array of them, an array. Computed as
+        :meth:`sensitivity` is (from the same factorisation).
+
+        >>> from judo import DynModel, derivative, final, initial, integral
+        >>> from judo.interesso import Optimizer
+        >>> model = DynModel(Optimizer()); t = model.phase("t")
+        >>> _ = model.constraint(initial(t) == 0); _ = model.constraint(final(t) <= 4)
+        >>> x = model.variable("x", defined_on=t); u = model.variable("u", defined_on=t)
+        >>> p = model.parameter("p", 3.0); _ = model.constraint(initial(x) == p)
+        >>> _ = model.constraint(derivative(x) == u); _ = model.constraint(final(x) == 0)
+        >>> model.objective("min", integral(u**2) + final(t))  # tf* = p, J* = 2 p
+        >>> model.optimize()
+        >>> round(model.value_sensitivity(final(t), p), 6), round(model.dual(p), 6)
+        (1.0, 2.0)
+        """
+        return reading.value_sensitivity(self._solved(), expression, parameter)
 
     @overload
     def value(self, expression: np.ndarray) -> np.ndarray: ...
