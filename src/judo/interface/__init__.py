@@ -57,6 +57,7 @@ from judo.interface.problem import (
     conditioned_controls,
     structure,
 )
+from judo.interface.sensitivity import Sensitivities, SolutionDerivative
 from judo.interface.sets import EqualTo, GreaterThan, Interval, LessThan, Set
 from judo.interface.solution import Solution, SolveSummary, Trajectory
 from judo.interface.status import ResultStatus, TerminationStatus
@@ -103,7 +104,9 @@ __all__ = [
     "Problem",
     "ResultStatus",
     "Set",
+    "Sensitivities",
     "Solution",
+    "SolutionDerivative",
     "SolveSummary",
     "TerminationStatus",
     "Trajectory",
