@@ -40,6 +40,7 @@ import parameters  # noqa: E402  (the cart-pole with its pole mass a parameter)
 import space_shuttle  # noqa: E402
 
 from judo import DynModel  # noqa: E402
+from judo.interesso import Optimizer  # noqa: E402
 
 REPEATS = 5
 
@@ -47,6 +48,12 @@ REPEATS = 5
 def shuttle() -> tuple[DynModel, Any, Any, Any, float]:
     """The shuttle with its initial altitude a parameter: (model, p, x, second x, step)."""
     dop, v = space_shuttle.build(altitude_parameter=True)
+    return dop, v["h0"], v["h"], v["beta"], 100.0
+
+
+def shuttle_fine() -> tuple[DynModel, Any, Any, Any, float]:
+    """The shuttle refined to a tolerance of 1e-8: a larger NLP."""
+    dop, v = space_shuttle.build(Optimizer(tolerance=1e-8), altitude_parameter=True)
     return dop, v["h0"], v["h"], v["beta"], 100.0
 
 
@@ -123,6 +130,7 @@ def main() -> None:
     print("|---|---:|---:|---:|---:|---:|---:|---:|")
     measure("cart-pole, dtheta/dm2", cart_pole)
     measure("shuttle, dh/dh0", shuttle)
+    measure("shuttle at tolerance 1e-8, dh/dh0", shuttle_fine)
 
 
 if __name__ == "__main__":

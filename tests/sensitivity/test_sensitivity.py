@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from judo import final, initial
+from judo import final, initial, interesso
 from judo.interface.errors import ModelError, UnsupportedError
 from judo.model.vectors import ArrayTrajectory
 from tests.examples.test_seed_examples import load
@@ -242,3 +242,29 @@ def test_a_switch_on_a_free_mesh_boundary_moves_with_the_parameter() -> None:
     assert dop.sensitivity(v["x"], distance)(before) == pytest.approx(np.zeros(6), abs=1e-6)
     moved = 1 - dtf / 2 - (tf - after) * dtf
     assert dop.sensitivity(v["x"], distance)(after) == pytest.approx(moved, abs=1e-6)
+
+
+@pytest.mark.parametrize(
+    "options",
+    [
+        {"points": interesso.Gauss(4)},
+        {"points": interesso.Lobatto(4)},
+        {"points": interesso.Radau(3)},
+        {"expand": True},
+        {"solver": "sqpmethod"},
+    ],
+    ids=["Gauss", "Lobatto", "Radau", "expand", "sqpmethod"],
+)
+def test_every_point_family_and_backend_gives_the_lq_derivative(options: dict) -> None:
+    p = 0.5
+    dop, v = problems.lq(p, **options)
+    dop.optimize()
+    times = np.linspace(0, 1, 11)
+    state = problems.complex_step(lambda q: problems.lq_optimum(q, times)[1], p)
+    control = problems.complex_step(lambda q: problems.lq_optimum(q, times)[2], p)
+    slope = problems.complex_step(lambda q: problems.lq_optimum(q)[0], p)
+    # Measured: the dual within 2e-11, the state within 1.4e-8, the control within 7.1e-6
+    # (Radau(3)'s control polynomial extrapolated to t = 1).
+    assert dop.dual(v["a"]) == pytest.approx(slope, abs=1e-9)
+    assert dop.sensitivity(v["x"], v["a"])(times) == pytest.approx(state, abs=1e-6)
+    assert dop.sensitivity(v["u"], v["a"])(times) == pytest.approx(control, abs=2e-5)

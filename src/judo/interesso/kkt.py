@@ -65,6 +65,11 @@ PASSES = 20  # the most choices of the weak bounds before the active set is call
 DELTA = 1e-10  # the regularisation of the multipliers' block
 REFINEMENTS = 10  # the most steps of iterative refinement
 RESIDUAL = 1e-8  # the largest residual accepted, relative to the system's size
+# SuperLU's threshold for preferring the diagonal pivot: its default (1, partial pivoting)
+# filled the shuttle's KKT matrix at a tolerance of 1e-8 (9700 rows) with 7.5e6 nonzeros
+# (0.56 s); 0.01 keeps the ordering's pivots, 4.5e6 nonzeros (0.23 s), and the iterative
+# refinement recovers what the weaker pivoting loses (residual 7e-13 before it).
+PIVOTING = 0.01
 
 _SINGULAR = (
     "the solution's KKT matrix is singular, so the solution does not move smoothly with the "
@@ -227,7 +232,9 @@ class KKT:
             matrix = scipy.sparse.bmat([[h, j.T], [j, zeros]], format="csc")
             shift = scipy.sparse.diags(np.r_[np.zeros(h.shape[0]), np.full(j.shape[0], DELTA)])
             try:
-                factor = scipy.sparse.linalg.splu((matrix - shift).tocsc())
+                factor = scipy.sparse.linalg.splu(
+                    (matrix - shift).tocsc(), diag_pivot_thresh=PIVOTING
+                )
             except RuntimeError as error:  # "Factor is exactly singular"
                 raise UnsupportedError(_SINGULAR) from error
             self._factors = {key: (matrix, factor)}  # the last active set's only
