@@ -268,3 +268,27 @@ def test_every_point_family_and_backend_gives_the_lq_derivative(options: dict) -
     assert dop.dual(v["a"]) == pytest.approx(slope, abs=1e-9)
     assert dop.sensitivity(v["x"], v["a"])(times) == pytest.approx(state, abs=1e-6)
     assert dop.sensitivity(v["u"], v["a"])(times) == pytest.approx(control, abs=2e-5)
+
+
+def test_an_optimised_static_moves_with_the_parameter() -> None:
+    from judo import DynModel, derivative, integral
+
+    # min int u^2 + (k - 2 p)^2 with x' = u, x(0) = 0, x(1) = k: u* = k, J = k^2 + (k - 2p)^2
+    # is least at k* = p, so dk*/dp = 1, and x*(t) = p t.
+    dop = DynModel(interesso.Optimizer())
+    t = dop.phase("t")
+    dop.constraint(initial(t) == 0)
+    dop.constraint(final(t) == 1)
+    x = dop.variable("x", defined_on=t)
+    u = dop.variable("u", defined_on=t)
+    k = dop.variable("k")
+    p = dop.parameter("p", 0.7)
+    dop.constraint(derivative(x) == u)
+    dop.constraint(initial(x) == 0)
+    dop.constraint(final(x) == k)
+    dop.objective("min", integral(u**2) + (k - 2 * p) ** 2)
+    dop.optimize()
+    assert dop.value(k) == pytest.approx(0.7, rel=1e-8)
+    assert dop.value_sensitivity(k, p) == pytest.approx(1.0, rel=1e-8)
+    assert dop.sensitivity(x, p)(0.5) == pytest.approx(0.5, rel=1e-8)
+    assert dop.dual(p) == pytest.approx(-4 * (0.7 - 1.4), rel=1e-7)  # dJ/dp = -4 (k - 2p)
