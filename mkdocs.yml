@@ -83,6 +83,7 @@ nav:
   - Results: guide/results.md
   - Batch and Dask: guide/batch.md
   - Model-predictive control: guide/mpc.md
+  - Sensitivities: guide/sensitivity.md
   - Tutorials:
       - The cart-pole tour: tutorials/cart_pole_tour.ipynb
       - The Space Shuttle reentry: tutorials/space_shuttle.ipynb
@@ -99,6 +100,7 @@ nav:
       - gallery/attitude_slew.md
       - gallery/river_crossing.md
       - gallery/mpc_cart_pole.md
+      - gallery/shuttle_sensitivity.md
   - API reference:
       - judo: api/judo.md
       - judo.interesso: api/interesso.md

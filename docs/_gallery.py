@@ -52,6 +52,7 @@ EXAMPLES = [
     "river_crossing",
     "methanol",
     "mpc_cart_pole",
+    "shuttle_sensitivity",
 ]
 _TEMP = tempfile.TemporaryDirectory(prefix="judo-gallery-")
 CACHE = ROOT / ".cache" / "gallery"
