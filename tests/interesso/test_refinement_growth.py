@@ -4,8 +4,6 @@ on a singular fed-batch bioreactor (Park & Ramirez's protein production, 5 state
 is bang and singular), whose optimum comes from benchmarks/references/fed_batch_bioreactor.py
 (hand-written LGR(4) collocation, 400 and 800 intervals agreeing to 1.2e-7)."""
 
-import pytest
-
 from judo import DynModel, TerminationStatus, derivative, exp, final, initial
 from judo.interesso import Optimizer, Radau
 
@@ -51,11 +49,12 @@ def test_an_error_that_grew_on_a_refined_mesh_is_refined_again() -> None:
         assert abs(solution.objective_value - OPTIMUM) <= 1e-6 * OPTIMUM
 
 
-@pytest.mark.xfail(strict=True, reason="issue 32 item 4: the feed swings between the nodes")
 def test_the_defaults_reach_the_optimum() -> None:
-    # Radau(4) x 20: on [1.35, 1.5] the feed swings from -1.8 to 3.8 between its nodes (its
-    # bounds hold at the nodes only); the error stays at 0.1 however that interval is split,
-    # and the answer (honestly OTHER_LIMIT) is 1.4 % above the optimum.
+    # Radau(4) x 20: on [1.35, 1.5] the feed swung from -1.8 to 3.8 between its nodes (its
+    # bounds held at the nodes only); the error stayed at 0.1 however that interval was split,
+    # and the answer (honestly OTHER_LIMIT) was 1.4 % above the optimum. The control's bounds
+    # now hold between the nodes where its polynomial swung past them (Mesh.control_guards).
     dop = bioreactor(Optimizer())
     dop.optimize()
+    assert dop.termination_status() is TerminationStatus.LOCALLY_SOLVED, dop.summary()
     assert abs(dop.solution.objective_value - OPTIMUM) <= 1e-5 * OPTIMUM

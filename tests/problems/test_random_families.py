@@ -23,6 +23,7 @@ from judo.problems.free_time import brachistochrone_time, energy_limited_time
 from judo.problems.random import FAMILIES, Guess, draw, draw_many
 from judo.problems.random import closed_forms as cf
 from judo.problems.random._runner import format_totals, run, solve_instance
+from judo.problems.random.kinked import kinked_decay_cost
 from judo.problems.random.minimum_time import speed_limited_instance
 
 TIGHT = {"rtol": 1e-12, "atol": 1e-12, "method": "DOP853"}
@@ -328,6 +329,34 @@ def test_fixed_end_lq_cost_matches_shooting(a, b, q, r, duration, x0, xf):
     end = solve_ivp(rate, (0, duration), [x0, lam0, 0.0], **TIGHT).y[:, -1]
     assert end[0] == pytest.approx(xf, abs=1e-8)
     assert cf.fixed_end_lq_cost(a, b, q, r, duration, x0, xf) == pytest.approx(end[2], rel=1e-9)
+
+
+@pytest.mark.parametrize(
+    "x0, xf, gain, duration", [(-1.0, 1.0, 2.0, 2.0), (-0.2, 5.0, 0.3, 4.0), (-8.0, 0.1, 3.0, 0.7)]
+)
+def test_kinked_decay_control_reaches_the_end_and_no_other_crossing_is_cheaper(
+    x0, xf, gain, duration
+):
+    # u = a until x crosses zero at tc = -x0 / a, then a exp(k (t - tc)): integrated here with
+    # max(x, 0) as written, and against every other constant-then-exponential control that
+    # reaches xT (a shooting in the crossing time).
+    cost, crossing = kinked_decay_cost(x0, xf, gain, duration)
+
+    def simulate(a, tc):
+        def rate(t, y):
+            u = a if t < tc else a * math.exp(gain * (t - tc))
+            return [u - gain * max(y[0], 0.0), u * u]
+
+        return solve_ivp(rate, (0, duration), [x0, 0.0], **TIGHT, max_step=duration / 500).y[:, -1]
+
+    end = simulate(-x0 / crossing, crossing)
+    assert end[0] == pytest.approx(xf, abs=1e-7 * max(1, xf))
+    assert end[1] == pytest.approx(cost, rel=1e-7)
+    for tc in (0.9 * crossing, 0.5 * (crossing + duration)):  # another crossing: dearer
+        # the exponential's amplitude that reaches xT from zero at tc
+        b = xf * gain / math.sinh(gain * (duration - tc))
+        other = (-x0 / tc) ** 2 * tc + b * b * math.expm1(2 * gain * (duration - tc)) / (2 * gain)
+        assert other > cost
 
 
 # --- the draws ---------------------------------------------------------------------------

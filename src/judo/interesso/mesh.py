@@ -53,6 +53,10 @@ class Mesh:
             degree + 1 Gauss points), where a state met its bound on the previous mesh: else
             the polynomial leaves the bound between nodes that touch it, and the objective
             profits by the bound's multiplier times that overshoot.
+        control_guards: intervals on which the controls' bounds hold between the nodes too
+            (at degree + 1 Gauss points), where a control's polynomial left its bounds between
+            its nodes on the previous mesh (a feed swinging from -1.8 to 3.8 between nodes
+            bounded by 0 and 2).
 
     >>> from judo.interesso import Mesh
     >>> Mesh((0.0, 0.5, 1.0), (3, 5)).degrees
@@ -64,6 +68,7 @@ class Mesh:
     free: tuple[int, ...] = ()
     pins: tuple[tuple[int, int, float, str], ...] = ()
     guards: tuple[int, ...] = ()
+    control_guards: tuple[int, ...] = ()
     path_pins: tuple[tuple[int, int, float], ...] = ()
     state_pins: tuple[tuple[int, int, float], ...] = ()
     kink_pins: tuple[tuple[int, int], ...] = ()
@@ -109,6 +114,12 @@ class Mesh:
         if any(not 0 <= k < edges.size - 1 for k in guards):
             raise InvalidOption(f"Mesh: guards must name intervals, got {self.guards}")
         object.__setattr__(self, "guards", guards)
+        control_guards = tuple(sorted({int(k) for k in self.control_guards}))
+        if any(not 0 <= k < edges.size - 1 for k in control_guards):
+            raise InvalidOption(
+                f"Mesh: control_guards must name intervals, got {self.control_guards}"
+            )
+        object.__setattr__(self, "control_guards", control_guards)
 
     def free_window(self, boundary: int) -> tuple[float, float]:
         """Where a free boundary may move: 45 % into either neighbouring interval.
@@ -150,7 +161,7 @@ class Mesh:
             degrees.insert(k + 1, degrees[k])
         if len(edges) == len(self.boundaries):
             return self
-        return Mesh(tuple(edges), tuple(degrees), guards=())
+        return Mesh(tuple(edges), tuple(degrees))
 
     def moved(self, positions: dict[int, float]) -> Mesh:
         """The mesh with its free boundaries at ``positions`` (by boundary index).

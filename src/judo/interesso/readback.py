@@ -148,7 +148,7 @@ def _path_dual(
     if rows is None or rows.block.taus is None or rows.block.taus.size < 2:
         return None
     grid = transcription.phases[constraint.phase].grid  # type: ignore[index]
-    mu = result.lam_g[rows.indices()]
+    mu = result.lam_g[rows.indices()] / rows.scale  # the row is the function over its scale
     t0, tf = spans[constraint.phase]  # type: ignore[index]
     density = mu / ((tf - t0) * grid.weights)
     return PiecewisePolynomial.for_control(grid, density, t0, tf)

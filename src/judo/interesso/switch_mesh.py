@@ -275,6 +275,7 @@ def guarded(
     tf: float,
     before: Mesh | None = None,
     tolerance: float = 1e-6,
+    switches: Sequence[float] = (),
 ) -> Mesh:
     """The mesh with guards (``Mesh.guards``) where a state's polynomial left its bound
     between the nodes in ``solution`` by more than ``OVERSHOOT`` times the tolerance (an
@@ -314,9 +315,60 @@ def guarded(
                 if float(np.max(side * (between - bound))) > OVERSHOOT * tolerance * scale:
                     touched |= _around(edges, support, t0, tf)
     guards = {k for k in touched if 0 <= k < mesh.intervals}
-    if not guards:
+    control_guards = _control_overshoots(mesh, problem, solution, phase, t0, tf, before, switches)
+    if not guards and not control_guards:
         return mesh
-    return dataclasses.replace(mesh, guards=tuple(guards))
+    return dataclasses.replace(mesh, guards=tuple(guards), control_guards=tuple(control_guards))
+
+
+def _control_overshoots(
+    mesh: Mesh,
+    problem,  # noqa: ANN001
+    solution,  # noqa: ANN001
+    phase: int,
+    t0: float,
+    tf: float,
+    before: Mesh | None,
+    switches: Sequence[float],
+) -> set[int]:
+    """The intervals of ``mesh`` (and their neighbours) where a control's polynomial left its
+    bounds between its nodes in ``solution`` by more than ``CONTROL_OVERSHOOT`` of its range,
+    and those ``before`` guarded: its overshoot is applied clipped, as an actuator would, and
+    a polynomial free to swing between its nodes (a fed-batch feed from -1.8 to 3.8 between
+    nodes bounded by 0 and 2) keeps the dynamics' error at 0.1 however the interval is split.
+    Not an interval that holds one of ``switches`` (the times put on the mesh), or is next to
+    one: the jump's own overshoot and ringing, which the boundary placed there removes (guarded
+    too, the triple integrator's bang-bang solve took 112 IPOPT iterations instead of 47, the
+    guards taking their share of the pins' multipliers)."""
+    edges = np.asarray(mesh.boundaries)
+    touched: set[int] = set()
+    if before is not None and before.control_guards:
+        old = np.asarray(before.boundaries)
+        for k in before.control_guards:
+            inside = (edges[:-1] < old[k + 1] - 1e-12) & (edges[1:] > old[k] + 1e-12)
+            touched |= set(np.flatnonzero(inside).tolist())
+    for index in problem.controls(phase):
+        variable = problem.variables[index]
+        trajectory = solution.trajectories.get(index)
+        lower, upper = variable.lower, variable.upper
+        if trajectory is None or not hasattr(trajectory, "supports"):
+            continue
+        if not (math.isfinite(lower) and math.isfinite(upper)):
+            continue
+        for support in trajectory.supports:
+            width = support[-1] - support[0]
+            if any(support[0] - width <= time <= support[-1] + width for time in switches):
+                continue
+            between = trajectory(np.linspace(support[0], support[-1], 4 * support.size + 1))
+            excess = float(np.max(np.maximum(between - upper, lower - between)))
+            if excess > CONTROL_OVERSHOOT * (upper - lower):
+                touched |= _around(edges, np.array([0.5 * (support[0] + support[-1])]), t0, tf)
+    return {k for k in touched if 0 <= k < mesh.intervals}
+
+
+# A control's polynomial that leaves its bounds between the nodes by more than this fraction
+# of its range is guarded on the next mesh.
+CONTROL_OVERSHOOT = 0.1
 
 
 # A state's polynomial that leaves its bound between the nodes by more than this times the
@@ -459,7 +511,7 @@ def placeable(
         s
         for s in switches
         if s.phase == phase
-        and not s.chattering
+        and (not s.chattering or s.kind is SwitchKind.ARC_JUNCTION)
         and (not s.constraint or (junctions and s.kind is SwitchKind.KINK))
         and s.kind not in (SwitchKind.JUMP, SwitchKind.ARC_ENTRY, SwitchKind.ARC_EXIT)
         and (

@@ -9,9 +9,10 @@ solve the loop chose and its record: statuses, switches, notes and totals.
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Sequence
 
-from judo.interesso.accuracy import advice
+from judo.interesso.accuracy import advice, with_error
 from judo.interesso.junctions import switches_of
 from judo.interesso.meshsolve import MeshSolve, usable
 from judo.interesso.refinement.context import Loop
@@ -50,6 +51,20 @@ def _met(entry: Entry) -> bool:
     )
 
 
+def _unconfirmed(loop: Loop, record: Record, entry: Entry) -> bool:
+    """Whether ``entry`` met the tolerance on its own accuracy while the loop checks met
+    solves on halved meshes, and no such check was counted in it."""
+    accuracy = entry.solved.solution.accuracy
+    refines = record.state is not None and record.state.tolerance.refines
+    return bool(
+        loop.check
+        and refines
+        and _met(entry)
+        and accuracy is not None
+        and "check" not in accuracy.errors
+    )
+
+
 def _better(entry: Entry, other: Entry) -> bool:
     solution, best_solution = entry.solved.solution, other.solved.solution
     rank = solution.termination_status.is_success
@@ -74,6 +89,24 @@ def finished(loop: Loop, record: Record, solver: str) -> tuple[Solution, MeshSol
             f"the last refinement ended {last.solved.solution.termination_status}; these "
             "results are those of the most accurate earlier solve"
         )
+        if _unconfirmed(loop, record, chosen):
+            # Met on its own mesh, but the loop went on from it before a check on halved
+            # meshes confirmed it (a penalised solve, solved again without its penalty,
+            # whose check then disagreed): measured certified 7.5e-6 off a speed limit's
+            # optimum in a state unit of 100.
+            solution = dataclasses.replace(
+                solution,
+                accuracy=with_error(
+                    solution.accuracy,  # type: ignore[arg-type]
+                    "check",
+                    math.inf,
+                    "no check on halved meshes confirmed it",
+                ),
+            )
+            notes.append(
+                "that solve met the tolerance on its own mesh, but no check on halved "
+                "meshes confirmed it: not met"
+            )
     switches = switches_of(loop.problem, solution)
     grids = [phase_map.grid for phase_map in last.solved.transcription.phases]
     if chosen is last and all(moves_knots(last.method, grid) for grid in grids):

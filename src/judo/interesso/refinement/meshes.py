@@ -81,7 +81,8 @@ def next_meshes(
                 kept,
                 {index: row for row, index in enumerate(problem.states(p))},
             )
-        mesh = guarded(mesh, problem, solution, p, t0, tf, meshes[p], value)
+        times = [switch.time for switch in placed]
+        mesh = guarded(mesh, problem, solution, p, t0, tf, meshes[p], value, times)
         refined.append(mesh)
     return refined
 

@@ -55,9 +55,10 @@ class Policy(Protocol):
 
 
 class Unpin:
-    """Where the mesh pinned controls (or path constraints) at their bounds beside switches
-    and a pin proved wrong (a multiplier of the wrong sign) or the solve failed: the switch is
-    not where the control jumps from bound to bound (a steep but continuous transition, say).
+    """Where the mesh pinned controls (or path constraints, states or kinks' arguments) beside
+    switches and a pin proved wrong (a multiplier of the wrong sign, an argument that does not
+    cross zero) or the solve failed: the switch is not where the control jumps from bound to
+    bound (a steep but continuous transition, say).
     Solved again without the pins, and the switch point refinement is not used again.
 
     >>> from types import SimpleNamespace
@@ -79,7 +80,8 @@ class Unpin:
             return None
         reason = (
             "held a control or a path constraint at a bound it would leave there (a "
-            "multiplier of the wrong sign)"
+            "multiplier of the wrong sign), or a kink's argument at zero where it does not "
+            "cross it"
             if solved.usable
             else f"ended {solved.status}"
         )

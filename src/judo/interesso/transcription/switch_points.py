@@ -114,10 +114,16 @@ def control_joins(grid: Grid, U: casadi.MX, names: list[str]) -> list[tuple[casa
 
 
 def guard_rows(
-    grid: Grid, X: casadi.MX, variables: list[Any], x_scale: np.ndarray, phase: int
+    grid: Grid,
+    X: casadi.MX,
+    variables: list[Any],
+    x_scale: np.ndarray,
+    phase: int,
+    controls: bool = False,
 ) -> tuple[casadi.MX, np.ndarray, np.ndarray, Label] | None:
     """The states' bounds at degree + 1 Gauss points of each guarded interval (``Mesh.guards``)
-    as ``(values, lower, upper, label)`` in the states' scales, or None without bounds.
+    as ``(values, lower, upper, label)`` in the states' scales, or None without bounds; with
+    ``controls``, the controls' (``X`` their node values, ``Mesh.control_guards``).
 
     >>> import casadi
     >>> import numpy as np
@@ -138,8 +144,10 @@ def guard_rows(
     if not rows:
         return None
     rule = grid.gauss_rule(lambda degree: degree + 1)
-    points = np.flatnonzero(np.isin(rule.interval, grid.mesh.guards))
-    at = casadi.DM(rule.state[points].T)  # state nodes x points
+    guarded = grid.mesh.control_guards if controls else grid.mesh.guards
+    points = np.flatnonzero(np.isin(rule.interval, guarded))
+    matrix = rule.control if controls else rule.state
+    at = casadi.DM(matrix[points].T)  # nodes x points
     size = x_scale[rows][:, None]
     values = casadi.mtimes(X[rows, :], at) / casadi.repmat(casadi.DM(size), 1, points.size)
     count = points.size

@@ -350,6 +350,7 @@ class _Builder:
         self._add_control_joins(grid, U, phase)
         self._add_kink_pins(phase, grid, X, t0, duration, p, knot_symbols)
         self._add_guards(grid, X, states, x_scale, phase)
+        self._add_guards(grid, U, controls, u_scale, phase, controls=True)
         self._add_end_constraints(phase, grid, functions, limits, X, t0, tf, p)
         if t0_free and tf_free:
             self._add_duration(phase, duration, floor)
@@ -404,14 +405,22 @@ class _Builder:
             self._constrain(value, np.zeros(1), np.zeros(1), label)
 
     def _add_guards(
-        self, grid: Grid, X: casadi.MX, states: list[int], x_scale: np.ndarray, phase: int
+        self,
+        grid: Grid,
+        X: casadi.MX,
+        indices: list[int],
+        scale: np.ndarray,
+        phase: int,
+        controls: bool = False,
     ) -> None:
-        """The states' bounds between the nodes of the guarded intervals (see
-        :func:`guard_rows`), for a method that imposes them only at the nodes."""
-        if not grid.mesh.guards or not self.method.moves_knots or not states:
+        """The states' (or with ``controls`` the controls') bounds between the nodes of the
+        guarded intervals (see :func:`guard_rows`), for a method that imposes them only at
+        the nodes."""
+        guarded = grid.mesh.control_guards if controls else grid.mesh.guards
+        if not guarded or not self.method.moves_knots or not indices:
             return
-        variables = [self.problem.variables[i] for i in states]
-        rows = guard_rows(grid, X, variables, x_scale, phase)
+        variables = [self.problem.variables[i] for i in indices]
+        rows = guard_rows(grid, X, variables, scale, phase, controls)
         if rows is not None:
             self._constrain(*rows)
 
@@ -551,8 +560,19 @@ class _Builder:
                 # is where the state reaches its bound.
                 if first > 0 and abs(grid.collocation_tau[first - 1] - edges[k]) < 1e-12:
                     lower[row, first - 1] = upper[row, first - 1] = value
-        self._constrain(values, lower, upper, Label(limits.path_names, grid.collocation_tau, phase))
-        self._keyed(positions)
+        # Each row in units of its own bound, as the boundary rows (see _add_boundary...):
+        # Bryson-Denham's x <= 1.2e-4 (its states in units 100 times larger) held to IPOPT's
+        # absolute 1e-8 was violated by 8e-5 of itself, and certified 8.3e-5 low.
+        scales = self._row_scales(limits)
+        size = casadi.DM(np.repeat(scales[:, None], nodes, axis=1))
+        label = Label(limits.path_names, grid.collocation_tau, phase, bool(np.any(scales != 1.0)))
+        self._constrain(values / size, lower / scales[:, None], upper / scales[:, None], label)
+        self._keyed(positions, scales)
+
+    def _row_scales(self, limits: PhaseLimits) -> np.ndarray:
+        """What each path constraint's rows are divided by (:func:`bound_scales`)."""
+        lower, upper = limits.path
+        return bound_scales(lower, upper) if self.scaling else np.ones(len(lower))
 
     def _add_end_constraints(
         self,
@@ -577,13 +597,15 @@ class _Builder:
         if not control_free:
             return
         names = tuple(limits.path_names[row] for row in control_free)
-        lower, upper = (b[control_free] for b in limits.path)
+        scales = self._row_scales(limits)[control_free]
+        lower, upper = (b[control_free] / scales for b in limits.path)
         u = casadi.MX.zeros(len(self.problem.controls(phase)), 1)  # not used by these rows
         for tau, column, time in ((0.0, 0, t0), (1.0, -1, tf)):
             if np.isclose(grid.collocation_tau, tau).any():
                 continue
             values = functions.function(X[:, column], u, time, p)[1][control_free]
-            self._constrain(values, lower, upper, Label(names, np.array([tau]), phase))
+            label = Label(names, np.array([tau]), phase, bool(np.any(scales != 1.0)))
+            self._constrain(values / casadi.DM(scales), lower, upper, label)
 
     def add_statics(self) -> casadi.MX:
         """Create the static variables first, so every phase function can use them."""

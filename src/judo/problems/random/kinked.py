@@ -105,7 +105,8 @@ def kinked_decay(seed: int) -> RandomInstance:
         cost,
         write,
         ("x",),
-        f"closed form ({kink}): J* = a^2 tc + a^2 (exp(2 k (T - tc)) - 1) / (2 k), a root-find",
+        f"closed form: J* = a^2 tc + a^2 (exp(2 k (T - tc)) - 1) / (2 k), a by a root-find "
+        f"(the kink written with {kink})",
         frozenset({"nonsmooth", "lagrange"}),
         guess,
     )
