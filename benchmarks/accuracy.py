@@ -2,7 +2,8 @@
 
 For each point family and tolerance, the table prints the status, the objective's error against
 the reference (cart-pole 58.80767; shuttle crossrange 34.1412 deg, Betts 2010), the mesh, the
-assessed error (the integrated residual measure of :mod:`judo.interesso.accuracy`), and the
+assessed error (the integrated residual measure of :mod:`judo.interesso.assessment.accuracy`), and
+the
 re-simulation by ``verify`` (scipy's DOP853 under the solved controls, interval by interval):
 the largest relative deviation one interval makes from its own solved start (local), the
 drift of the whole phase simulated piecewise and its value at the end, the integrator's own

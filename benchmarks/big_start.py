@@ -30,9 +30,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "examples"))
 import space_shuttle  # noqa: E402
 
 from judo import interesso  # noqa: E402
-from judo.interesso.meshsolve import MeshSolver, SolverSettings  # noqa: E402
-from judo.interesso.nlp import solve_nlp  # noqa: E402
-from judo.interesso.tolerance import Tolerance  # noqa: E402
+from judo.interesso.assessment.tolerance import Tolerance  # noqa: E402
+from judo.interesso.solvers.nlp import solve_nlp  # noqa: E402
+from judo.interesso.solving.meshsolve import MeshSolver, SolverSettings  # noqa: E402
 from judo.interesso.transcription.transcribe import transcribe  # noqa: E402
 
 SIZES = (500, 1000, 2000, 5000)

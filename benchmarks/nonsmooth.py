@@ -20,10 +20,10 @@ import argparse
 import time
 
 from judo.interesso import Optimizer
-from judo.interesso import smoothing as smoothing_module
 from judo.interesso.refinement import meshes as meshes_module
 from judo.interesso.refinement import policies as policies_module
-from judo.interesso.smoothing import chattering_controls
+from judo.interesso.switching import smoothing as smoothing_module
+from judo.interesso.switching.smoothing import chattering_controls
 from judo.problems import problem
 from judo.problems.nonsmooth import KNOWN_SWITCHES
 

@@ -7,7 +7,8 @@ tools that scale by hand), dynamics and objective as plain Python functions of a
 ``casadi``), NumPy, Pyomo (``pyomo.environ``), GEKKO (the model ``m``) and judo. The reference
 objective of each is independent of judo, with its source.
 
-The guesses are those of judo's own rule (``judo.interesso.starts.node_guess``), which every
+The guesses are those of judo's own rule (``judo.interesso.transcription.starts.node_guess``),
+which every
 tool is given explicitly: a state's straight line where the problem gives one, else the line
 between its fixed initial and final values, else its fixed value, else zero, clipped into the
 bounds; controls are constant.

@@ -23,8 +23,8 @@ from collections.abc import Iterator
 from pathlib import Path
 
 from judo import interesso
-from judo.interesso import meshsolve
-from judo.interesso.nlp import NLPResult
+from judo.interesso.solvers.nlp import NLPResult
+from judo.interesso.solving import meshsolve
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "examples"))
 sys.path.insert(0, str(Path(__file__).resolve().parent))

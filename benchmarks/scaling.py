@@ -3,7 +3,8 @@ CasADi collocation on the same mesh and point family.
 
 For each problem, one solve on a fixed mesh (``tolerance=None``) of
 
-- ``judo``: the default ``interesso.Optimizer`` (the scaling rule of judo.interesso.starts);
+- ``judo``: the default ``interesso.Optimizer`` (the scaling rule of
+judo.interesso.transcription.starts);
 - ``judo unscaled``: ``Optimizer(scaling=False)``;
 - ``judo old rule``: the rule before this benchmark was written (a variable scaled by its
   largest bound whenever both are finite, a free time by its largest finite bound, an
@@ -275,7 +276,7 @@ def _guess(variable: Var, times: np.ndarray) -> np.ndarray:
 
 def old_variable_scale(variable, times, span):  # noqa: ANN001, ANN201
     """The rule before: both bounds finite -> the largest bound, else the guess or bound."""
-    from judo.interesso.starts import evaluate_guess
+    from judo.interesso.transcription.starts import evaluate_guess
 
     bounds = [b for b in (variable.lower, variable.upper) if math.isfinite(b)]
     candidates = [abs(b) for b in bounds]
@@ -548,8 +549,9 @@ def sweep_near(factors: tuple[float, ...] = (1.5, 3.0, 10.0, 30.0, 100.0)) -> No
     import cart_pole
     import space_shuttle
 
-    from judo.interesso import Mesh, starts
+    from judo.interesso import Mesh
     from judo.interesso.points import Radau
+    from judo.interesso.transcription import starts
 
     keys = ["zermelo", "zermelo-loose", "dint", "dint-loose", "bryson-guess-tight",
             "bryson-guess-loose", "bryson-tight"]  # fmt: skip

@@ -28,7 +28,7 @@ from collections.abc import Callable
 import casadi
 import numpy as np
 
-from judo.interesso.resimulation import _chebyshev
+from judo.interesso.compilation.resimulation import _chebyshev
 from judo.model._verify_phase import _PhaseCheck
 
 PROBLEMS = ["cart_pole", "space_shuttle", "orbit_transfer", "van_der_pol", "goddard_three_phase"]

@@ -24,7 +24,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from problems import PROBLEMS  # noqa: E402
 
 from judo import interesso  # noqa: E402
-from judo.interesso import meshsolve  # noqa: E402
+from judo.interesso.solving import meshsolve  # noqa: E402
 
 PUSHES = ("warm_start_bound_push", "warm_start_mult_bound_push", "warm_start_slack_bound_push")
 

@@ -32,9 +32,9 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from judo.interesso import meshsolve  # noqa: E402
-from judo.interesso import nlp as nlp_module
 from judo.interesso.points import Radau, RadauIIA  # noqa: E402
+from judo.interesso.solvers import nlp as nlp_module
+from judo.interesso.solving import meshsolve  # noqa: E402
 from judo.problems import PROBLEMS  # noqa: E402
 from judo.problems._runner import solve_row  # noqa: E402
 

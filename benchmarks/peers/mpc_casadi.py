@@ -18,7 +18,7 @@ import numpy as np
 
 from . import mpc_scenario as sc
 
-# The same as judo.interesso.receding.WARM_IPOPT (copied: the peer imports nothing of judo).
+# The same as judo.interesso.solving.receding.WARM_IPOPT (copied: the peer imports nothing of judo).
 WARM = {
     "warm_start_init_point": "yes",
     "warm_start_bound_push": 1e-9,

@@ -159,7 +159,8 @@ def plot(
 
     One panel per variable: its trajectory, its finite bounds as dashed lines, and the
     boundaries of its mesh intervals as faint vertical lines, and the switches the solver
-    found in a control (``solution.switches``, see :mod:`judo.interesso.switches`) as dotted
+    found in a control (``solution.switches``, see :mod:`judo.interesso.switching.switches`) as
+    dotted
     red vertical lines (``switches=False``: not). ``labels`` name the y axes (the
     variable names by default) and ``transforms`` map values before plotting (e.g.
     ``np.rad2deg``), each as a list in the variables' order or a dict keyed by variable. An

@@ -5,7 +5,7 @@ from concurrent.futures import ThreadPoolExecutor
 import pytest
 
 from judo import BatchError, solve_batch
-from judo.interesso import meshsolve
+from judo.interesso.solving import meshsolve
 from tests.batch import builders
 
 

@@ -15,12 +15,12 @@ import pytest
 
 from judo import DynModel, TerminationStatus, derivative, final, initial, integral, phase_final
 from judo.interesso import Mesh, Optimizer
-from judo.interesso.hamiltonian import deviations
-from judo.interesso.meshsolve import MeshSolver, SolverSettings
+from judo.interesso.assessment.hamiltonian import deviations
+from judo.interesso.assessment.tolerance import Tolerance
 from judo.interesso.methods import Collocation
 from judo.interesso.points import RadauIIA
 from judo.interesso.refinement.check import halved
-from judo.interesso.tolerance import Tolerance
+from judo.interesso.solving.meshsolve import MeshSolver, SolverSettings
 from judo.problems import problem
 from judo.problems.random import draw
 from judo.problems.random._runner import solve_instance

@@ -8,8 +8,8 @@ import pytest
 
 from judo import DynModel, derivative, final, initial, integral, interesso, sin
 from judo.interesso.mesh import Mesh
-from judo.interesso.nlp import _derivative_options
 from judo.interesso.points import Gauss, Lobatto, Radau, RadauIIA
+from judo.interesso.solvers.nlp import _derivative_options
 from judo.interesso.transcription.transcribe import transcribe
 from judo.interface.testing import MockOptimizer
 

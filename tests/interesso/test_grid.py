@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from judo.interesso.grid import FAMILIES, Grid
 from judo.interesso.mesh import Mesh
 from judo.interesso.points import Gauss, Lobatto, Radau, RadauIIA
+from judo.interesso.transcription.grid import FAMILIES, Grid
 from judo.interface.errors import InvalidOption
 
 

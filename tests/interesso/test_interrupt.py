@@ -15,7 +15,7 @@ from tests.examples.test_seed_examples import load
 
 @pytest.mark.skipif(os.name != "posix", reason="sends SIGINT to this process")
 def test_ctrl_c_during_a_solve_returns_interrupted_with_the_last_iterate(monkeypatch) -> None:
-    from judo.interesso import nlp
+    from judo.interesso.solvers import nlp
 
     # A fine fixed mesh takes seconds to solve; Ctrl-C comes 0.5 s after the solver starts
     # (when judo starts watching for it, just before calling the solver).

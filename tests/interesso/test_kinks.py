@@ -17,8 +17,8 @@ from scipy.integrate import solve_ivp
 
 from judo import DynModel, TerminationStatus, derivative, final, fmax, if_else, initial, integral
 from judo.interesso import Mesh, Optimizer
-from judo.interesso.kinks import crossings, kink_arguments
-from judo.interesso.pins import _kink_pins_hold
+from judo.interesso.switching.kinks import crossings, kink_arguments
+from judo.interesso.switching.pins import _kink_pins_hold
 from judo.interface.errors import InvalidOption
 from judo.interface.solution import KinkSource, SwitchKind
 from judo.problems.random import draw

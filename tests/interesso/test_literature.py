@@ -126,7 +126,7 @@ def test_min_time_double_integrator_rest_to_rest(intervals: int) -> None:
     # 1.9e-7, error 6.3e-9, no refinement. From 5 intervals it is inside the middle interval:
     # tf is 2.9e-3 off at first; the switch found there (1.0014) is put on a mesh boundary,
     # and two refinements (6 intervals, degree 5) get the switch within 1.1e-8 and tf within
-    # 2e-8 (judo.interesso.switches).
+    # 2e-8 (judo.interesso.switching.switches).
     dop, t, u = double_integrator(Optimizer(intervals=intervals))
     refined_and_met(dop)
     switch, tf = double_integrator_times(0.0)
@@ -153,7 +153,7 @@ def test_min_time_double_integrator_with_an_irrational_switch(
     # t_s / t_f is irrational, so no mesh of equal or bisected intervals has a boundary there.
     switch, tf = double_integrator_times(1.0)
     dop, t, u = double_integrator(Optimizer(tolerance=tolerance), v0=1.0)
-    # The switch is found and put on a mesh boundary (judo.interesso.switches), where ph
+    # The switch is found and put on a mesh boundary (judo.interesso.switching.switches), where ph
     # refinement alone left it inside an interval (issue 15): measured after 2 refinements at
     # 1e-6, tf 7.6e-8 off and the switch 4.1e-8; at 1e-8, tf 5.6e-9 and the switch 2.0e-9.
     met = honest(dop, tf)

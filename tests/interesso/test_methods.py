@@ -111,8 +111,8 @@ def test_integrated_residuals_keep_control_bounds_where_they_evaluate_the_dynami
     import numpy as np
 
     from judo import phase_final
-    from judo.interesso.grid import Grid
     from judo.interesso.mesh import Mesh
+    from judo.interesso.transcription.grid import Grid
     from tests.interesso.test_literature import double_integrator
 
     # The residual evaluates the control polynomial between the nodes, at its Gauss points;

@@ -3,7 +3,7 @@
 import casadi
 import numpy as np
 
-from judo.interesso.nlp import IPOPT_STATUS, solve_nlp
+from judo.interesso.solvers.nlp import IPOPT_STATUS, solve_nlp
 from judo.interesso.transcription.transcribe import NLP
 from judo.interface.status import ResultStatus, TerminationStatus
 

@@ -6,7 +6,7 @@ import pytest
 
 from judo import InvalidOption, TerminationStatus
 from judo.interesso import Optimizer
-from judo.interesso.plugins import REFUSED, plugin_options, plugin_status
+from judo.interesso.solvers.plugins import REFUSED, plugin_options, plugin_status
 from tests.examples.test_seed_examples import load
 
 

@@ -3,7 +3,7 @@
 import pytest
 
 from judo import DynModel, InvalidOption, derivative, final, initial, integral, interesso
-from judo.interesso import progress
+from judo.interesso.solving import progress
 
 
 def _model(optimizer):

@@ -10,14 +10,14 @@ import pytest
 
 from judo import DynModel, TerminationStatus, derivative, final, initial, integral
 from judo.interesso import Mesh, Optimizer
-from judo.interesso.meshsolve import MeshSolver, SolverSettings
+from judo.interesso.assessment.tolerance import Tolerance
 from judo.interesso.methods import Collocation
 from judo.interesso.points import RadauIIA
 from judo.interesso.refinement import PHRefinement
 from judo.interesso.refinement.context import Loop
 from judo.interesso.refinement.rescue import _attempts, _collapsed
 from judo.interesso.refinement.state import LoopState
-from judo.interesso.tolerance import Tolerance
+from judo.interesso.solving.meshsolve import MeshSolver, SolverSettings
 from judo.problems.random import draw
 
 # benchmarks/references/pendulum_dae.py: the same problem in the pendulum's angle, by a

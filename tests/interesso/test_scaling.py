@@ -9,7 +9,13 @@ import pytest
 
 from judo import DynModel, TerminationStatus, cos, derivative, final, initial, integral, sin
 from judo.interesso import Optimizer
-from judo.interesso.starts import NEAR, magnitude, phase_time_guess, time_scale, variable_scale
+from judo.interesso.transcription.starts import (
+    NEAR,
+    magnitude,
+    phase_time_guess,
+    time_scale,
+    variable_scale,
+)
 from judo.interface.problem import PhaseData, VariableData
 from judo.interface.sets import EqualTo, GreaterThan, Interval, LessThan
 

@@ -2,9 +2,9 @@
 
 import numpy as np
 
-from judo.interesso.grid import Grid
 from judo.interesso.mesh import Mesh
-from judo.interesso.solution import PiecewisePolynomial
+from judo.interesso.transcription.grid import Grid
+from judo.interesso.transcription.solution import PiecewisePolynomial
 
 
 def test_state_trajectory_is_exact_for_polynomials_of_the_interval_degree() -> None:

@@ -8,8 +8,8 @@ import pytest
 from scipy.optimize import OptimizeResult
 
 from judo import DynModel, InvalidOption, TerminationStatus, derivative, final, initial, integral
-from judo.interesso import Optimizer, progress
-from judo.interesso.meshsolve import MeshSolver, SolverSettings
+from judo.interesso import Optimizer
+from judo.interesso.assessment.tolerance import Tolerance
 from judo.interesso.solvers import (
     IPOPT_STATUS,
     SOLVERS,
@@ -21,7 +21,8 @@ from judo.interesso.solvers import (
     register,
     solver,
 )
-from judo.interesso.tolerance import Tolerance
+from judo.interesso.solving import progress
+from judo.interesso.solving.meshsolve import MeshSolver, SolverSettings
 
 
 def model(optimizer: Optimizer) -> DynModel:

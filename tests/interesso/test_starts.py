@@ -5,7 +5,12 @@ import math
 import numpy as np
 import pytest
 
-from judo.interesso.starts import evaluate_guess, node_guess, phase_time_guess, variable_scale
+from judo.interesso.transcription.starts import (
+    evaluate_guess,
+    node_guess,
+    phase_time_guess,
+    variable_scale,
+)
 from judo.interface.errors import InvalidModel, WarmstartError
 from judo.interface.problem import PhaseData, VariableData
 from judo.interface.sets import EqualTo, GreaterThan, Interval, LessThan

@@ -8,8 +8,8 @@ import pytest
 from judo import InvalidOption
 from judo.interesso import Optimizer
 from judo.interesso.mesh import Mesh
-from judo.interesso.switch_mesh import freed, guarded
-from judo.interesso.switches import Switch
+from judo.interesso.switching.switch_mesh import freed, guarded
+from judo.interesso.switching.switches import Switch
 from judo.interface.solution import ConstraintSource, VariableSource
 from judo.problems import problem
 

@@ -9,9 +9,9 @@ from judo.interesso import Optimizer
 from judo.interesso.mesh import Mesh
 from judo.interesso.methods import Collocation
 from judo.interesso.refinement import PHRefinement
-from judo.interesso.smoothing import SmoothedCollocation, smoothed
-from judo.interesso.switch_mesh import mesh_with_switches, phase_taus, refine_at_switches
-from judo.interesso.switches import Switch, chattering, find_switches
+from judo.interesso.switching.smoothing import SmoothedCollocation, smoothed
+from judo.interesso.switching.switch_mesh import mesh_with_switches, phase_taus, refine_at_switches
+from judo.interesso.switching.switches import Switch, chattering, find_switches
 from judo.interface.solution import VariableSource
 from judo.problems import problem
 from judo.problems.nonsmooth import KNOWN_SWITCHES

@@ -6,7 +6,8 @@ import pickle
 import pytest
 
 from judo import DynModel, ModelError, derivative, final, initial
-from judo.interesso import Optimizer, meshsolve
+from judo.interesso import Optimizer
+from judo.interesso.solving import meshsolve
 from judo.interface.testing import MockOptimizer
 from tests.batch.builders import rest_to_rest
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from judo import InvalidOption, ModelError, TerminationStatus, interesso
-from judo.interesso import receding
+from judo.interesso.solving import receding
 from judo.mpc import Controller, simulate
 from tests.mpc import lq
 

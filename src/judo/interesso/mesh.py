@@ -29,7 +29,7 @@ class Mesh:
         boundaries: increasing, from 0 to 1 (one more than the intervals).
         degrees: the number of collocation nodes of each interval.
         free: the indices of interior boundaries that the NLP moves (at a switch of the
-            control, see :mod:`judo.interesso.switches`): each within 45 % of either
+            control, see :mod:`judo.interesso.switching.switches`): each within 45 % of either
             neighbouring interval of where it is given.
         pins: ``(interval, control, value, part)``: the control (by its position among the
             phase's controls) held at ``value`` on the interval's ``part``: ``"nodes"`` (all
@@ -46,7 +46,7 @@ class Mesh:
             control pinned at its bound on the other side (so that the boundary is where the
             state reaches its bound).
         kink_pins: ``(boundary, argument)``: a kink's argument (by its position among the
-            phase's, :func:`judo.interesso.kinks.kink_arguments`) held at zero at a free
+            phase's, :func:`judo.interesso.switching.kinks.kink_arguments`) held at zero at a free
             boundary, so that the boundary is where the argument crosses zero and each
             interval beside it holds one branch of the kinked function.
         guards: intervals on which the states' bounds hold between the nodes too (at

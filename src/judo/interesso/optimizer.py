@@ -13,13 +13,12 @@ import inspect
 from collections.abc import Mapping
 from typing import Any
 
-from judo.interesso import _checks, progress
-from judo.interesso.compile import at_points
+from judo.interesso import _checks
+from judo.interesso.assessment.tolerance import Tolerance
+from judo.interesso.compilation.compile import at_points
 from judo.interesso.mesh import Mesh
-from judo.interesso.meshsolve import Built, MeshSolver, SolverSettings
 from judo.interesso.methods.base import Method
 from judo.interesso.methods.collocation import Collocation
-from judo.interesso.nlp import check_solver_options
 from judo.interesso.points import Points, RadauIIA
 from judo.interesso.refinement.context import Loop
 from judo.interesso.refinement.driver import refine
@@ -27,7 +26,9 @@ from judo.interesso.refinement.finish import finished
 from judo.interesso.refinement.ph import PHRefinement, Refinement
 from judo.interesso.refinement.state import LoopState
 from judo.interesso.solvers import NLPSolver
-from judo.interesso.tolerance import Tolerance
+from judo.interesso.solvers.nlp import check_solver_options
+from judo.interesso.solving import progress
+from judo.interesso.solving.meshsolve import Built, MeshSolver, SolverSettings
 from judo.interface.errors import InvalidOption
 from judo.interface.optimizer import AbstractOptimizer
 from judo.interface.problem import Problem, structure
@@ -56,14 +57,15 @@ class Optimizer(AbstractOptimizer):
         solver_options: options passed through to the solver, e.g. ``{"max_iter": 500}``.
         expand: expand the NLP into CasADi's scalar graph: faster evaluations, but a build
             that costs more than it saves on the meshes of a refinement (off by default).
-        tolerance: the accuracy to refine the mesh to (see :mod:`judo.interesso.accuracy`), or
+        tolerance: the accuracy to refine the mesh to (see
+        :mod:`judo.interesso.assessment.accuracy`), or
             None for one solve on the given mesh.
         max_refinements: the largest number of refined re-solves.
         refinement: the refinement strategy (:class:`~judo.interesso.refinement.PHRefinement`).
         verbose: print IPOPT's own output (silent by default); the refinement iterations are
             logged to the ``judo.interesso`` logger either way.
         progress: show one updating line per mesh while IPOPT runs (its iteration, objective,
-            infeasibility and the time elapsed; :mod:`judo.interesso.progress`); None, the
+            infeasibility and the time elapsed; :mod:`judo.interesso.solving.progress`); None, the
             default, shows it in a notebook and not in scripts.
         method: how the dynamics are imposed: ``Collocation()`` (the default) or
             ``IntegratedResiduals(mode)`` (see :mod:`judo.interesso.methods`).

@@ -5,7 +5,7 @@ parameter, read from the solver's multipliers) and ``sensitivities``, an object 
 :class:`Sensitivities` subclass that computes, on request, the :class:`SolutionDerivative`
 of the whole solution with respect to one parameter. This module is data and one abstract
 class; the numerics are the optimizer's (Interesso's are in
-:mod:`judo.interesso.sensitivity`).
+:mod:`judo.interesso.sensitivity.trajectories`).
 
 >>> from judo.interface.sensitivity import SolutionDerivative
 >>> derivative = SolutionDerivative(parameter=2, static_values={0: 0.5})

@@ -357,7 +357,7 @@ class ConstraintSource:
 class KinkSource:
     """The kink a :class:`Switch` of kind ``"crossing"`` was found at: the argument of a kink
     of the model's functions, by its position among its phase's (see
-    :func:`judo.interesso.kinks.kink_arguments`); ``argument`` and ``function`` (the
+    :func:`judo.interesso.switching.kinks.kink_arguments`); ``argument`` and ``function`` (the
     argument's and the kinked function's text) are for messages.
 
     >>> from judo.interface.solution import KinkSource
@@ -397,7 +397,7 @@ class Switch:
         width: the length of the span that held the transition (an error bound on ``time``
             before it is iterated).
         chattering: the interior arc's nodes chatter
-            (:func:`judo.interesso.switches.chattering`), which makes the estimate
+            (:func:`judo.interesso.switching.switches.chattering`), which makes the estimate
             unreliable: such a switch is reported, not put on the mesh.
         arc: of an ``"arc junction"``, what is on its bound on the arc's side (a state's
             :class:`VariableSource` or a path constraint's :class:`ConstraintSource`) and

@@ -26,7 +26,7 @@ from judo.model._verify_report import StateDeviation, _reference
 from judo.model._verify_series import _Series
 
 if TYPE_CHECKING:
-    from judo.interesso.resimulation import Deviation
+    from judo.interesso.compilation.resimulation import Deviation
 
 __all__ = ["_PhaseCheck"]
 
@@ -98,7 +98,7 @@ class _PhaseCheck:
         self.start_offsets = at_starts - self.references.values_at(np.zeros(1))[:, :, 0]
         # Interesso's CasADi compiler makes the right-hand side; imported here, so that
         # importing the model layer imports neither Interesso nor CasADi.
-        from judo.interesso.resimulation import phase_dynamics
+        from judo.interesso.compilation.resimulation import phase_dynamics
 
         self.rhs = phase_dynamics(problem, solution, phase)
 

@@ -4,7 +4,7 @@ Each :meth:`Controller.step` writes the measured state into its parameters, re-s
 model's NLP on a fixed mesh warm-started primal and dual from the last plan shifted to the
 step's time, and returns the plan's controls for the coming sample (their mean over the plan's first
 interval, or their value at the step's time: ``hold``). The NLP and its solvers are made
-once, by the constructor (:class:`~judo.interesso.receding.FixedMeshNLP`); a step builds
+once, by the constructor (:class:`~judo.interesso.solving.receding.FixedMeshNLP`); a step builds
 nothing (``builds`` stays 2).
 
 A step whose solve fails (infeasible, time or iteration limit, a solver error) never raises:
@@ -37,7 +37,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from judo.interesso.receding import FixedMeshNLP, Iterate, Resolved
+from judo.interesso.solving.receding import FixedMeshNLP, Iterate, Resolved
 from judo.interface.errors import InvalidOption, ModelError
 from judo.interface.problem import Problem
 from judo.interface.status import TerminationStatus

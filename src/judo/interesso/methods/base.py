@@ -64,5 +64,5 @@ class Method(Discretisation):
 
     def solve_on_mesh(self, problem: Problem, solve: SolveOnMesh, warm: bool = False) -> Any:
         """The scheme's solve(s) of this method on one mesh, a
-        :class:`~judo.interesso.meshsolve.MeshSolve` (see :attr:`scheme`)."""
+        :class:`~judo.interesso.solving.meshsolve.MeshSolve` (see :attr:`scheme`)."""
         return self.scheme.solve_on_mesh(problem, self, solve, warm)

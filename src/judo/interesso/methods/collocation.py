@@ -12,8 +12,8 @@ from dataclasses import dataclass
 import casadi
 import numpy as np
 
-from judo.interesso.grid import Grid
 from judo.interesso.methods.base import AddConstraint, CostateNodes, Imposed, Method, PhaseDynamics
+from judo.interesso.transcription.grid import Grid
 from judo.interesso.transcription.rows import Label
 
 __all__ = ["Collocation"]
@@ -23,7 +23,8 @@ __all__ = ["Collocation"]
 class Collocation(Method):
     """Collocation at the point family's nodes (Legendre-Gauss-Radau by default).
 
-    The dynamics hold at each interval's collocation nodes (see :class:`~judo.interesso.grid.Grid`
+    The dynamics hold at each interval's collocation nodes (see
+    :class:`~judo.interesso.transcription.grid.Grid`
     for the layout of each family).
 
     >>> from judo.interesso.methods.collocation import Collocation

@@ -20,9 +20,9 @@ import casadi
 import numpy as np
 
 if TYPE_CHECKING:
-    from judo.interesso.compile import PhaseFunctions
-    from judo.interesso.grid import Grid
-    from judo.interesso.tolerance import Tolerance
+    from judo.interesso.assessment.tolerance import Tolerance
+    from judo.interesso.compilation.compile import PhaseFunctions
+    from judo.interesso.transcription.grid import Grid
     from judo.interesso.transcription.rows import Label
 
 __all__ = [
@@ -143,7 +143,8 @@ class Imposed:
         residual_points: the normalised times at which the method evaluates the dynamics
             between the nodes, or None.
         penalty: a term added to the NLP objective as it is, after :meth:`Method.objective`
-            (a wrapper's regularisation, :class:`~judo.interesso.smoothing.Smoothed`), or None.
+            (a wrapper's regularisation, :class:`~judo.interesso.switching.smoothing.Smoothed`), or
+            None.
 
     >>> import casadi
     >>> from judo.interesso.methods.base import Imposed

@@ -6,7 +6,8 @@ a Gauss-Legendre rule of more points than the polynomial degree in every interva
 
     E_ki = h_k * integral over interval k of (r_i(t) / s_i)^2 dt
 
-the square of the error measure of :mod:`judo.interesso.accuracy` (with s_i for 1 + max|x_i|).
+the square of the error measure of :mod:`judo.interesso.assessment.accuracy` (with s_i for 1 +
+max|x_i|).
 
 Each mode is a class of its own, with the solves it makes on a mesh
 (:meth:`~judo.interesso.methods.Method.solve_on_mesh`): :class:`Feasibility`,
@@ -31,7 +32,6 @@ import numpy as np
 import scipy.sparse as sparse
 
 from judo.interesso import _checks
-from judo.interesso.grid import GaussRule, Grid
 from judo.interesso.methods.base import (
     AddConstraint,
     CostateNodes,
@@ -41,16 +41,17 @@ from judo.interesso.methods.base import (
 )
 from judo.interesso.methods.collocation import Collocation
 from judo.interesso.methods.scheme import OneSolve, Scheme
-from judo.interesso.starts import warm_started
+from judo.interesso.transcription.grid import GaussRule, Grid
 from judo.interesso.transcription.rows import Label
+from judo.interesso.transcription.starts import warm_started
 from judo.interface.errors import InvalidOption
 from judo.interface.status import ResultStatus, TerminationStatus
 
 if TYPE_CHECKING:
-    from judo.interesso.meshsolve import MeshSolve
+    from judo.interesso.assessment.tolerance import Tolerance
     from judo.interesso.methods.discretisation import Discretisation
     from judo.interesso.methods.scheme import SolveOnMesh
-    from judo.interesso.tolerance import Tolerance
+    from judo.interesso.solving.meshsolve import MeshSolve
     from judo.interface.problem import Problem
 
 __all__ = ["FromCollocation", "IntegratedResiduals", "MODES", "ResidualData", "ResidualPoints"]
@@ -350,7 +351,7 @@ class IntegratedResiduals(Method):
 
         >>> import numpy as np
         >>> from judo.interesso.methods.integrated_residuals import IntegratedResiduals
-        >>> from judo.interesso.grid import Grid; from judo.interesso.mesh import Mesh
+        >>> from judo.interesso.transcription.grid import Grid; from judo.interesso.mesh import Mesh
         >>> method = IntegratedResiduals(residual_points=1, residual_scale=1.0)
         >>> method.reached(Grid(Mesh.uniform(2, 1)), 1, np.array([1.0, 2.0, 3.0, 4.0]))
         array([[ 5., 25.]])

@@ -22,16 +22,16 @@ from judo.interesso.methods.integrated_residuals import (
     ResidualData,
 )
 from judo.interesso.methods.scheme import Scheme
-from judo.interesso.starts import warm_started
+from judo.interesso.transcription.starts import warm_started
 from judo.interface.errors import InvalidOption
 from judo.interface.problem import ObjectiveSense
 from judo.interface.status import TerminationStatus
 
 if TYPE_CHECKING:
-    from judo.interesso.meshsolve import MeshSolve
+    from judo.interesso.assessment.tolerance import Tolerance
     from judo.interesso.methods.discretisation import Discretisation
     from judo.interesso.methods.scheme import SolveOnMesh
-    from judo.interesso.tolerance import Tolerance
+    from judo.interesso.solving.meshsolve import MeshSolve
     from judo.interface.problem import Problem
 
 __all__ = ["Alternate", "Alternating", "Bounded", "Feasibility", "Penalty"]

@@ -2,7 +2,8 @@
 
 A scheme sequences NLP solves through the callable it is given (``solve(problem,
 discretisation, data=..., warm=...)``, one transcription and NLP solve each, see
-:class:`~judo.interesso.meshsolve.OnMesh`) and returns the one the refinement goes on from. It
+:class:`~judo.interesso.solving.meshsolve.OnMesh`) and returns the one the refinement goes on from.
+It
 never transcribes: what becomes rows is the discretisation's
 (:mod:`judo.interesso.methods.discretisation`), and the ``data`` it hands a solve is opaque to
 everything but that discretisation.
@@ -23,8 +24,8 @@ from typing import TYPE_CHECKING, Any, Protocol
 from judo.interface.status import TerminationStatus
 
 if TYPE_CHECKING:
+    from judo.interesso.assessment.tolerance import Tolerance
     from judo.interesso.methods.discretisation import Discretisation
-    from judo.interesso.tolerance import Tolerance
     from judo.interface.problem import Problem
 
 __all__ = ["OneSolve", "Scheme", "SolveOnMesh"]
@@ -34,7 +35,7 @@ LOG = logging.getLogger("judo.interesso")
 
 class SolveOnMesh(Protocol):
     """One NLP solve on the meshes of a refinement iteration, as a scheme calls it: it returns
-    a :class:`~judo.interesso.meshsolve.MeshSolve` (typed ``Any`` here, so that this module,
+    a :class:`~judo.interesso.solving.meshsolve.MeshSolve` (typed ``Any`` here, so that this module,
     which the transcription's methods import, names nothing of the solve).
 
     ``warm`` says that the problem's guesses are a solution on an earlier mesh; ``tolerance``
@@ -64,7 +65,7 @@ class Scheme(ABC):
     To implement one, implement :meth:`solve_on_mesh`: call ``solve`` as often as the scheme
     needs, each time with the discretisation to transcribe by (``method`` itself, or another
     such as the collocation a residual method starts from) and the ``data`` that
-    discretisation reads, and return the :class:`~judo.interesso.meshsolve.MeshSolve` the
+    discretisation reads, and return the :class:`~judo.interesso.solving.meshsolve.MeshSolve` the
     refinement goes on from. A scheme holds nothing between calls.
 
     >>> from judo.interesso.methods import IntegratedResiduals
@@ -77,7 +78,7 @@ class Scheme(ABC):
         self, problem: Problem, method: Discretisation, solve: SolveOnMesh, warm: bool = False
     ) -> Any:
         """The solve(s) of ``method`` on one mesh (a
-        :class:`~judo.interesso.meshsolve.MeshSolve`); ``warm``: ``problem``'s guesses are a
+        :class:`~judo.interesso.solving.meshsolve.MeshSolve`); ``warm``: ``problem``'s guesses are a
         solution on an earlier mesh."""
 
     def __repr__(self) -> str:

@@ -29,15 +29,15 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from judo.interesso import progress
-from judo.interesso.accuracy import with_error, with_objective_change
-from judo.interesso.hamiltonian import KIND, MARGIN, deviations, with_hamiltonian
+from judo.interesso.assessment.accuracy import with_error, with_objective_change
+from judo.interesso.assessment.hamiltonian import KIND, MARGIN, deviations, with_hamiltonian
 from judo.interesso.mesh import Mesh
-from judo.interesso.meshsolve import MeshSolve
 from judo.interesso.refinement.context import Loop
 from judo.interesso.refinement.state import Decision, Entry, LoopState
 from judo.interesso.solvers.ipopt import Ipopt
-from judo.interesso.starts import warm_started
+from judo.interesso.solving import progress
+from judo.interesso.solving.meshsolve import MeshSolve
+from judo.interesso.transcription.starts import warm_started
 from judo.interface.status import TerminationStatus
 
 __all__ = ["Check", "Hamiltonian", "halved"]
@@ -167,7 +167,8 @@ class Check:
 class Hamiltonian:
     """A met solve with a free time is measured against the free times' first-order
     conditions: its Hamiltonian constant along each autonomous phase
-    (:mod:`judo.interesso.hamiltonian`). Where it varies by more than the tolerance, relative
+    (:mod:`judo.interesso.assessment.hamiltonian`). Where it varies by more than the tolerance,
+    relative
     to its terms, the solve is not met and refinement goes on where it varies most.
 
     >>> from types import SimpleNamespace

@@ -12,13 +12,13 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from judo.interesso import progress
 from judo.interesso.mesh import Mesh
-from judo.interesso.meshsolve import Built, Cost, MeshSolve, MeshSolver
 from judo.interesso.methods.base import Method
 from judo.interesso.points import Points
 from judo.interesso.refinement.ph import Refinement
 from judo.interesso.refinement.state import LoopState
+from judo.interesso.solving import progress
+from judo.interesso.solving.meshsolve import Built, Cost, MeshSolve, MeshSolver
 from judo.interface.problem import Problem
 
 __all__ = ["Loop"]

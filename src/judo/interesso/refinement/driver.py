@@ -13,12 +13,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from judo.interesso.accuracy import with_objective_change
+from judo.interesso.assessment.accuracy import with_objective_change
 from judo.interesso.mesh import Mesh
-from judo.interesso.meshsolve import Built, Cost, MeshSolve
 from judo.interesso.refinement.context import Loop
 from judo.interesso.refinement.policies import NEXT, SETTLE, Policy
 from judo.interesso.refinement.state import Entry, LoopState
+from judo.interesso.solving.meshsolve import Built, Cost, MeshSolve
 from judo.interface.solution import MeshRecord, RefinementStep
 
 __all__ = ["Record", "refine"]
@@ -32,7 +32,7 @@ class Record:
     """What the loop did: every solve in order (:class:`~judo.interesso.refinement.state.
     Entry`), its notes, what all its NLP solves cost, and the state it ended in.
 
-    >>> from judo.interesso.meshsolve import Cost
+    >>> from judo.interesso.solving.meshsolve import Cost
     >>> from judo.interesso.refinement.driver import Record
     >>> Record((), (), Cost(), None).cost.iterations
     0

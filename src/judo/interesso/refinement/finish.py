@@ -12,13 +12,13 @@ import dataclasses
 import math
 from collections.abc import Sequence
 
-from judo.interesso.accuracy import advice, with_error
-from judo.interesso.junctions import switches_of
-from judo.interesso.meshsolve import MeshSolve, usable
+from judo.interesso.assessment.accuracy import advice, with_error
 from judo.interesso.refinement.context import Loop
 from judo.interesso.refinement.driver import Record
 from judo.interesso.refinement.state import Entry
-from judo.interesso.switch_mesh import at_free_boundaries
+from judo.interesso.solving.meshsolve import MeshSolve, usable
+from judo.interesso.switching.junctions import switches_of
+from judo.interesso.switching.switch_mesh import at_free_boundaries
 from judo.interesso.transcription.switch_points import moves_knots
 from judo.interface.solution import Solution
 from judo.interface.status import TerminationStatus

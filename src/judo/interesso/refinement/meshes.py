@@ -10,14 +10,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from judo.interesso.junctions import switches_of
+from judo.interesso.assessment.tolerance import Tolerance
 from judo.interesso.mesh import Mesh
-from judo.interesso.meshsolve import MeshSolve
 from judo.interesso.methods.base import Method
 from judo.interesso.refinement.context import Loop
 from judo.interesso.refinement.ph import Refinement
 from judo.interesso.refinement.state import Assessed
-from judo.interesso.switch_mesh import (
+from judo.interesso.solving.meshsolve import MeshSolve
+from judo.interesso.switching.junctions import switches_of
+from judo.interesso.switching.switch_mesh import (
     apart_from_controls,
     at_free_boundaries,
     freed,
@@ -26,7 +27,6 @@ from judo.interesso.switch_mesh import (
     placeable,
     refine_at_switches,
 )
-from judo.interesso.tolerance import Tolerance
 from judo.interesso.transcription.mapping import PhaseMap
 from judo.interesso.transcription.switch_points import moves_knots
 from judo.interface.problem import Problem
@@ -44,7 +44,7 @@ def next_meshes(
     pinning: bool = True,
 ) -> list[Mesh]:
     """The next mesh of every phase, with a boundary at each switch found
-    (:mod:`judo.interesso.switches`; only the bang-bang ones once the chattering remedy
+    (:mod:`judo.interesso.switching.switches`; only the bang-bang ones once the chattering remedy
     smooths the controls, which moves their junctions) and at each of the loop's ``points``
     (the times of ``x.at`` terms, by phase)."""
     problem, solution = loop.problem, solved.solution

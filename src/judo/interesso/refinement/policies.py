@@ -26,16 +26,16 @@ import math
 from collections.abc import Sequence
 from typing import Protocol, runtime_checkable
 
-from judo.interesso.accuracy import with_error, with_objective_change
-from judo.interesso.meshsolve import MeshSolve
-from judo.interesso.pins import pins_hold
+from judo.interesso.assessment.accuracy import with_error, with_objective_change
 from judo.interesso.refinement.check import Check, Hamiltonian
 from judo.interesso.refinement.context import Loop
 from judo.interesso.refinement.meshes import next_meshes
 from judo.interesso.refinement.rescue import Rescue
 from judo.interesso.refinement.state import Decision, Entry, LoopState
-from judo.interesso.smoothing import Smoothed, remedied
-from judo.interesso.starts import warm_started
+from judo.interesso.solving.meshsolve import MeshSolve
+from judo.interesso.switching.pins import pins_hold
+from judo.interesso.switching.smoothing import Smoothed, remedied
+from judo.interesso.transcription.starts import warm_started
 
 __all__ = ["NEXT", "SETTLE", "Met", "Policy", "Refine", "Stall", "Unpin", "stalled"]
 
@@ -259,7 +259,8 @@ def _tightening_failed(record: Sequence[Entry]) -> bool:
 
 class Refine:
     """The next solve on refined meshes (:func:`~judo.interesso.refinement.meshes.next_meshes`)
-    by the method the chattering remedy chooses (:func:`~judo.interesso.smoothing.remedied`).
+    by the method the chattering remedy chooses
+    (:func:`~judo.interesso.switching.smoothing.remedied`).
     An ALMOST solve that meets the tolerance is solved again from itself on the same mesh, for
     a point that satisfies the NLP solver's own tolerances.
 

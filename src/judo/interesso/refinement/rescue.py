@@ -5,9 +5,11 @@ quadrature does not see): another point family, IPOPT's adaptive barrier, a fine
 the free times started elsewhere inside their bounds, a coarser mesh first; the first that
 works, and is more accurate, starts the solve on the user's mesh and family again, always by
 the user's method. The refinement loop asks :class:`Rescue` after every solve: after a first
-solve that is not :func:`~judo.interesso.meshsolve.usable`, or is
-:func:`~judo.interesso.accuracy.spurious`, it rescues; after any solve whose phase ended on the
-floor of its duration (:func:`~judo.interesso.starts.duration_floor`), it solves again with the
+solve that is not :func:`~judo.interesso.solving.meshsolve.usable`, or is
+:func:`~judo.interesso.assessment.accuracy.spurious`, it rescues; after any solve whose phase ended
+on the
+floor of its duration (:func:`~judo.interesso.transcription.starts.duration_floor`), it solves
+again with the
 floor lowered, so that the floor never decides an answer.
 
 >>> from judo.interesso.refinement.rescue import NOT_RESCUED
@@ -23,15 +25,15 @@ import math
 from collections.abc import Sequence
 from typing import NamedTuple
 
-from judo.interesso.accuracy import spurious
-from judo.interesso.kinks import crossings
+from judo.interesso.assessment.accuracy import spurious
 from judo.interesso.mesh import Mesh
-from judo.interesso.meshsolve import Cost, MeshSolve
 from judo.interesso.points import Gauss, Points, RadauIIA
 from judo.interesso.refinement.context import Loop
 from judo.interesso.refinement.state import Decision, Entry, LoopState
-from judo.interesso.starts import DURATION_FLOOR, warm_started
-from judo.interesso.switch_mesh import freed, mesh_with_switches, phase_taus
+from judo.interesso.solving.meshsolve import Cost, MeshSolve
+from judo.interesso.switching.kinks import crossings
+from judo.interesso.switching.switch_mesh import freed, mesh_with_switches, phase_taus
+from judo.interesso.transcription.starts import DURATION_FLOOR, warm_started
 from judo.interface.expressions import Constant
 from judo.interface.guesses import linked_time_guesses, phase_time_guess
 from judo.interface.problem import Objective, ObjectiveSense, Problem
@@ -117,7 +119,8 @@ class Rescue:
 
 def floored(solved: MeshSolve, guessed: Sequence[float] = ()) -> list[int]:
     """The phases of a solve whose duration ended on its floor (see
-    :func:`~judo.interesso.starts.duration_floor`), which the user's problem does not have;
+    :func:`~judo.interesso.transcription.starts.duration_floor`), which the user's problem does not
+    have;
     with the user's ``guessed`` durations, only floors above :data:`LEAST_FLOOR` times them.
 
     >>> import numpy as np
@@ -271,7 +274,8 @@ def _attempts(state: LoopState, loop: Loop) -> list[_Attempt]:
 
 def _at_kinks(failed: MeshSolve, state: LoopState, loop: Loop) -> Decision | None:
     """A first solve that ran out of iterations where a kink's argument crosses zero inside
-    an interval (:mod:`judo.interesso.kinks`): IPOPT cycles as the nodes beside the kink change
+    an interval (:mod:`judo.interesso.switching.kinks`): IPOPT cycles as the nodes beside the kink
+    change
     branches. Solved again from its last iterate with a free boundary at each crossing, the
     argument held at zero there; the refinement goes on from that mesh (None: no crossing, or
     that solve failed too, and the other rescues are tried)."""

@@ -7,7 +7,7 @@ driver is the only one to move from one state to the next.
 >>> from judo.interesso.methods import Collocation
 >>> from judo.interesso.points import RadauIIA
 >>> from judo.interesso.refinement.state import LoopState
->>> from judo.interesso.tolerance import Tolerance
+>>> from judo.interesso.assessment.tolerance import Tolerance
 >>> state = LoopState((Mesh.uniform(4, 3),), Collocation(), RadauIIA, Tolerance(1e-6), None)
 >>> state.replace(pinning=False).pinning, state.pinning
 (False, True)
@@ -22,12 +22,12 @@ from typing import TYPE_CHECKING, Any, NamedTuple
 import numpy as np
 
 from judo.interesso.mesh import Mesh
-from judo.interesso.meshsolve import Cost, MeshSolve
+from judo.interesso.solving.meshsolve import Cost, MeshSolve
 
 if TYPE_CHECKING:
+    from judo.interesso.assessment.tolerance import Tolerance
     from judo.interesso.methods.base import Method
     from judo.interesso.points import Points
-    from judo.interesso.tolerance import Tolerance
     from judo.interface.problem import Problem
     from judo.interface.solution import RefinementStep
 

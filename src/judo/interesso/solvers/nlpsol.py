@@ -29,8 +29,8 @@ from typing import TYPE_CHECKING, Any
 import casadi
 import numpy as np
 
-from judo.interesso import progress
 from judo.interesso.solvers.base import NLPResult, NLPSolver
+from judo.interesso.solving import progress
 from judo.interface.errors import InvalidOption
 from judo.interface.status import ResultStatus, TerminationStatus
 

@@ -28,9 +28,9 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from scipy.optimize import Bounds, NonlinearConstraint, OptimizeResult, minimize
 
-from judo.interesso import progress
 from judo.interesso.solvers.base import NLPResult, NLPSolver
 from judo.interesso.solvers.functions import NLPFunctions, nlp_functions
+from judo.interesso.solving import progress
 from judo.interface.errors import InvalidOption
 from judo.interface.status import TerminationStatus
 

@@ -3,7 +3,7 @@ times of its ``x.at(...)`` terms, and the boundary conditions that are bounds of
 nodes.
 
 >>> from judo.interesso import Mesh
->>> from judo.interesso.grid import Grid
+>>> from judo.interesso.transcription.grid import Grid
 >>> from judo.interesso.transcription.ends import ends
 >>> import casadi
 >>> x0, xf, u0, uf, t0, tf = ends(Grid(Mesh.uniform(2, 2)), casadi.MX.sym("X", 1, 5),
@@ -17,7 +17,7 @@ from __future__ import annotations
 import casadi
 import numpy as np
 
-from judo.interesso.grid import Grid
+from judo.interesso.transcription.grid import Grid
 from judo.interface.errors import InvalidOption
 from judo.interface.expressions import Final, Initial, VariableRef
 from judo.interface.problem import Constraint, ConstraintKind, Problem
@@ -63,7 +63,7 @@ def values_at(
 
     >>> import casadi
     >>> from judo.interesso import Mesh
-    >>> from judo.interesso.grid import Grid
+    >>> from judo.interesso.transcription.grid import Grid
     >>> from judo.interesso.transcription.ends import values_at
     >>> grid = Grid(Mesh.uniform(2, 2))
     >>> x, u, t = values_at(grid, casadi.MX.sym("X", 1, 5), casadi.MX.sym("U", 1, 4),

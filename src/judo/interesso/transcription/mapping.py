@@ -20,9 +20,9 @@ from dataclasses import dataclass, field
 import casadi
 import numpy as np
 
-from judo.interesso.compile import PhaseFunctions
-from judo.interesso.grid import Grid
+from judo.interesso.compilation.compile import PhaseFunctions
 from judo.interesso.mesh import Mesh
+from judo.interesso.transcription.grid import Grid
 from judo.interesso.transcription.rows import ConstraintRows, RowBlock
 from judo.interface.problem import ObjectiveSense
 

@@ -1,6 +1,6 @@
 """The transcription's part in the switch point refinement: free boundaries, pins, guards.
 
-The refinement (:mod:`judo.interesso.switch_mesh`) marks boundaries of a mesh free, pins a
+The refinement (:mod:`judo.interesso.switching.switch_mesh`) marks boundaries of a mesh free, pins a
 control (or state) to its bound on intervals beside them, and guards state bounds between the
 nodes; these functions turn that into the NLP's expressions: each interval beside a free
 boundary has its nodes' times and its width ratio symbolic in the boundary, which scales the
@@ -8,7 +8,7 @@ defects' B and the quadrature weights (see ``Grid.defects``).
 
 >>> import casadi
 >>> from judo.interesso import Mesh
->>> from judo.interesso.grid import Grid
+>>> from judo.interesso.transcription.grid import Grid
 >>> from judo.interesso.transcription.switch_points import knot_nodes
 >>> grid = Grid(Mesh((0.0, 0.5, 1.0), (2, 2), free=(1,)))
 >>> tau, ratio = knot_nodes(grid, casadi.MX.sym("b"))
@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING, Any
 import casadi
 import numpy as np
 
-from judo.interesso.grid import Grid
+from judo.interesso.transcription.grid import Grid
 from judo.interesso.transcription.rows import Label
 
 if TYPE_CHECKING:
@@ -47,7 +47,7 @@ def moves_knots(method: Method, grid: Grid) -> bool:
     beside a boundary that does not move would hold a switch where it is not).
 
     >>> from judo.interesso import Lobatto, Mesh
-    >>> from judo.interesso.grid import Grid
+    >>> from judo.interesso.transcription.grid import Grid
     >>> from judo.interesso.methods import Collocation
     >>> from judo.interesso.transcription.switch_points import moves_knots
     >>> moves_knots(Collocation(), Grid(Mesh.uniform(2, 3))), moves_knots(
@@ -63,7 +63,7 @@ def node_pins(grid: Grid) -> list[tuple[int, slice, float]]:
     """The mesh's node pins (``Mesh.pins``) as (control row, collocation columns, value).
 
     >>> from judo.interesso import Mesh
-    >>> from judo.interesso.grid import Grid
+    >>> from judo.interesso.transcription.grid import Grid
     >>> from judo.interesso.transcription.switch_points import node_pins
     >>> node_pins(Grid(Mesh((0.0, 0.5, 1.0), (2, 2), pins=((1, 0, -1.0, "nodes"),))))
     [(0, slice(2, 4, None), -1.0)]
@@ -79,7 +79,7 @@ def state_node_pins(grid: Grid) -> list[tuple[int, slice, float]]:
     """The mesh's state pins (``Mesh.state_pins``) as (state row, state node columns, value).
 
     >>> from judo.interesso import Mesh
-    >>> from judo.interesso.grid import Grid
+    >>> from judo.interesso.transcription.grid import Grid
     >>> from judo.interesso.transcription.switch_points import state_node_pins
     >>> state_node_pins(Grid(Mesh((0.0, 0.5, 1.0), (2, 2), state_pins=((1, 0, 2.0),))))
     [(0, slice(2, 5, None), 2.0)]
@@ -94,7 +94,7 @@ def control_joins(grid: Grid, U: casadi.MX, names: list[str]) -> list[tuple[casa
 
     >>> import casadi
     >>> from judo.interesso import Mesh
-    >>> from judo.interesso.grid import Grid
+    >>> from judo.interesso.transcription.grid import Grid
     >>> from judo.interesso.transcription.switch_points import control_joins
     >>> grid = Grid(Mesh((0.0, 0.5, 1.0), (2, 2), pins=((1, 0, 1.0, "start"),)))
     >>> (expression, label), = control_joins(grid, casadi.MX.sym("U", 1, 4), ["u"])
@@ -128,7 +128,7 @@ def guard_rows(
     >>> import casadi
     >>> import numpy as np
     >>> from judo.interesso import Mesh
-    >>> from judo.interesso.grid import Grid
+    >>> from judo.interesso.transcription.grid import Grid
     >>> from judo.interface.problem import VariableData
     >>> from judo.interesso.transcription.switch_points import guard_rows
     >>> grid = Grid(Mesh((0.0, 0.5, 1.0), (2, 2), guards=(1,)))
@@ -164,7 +164,7 @@ def knot_nodes(grid: Grid, symbol: casadi.MX) -> tuple[casadi.MX, list[tuple[sli
 
     >>> import casadi
     >>> from judo.interesso import Mesh
-    >>> from judo.interesso.grid import Grid
+    >>> from judo.interesso.transcription.grid import Grid
     >>> from judo.interesso.transcription.switch_points import knot_nodes
     >>> tau, ratio = knot_nodes(Grid(Mesh((0.0, 0.5, 1.0), (2, 2), free=(1,))), casadi.MX(0.6))
     >>> casadi.evalf(tau).full().round(3).tolist()[0][:2], float(casadi.evalf(ratio[0][1]))

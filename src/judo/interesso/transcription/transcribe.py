@@ -8,7 +8,8 @@ independent of the mesh size.
 Each phase's decision variables are its state node values ``X`` (states x nodes), its control
 node values ``U``, and its initial and final times when they are free; then come the static
 variables. With scaling on, the NLP variables are these values divided by a scale per variable
-(its guess's size, or a bound near it: ``judo.interesso.starts.magnitude``), and the dynamics
+(its guess's size, or a bound near it: ``judo.interesso.transcription.starts.magnitude``), and the
+dynamics
 defects of each state are divided by its scale.
 """
 
@@ -17,29 +18,29 @@ from __future__ import annotations
 import casadi
 import numpy as np
 
-from judo.interesso.compile import (
+from judo.interesso.compilation.compile import (
     PhaseFunctions,
     collect_integrals,
     compile_boundary,
     compile_kinks,
     compile_phase,
 )
-from judo.interesso.grid import Grid
-from judo.interesso.kinks import kink_arguments
 from judo.interesso.mesh import Mesh
 from judo.interesso.methods.collocation import Collocation
 from judo.interesso.methods.discretisation import Discretisation, PhaseDynamics, PhaseLimits
 from judo.interesso.points import Points, Radau
-from judo.interesso.starts import (
+from judo.interesso.switching.kinks import kink_arguments
+from judo.interesso.transcription.ends import ends, state_end, values_at
+from judo.interesso.transcription.grid import Grid
+from judo.interesso.transcription.mapping import NLP, PhaseMap, Transcription, _Bounds
+from judo.interesso.transcription.rows import ConstraintRows, Label, RowBlock
+from judo.interesso.transcription.starts import (
     duration_floor,
     node_guess,
     phase_time_guess,
     time_scale,
     variable_scale,
 )
-from judo.interesso.transcription.ends import ends, state_end, values_at
-from judo.interesso.transcription.mapping import NLP, PhaseMap, Transcription, _Bounds
-from judo.interesso.transcription.rows import ConstraintRows, Label, RowBlock
 from judo.interesso.transcription.switch_points import (
     control_joins,
     guard_rows,
@@ -115,7 +116,7 @@ def transcribe(
         "objective_of_integrals", [*builder.variables, free], [with_integrals]
     )
     # The boundary Lagrangian's slopes in the integrals: the weights of the integrands in the
-    # Hamiltonian (judo.interesso.hamiltonian), with the boundary constraints' duals.
+    # Hamiltonian (judo.interesso.assessment.hamiltonian), with the boundary constraints' duals.
     constraints_of_integrals = boundary.function(*boundary_args, statics, free)[1]
     inverse.boundary_positions = list(boundary.constraints)
     inverse.integral_slopes = casadi.Function(
@@ -450,7 +451,8 @@ class _Builder:
     def _add_times(self, phase: int):  # noqa: ANN202
         """The phase's initial and final times: constants when fixed, else NLP variables.
 
-        A free end is kept :func:`~judo.interesso.starts.duration_floor` away from a fixed
+        A free end is kept :func:`~judo.interesso.transcription.starts.duration_floor` away from a
+        fixed
         other end by its bound (IPOPT never leaves its bounds, so the phase never ends before
         it starts); with both ends free, :meth:`_add_duration` constrains their difference.
         Returns, for each end, ``(expression, value or NLP index, free, scale)``, the guessed

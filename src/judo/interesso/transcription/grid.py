@@ -4,7 +4,7 @@ Everything here is on the normalised span tau in [0, 1] and pure numpy: it depen
 mesh and the point family only, not on the model.
 
 >>> from judo.interesso import Radau
->>> from judo.interesso.grid import Grid
+>>> from judo.interesso.transcription.grid import Grid
 >>> from judo.interesso.mesh import Mesh
 >>> from judo.interesso.points import Gauss, Lobatto
 >>> [Grid(Mesh.uniform(2, 3), family).state_count for family in (Radau, Lobatto, Gauss)]
@@ -49,7 +49,7 @@ class GaussRule(NamedTuple):
     ``weights`` integrate over tau in [0, 1]; ``interval`` gives each point's interval.
 
     >>> from judo.interesso import Mesh
-    >>> from judo.interesso.grid import Grid
+    >>> from judo.interesso.transcription.grid import Grid
     >>> rule = Grid(Mesh.uniform(2, 3)).gauss_rule(lambda n: n + 2)  # 5 points per interval
     >>> rule.tau.size, rule.state.shape, rule.interval.tolist()
     (10, (10, 7), [0, 0, 0, 0, 0, 1, 1, 1, 1, 1])
@@ -82,7 +82,7 @@ class Grid:
         family: the point family: ``Radau``, ``RadauIIA``, ``Lobatto`` or ``Gauss``.
 
     >>> from judo.interesso import Gauss, Mesh
-    >>> from judo.interesso.grid import Grid
+    >>> from judo.interesso.transcription.grid import Grid
     >>> Grid(Mesh.uniform(3, 2)).state_slices
     [(0, 3), (2, 5), (4, 7)]
     >>> Grid(Mesh.uniform(2, 2), Gauss).state_slices  # and a final node, 6
@@ -139,7 +139,7 @@ class Grid:
         """The number of state nodes.
 
         >>> from judo.interesso import Mesh
-        >>> from judo.interesso.grid import Grid
+        >>> from judo.interesso.transcription.grid import Grid
         >>> Grid(Mesh.uniform(2, 3)).state_count
         7
         """
@@ -150,7 +150,7 @@ class Grid:
         """The number of distinct collocation nodes, where controls and the dynamics live.
 
         >>> from judo.interesso import Lobatto, Mesh
-        >>> from judo.interesso.grid import Grid
+        >>> from judo.interesso.transcription.grid import Grid
         >>> mesh = Mesh.uniform(2, 3)
         >>> Grid(mesh).collocation_count, Grid(mesh, Lobatto).collocation_count  # 3 + 3 - 1
         (6, 5)
@@ -165,7 +165,7 @@ class Grid:
 
         >>> import numpy as np
         >>> from judo.interesso import Mesh
-        >>> from judo.interesso.grid import Grid
+        >>> from judo.interesso.transcription.grid import Grid
         >>> grid = Grid(Mesh.uniform(2, 3)); D = grid.differentiation
         >>> D.shape, bool(np.allclose(D @ grid.state_tau, 1.0))  # d/dtau of tau is 1
         ((6, 7), True)
@@ -189,7 +189,7 @@ class Grid:
         node minus the interval's polynomial extrapolated to its right end.
 
         >>> from judo.interesso import Gauss, Mesh
-        >>> from judo.interesso.grid import Grid
+        >>> from judo.interesso.transcription.grid import Grid
         >>> A, B = Grid(Mesh.uniform(2, 2), Gauss).defects
         >>> A.shape, B.shape  # 2 x 2 collocation rows and 2 continuity rows
         ((6, 7), (6, 4))
@@ -219,7 +219,7 @@ class Grid:
         """The normalised time of each row of :attr:`defects` (a continuity row: its end).
 
         >>> from judo.interesso import Gauss, Mesh
-        >>> from judo.interesso.grid import Grid
+        >>> from judo.interesso.transcription.grid import Grid
         >>> Grid(Mesh.uniform(1, 2), Gauss).defect_tau.round(3)
         array([0.211, 0.789, 1.   ])
         """
@@ -236,7 +236,7 @@ class Grid:
         """Quadrature weights at the collocation nodes for integrals over tau in [0, 1].
 
         >>> from judo.interesso import Mesh
-        >>> from judo.interesso.grid import Grid
+        >>> from judo.interesso.transcription.grid import Grid
         >>> grid = Grid(Mesh.uniform(2, 3))
         >>> round(float(grid.weights @ grid.collocation_tau**2), 12)  # the integral of tau^2
         0.333333333333
@@ -256,7 +256,7 @@ class Grid:
         extrapolated, where the end is not a node) at the ends of the first and last intervals.
 
         >>> from judo.interesso import Mesh
-        >>> from judo.interesso.grid import Grid
+        >>> from judo.interesso.transcription.grid import Grid
         >>> grid = Grid(Mesh.uniform(2, 3))
         >>> first, last = grid.control_end_rows()
         >>> float(first @ grid.collocation_tau), round(float(last @ grid.collocation_tau), 12)
@@ -275,7 +275,7 @@ class Grid:
         from its nodes (extrapolated where that end is not a node).
 
         >>> from judo.interesso import Mesh
-        >>> from judo.interesso.grid import Grid
+        >>> from judo.interesso.transcription.grid import Grid
         >>> grid = Grid(Mesh.uniform(2, 3))
         >>> round(float(grid.control_row(1, 0) @ grid.collocation_tau), 12)
         0.5
@@ -289,7 +289,7 @@ class Grid:
     def assessment(self, extra: int = 3) -> GaussRule:
         """Gauss points finer than the collocation: ``2 n + extra`` in an interval of degree n.
 
-        >>> from judo.interesso.grid import Grid
+        >>> from judo.interesso.transcription.grid import Grid
         >>> from judo.interesso.mesh import Mesh
         >>> rule = Grid(Mesh.uniform(2, 3)).assessment()
         >>> rule.tau.size, float(round(rule.weights.sum(), 12))
@@ -300,7 +300,7 @@ class Grid:
     def gauss_rule(self, points: Callable[[int], int]) -> GaussRule:
         """``points(n)`` Gauss points in each interval of degree n, and the matrices there.
 
-        >>> from judo.interesso.grid import Grid
+        >>> from judo.interesso.transcription.grid import Grid
         >>> from judo.interesso.mesh import Mesh
         >>> Grid(Mesh.uniform(2, 3)).gauss_rule(lambda n: n + 2).tau.size
         10
@@ -347,7 +347,7 @@ def _reference_rule(family: type[Points], degree: int, count: int) -> tuple[np.n
     """``count`` Gauss nodes and weights on [-1, 1], and at them the state interpolation,
     its d/dx and the control interpolation of one interval of ``family(degree)``.
 
-    >>> from judo.interesso.grid import _reference_rule
+    >>> from judo.interesso.transcription.grid import _reference_rule
     >>> from judo.interesso.points import Radau
     >>> [array.shape for array in _reference_rule(Radau, 3, 5)]
     [(5,), (5,), (5, 4), (5, 4), (5, 3)]
@@ -376,7 +376,7 @@ def _stack(blocks: list[tuple[np.ndarray, int, int]], rows: int, cols: int) -> s
     40 x Radau(3) had 12156 nonzeros instead of 6434, and IPOPT's factorisations were slower).
 
     >>> import numpy as np
-    >>> from judo.interesso.grid import _stack
+    >>> from judo.interesso.transcription.grid import _stack
     >>> _stack([(np.eye(2), 0, 0)], 2, 2).nnz
     2
     """

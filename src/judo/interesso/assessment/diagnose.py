@@ -6,7 +6,7 @@ Both read the NLP through the names of its rows and variables
 dynamic equation and the time of its node.
 
 >>> import numpy as np
->>> from judo.interesso.diagnose import non_finite
+>>> from judo.interesso.assessment.diagnose import non_finite
 >>> from judo.interface.sets import EqualTo
 >>> from judo.interface.problem import Problem
 >>> from judo.interesso.mesh import Mesh

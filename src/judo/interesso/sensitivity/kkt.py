@@ -35,7 +35,7 @@ no solution (no curvature in a free variable, contradictory constraints) is an
 
 >>> import casadi
 >>> import numpy as np
->>> from judo.interesso.kkt import KKT, Point
+>>> from judo.interesso.sensitivity.kkt import KKT, Point
 >>> z = casadi.MX.sym("z", 2)  # min (z0 - 2 z1)^2 with z1 a parameter at 0.5: z0* = 2 z1
 >>> hess = casadi.Function("h", [z], [casadi.hessian((z[0] - 2 * z[1]) ** 2, z)[0]])
 >>> point = Point(np.array([1.0, 0.5]), np.zeros(0), np.zeros(2), np.array([-9.0, 0.5]),
@@ -90,7 +90,7 @@ class Point:
     solve of the same NLP with new parameter values changes the NLP's bounds in place).
 
     >>> import numpy as np
-    >>> from judo.interesso.kkt import Point
+    >>> from judo.interesso.sensitivity.kkt import Point
     >>> Point(*[np.zeros(1)] * 8).z.size
     1
     """
@@ -112,7 +112,7 @@ class Sides:
     multiplier's sign) and ``slack`` (the distance to that side).
 
     >>> import numpy as np
-    >>> from judo.interesso.kkt import classify
+    >>> from judo.interesso.sensitivity.kkt import classify
     >>> sides = classify(np.array([1.0, 0.5, 0.0, 1e-5]), np.zeros(4), np.ones(4),
     ...                  np.array([0.3, 1e-9, -2.0, -1e-7]), scale=2.0)
     >>> sides.held.tolist(), sides.weak.tolist()

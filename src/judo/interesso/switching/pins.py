@@ -7,7 +7,7 @@ multiplier of the wrong sign), the switch is not a jump between bounds, and the 
 solves again without its pins.
 
 >>> from judo.interesso.mesh import Mesh
->>> from judo.interesso.pins import pins_hold
+>>> from judo.interesso.switching.pins import pins_hold
 >>> pins_hold(None, None, [Mesh.uniform(2, 3)])  # no pins: nothing to check
 True
 """
@@ -18,8 +18,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from judo.interesso.kinks import ZERO, argument_values, kink_arguments
 from judo.interesso.mesh import Mesh
+from judo.interesso.switching.kinks import ZERO, argument_values, kink_arguments
 
 __all__ = ["WRONG_SIGN", "pins_hold"]
 
@@ -48,7 +48,7 @@ def pins_hold(problem, solved, meshes: Sequence[Mesh]) -> bool:  # noqa: ANN001
     the bound's, as on min_fuel_double_integrator's ``up + um <= 1``).
 
     >>> from judo.interesso.mesh import Mesh
-    >>> from judo.interesso.pins import pins_hold
+    >>> from judo.interesso.switching.pins import pins_hold
     >>> pins_hold(None, None, [Mesh.uniform(2, 3)])  # no pins: nothing to check
     True
     """

@@ -31,7 +31,7 @@ error are measured on the same points, each per interval, named in the summary a
   ``max(1, |bound|)``.
 
 >>> import numpy as np
->>> from judo.interesso.accuracy import assess_phase
+>>> from judo.interesso.assessment.accuracy import assess_phase
 >>> from judo.interface.sets import EqualTo
 >>> from judo.interface.problem import Problem
 >>> from judo.interesso.mesh import Mesh
@@ -54,7 +54,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from judo.interesso.grid import GaussRule
+from judo.interesso.transcription.grid import GaussRule
 from judo.interesso.transcription.transcribe import PhaseMap
 from judo.interface.problem import Problem
 from judo.interface.solution import Accuracy, Solution
@@ -76,7 +76,7 @@ class PhaseAccuracy:
     other measured quantity (an integral, a control's bounds, a path constraint).
 
     >>> import numpy as np
-    >>> from judo.interesso.accuracy import PhaseAccuracy
+    >>> from judo.interesso.assessment.accuracy import PhaseAccuracy
     >>> accuracy = PhaseAccuracy("t", ("x",), np.array([0.0, 1.0, 2.0]), np.array([[1e-9], [3e-7]]))
     >>> accuracy.max_error, accuracy.worst()
     (3e-07, ('x', 1, (1.0, 2.0)))
@@ -376,7 +376,7 @@ def with_error(accuracy: Accuracy, kind: str, value: float, where: str) -> Accur
     """``accuracy`` with one more measured error of ``kind``, counted in its largest error
     (``where`` names it as the worst where it is the largest).
 
-    >>> from judo.interesso.accuracy import with_error
+    >>> from judo.interesso.assessment.accuracy import with_error
     >>> from judo.interface.solution import Accuracy
     >>> more = with_error(Accuracy(1e-8, 1e-6), "check", 3e-6, "the check")
     >>> more.max_error, more.errors, more.worst, more.met
@@ -408,7 +408,7 @@ def with_objective_change(solution: Solution, previous: float | None) -> Accurac
 def advice(accuracy: Accuracy) -> str:
     """What to do about the errors that are over the tolerance.
 
-    >>> from judo.interesso.accuracy import advice
+    >>> from judo.interesso.assessment.accuracy import advice
     >>> from judo.interface.solution import Accuracy
     >>> advice(Accuracy(1e-3, 1e-6, errors={"path": 1e-3})).startswith("a path constraint")
     True
@@ -434,7 +434,7 @@ def spurious(phases: list[PhaseAccuracy]) -> bool:
     signature of controls that oscillate between the nodes to game the NLP's quadrature.
 
     >>> import numpy as np
-    >>> from judo.interesso.accuracy import PhaseAccuracy, spurious
+    >>> from judo.interesso.assessment.accuracy import PhaseAccuracy, spurious
     >>> chain = PhaseAccuracy("t", ("x",), np.array([0.0, 1.0]), np.array([[1e-15]]),
     ...                       others=("integral(u)",), other_errors=np.array([[5.4]]),
     ...                       kinds=("integral",))

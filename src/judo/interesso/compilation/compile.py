@@ -5,7 +5,7 @@ node values ``(x, u, t, p)``, which the transcription maps over all nodes; the o
 boundary constraints become one ``Function`` of the phases' boundary values, the static
 variables and the integrals. Named expressions are compiled once and shared.
 
->>> from judo.interesso.compile import to_casadi
+>>> from judo.interesso.compilation.compile import to_casadi
 >>> import casadi
 >>> from judo.interface.expressions import VariableRef
 >>> from judo.interface.functions import sin
@@ -115,7 +115,7 @@ def to_casadi(
         boundary: compiles ``initial``/``final``/``integral`` nodes (boundary functions only).
 
     >>> import casadi
-    >>> from judo.interesso.compile import to_casadi
+    >>> from judo.interesso.compilation.compile import to_casadi
     >>> from judo.interface import VariableRef
     >>> x = VariableRef(0, "x", phase=0); s = casadi.SX.sym("s")
     >>> print(to_casadi(x * x + 1, {id(x): s}.get, {}))
@@ -146,7 +146,7 @@ def casadi_handlers() -> dict[type, Handler]:
     """The node types the CasADi compiler handles (leaves and boundary operators through
     :func:`to_casadi`'s context), for the test that every node type has a handler.
 
-    >>> from judo.interesso.compile import casadi_handlers
+    >>> from judo.interesso.compilation.compile import casadi_handlers
     >>> from judo.interface import Expression
     >>> from judo.interface.fold import handler_for, node_types
     >>> handlers = casadi_handlers()
@@ -224,7 +224,7 @@ class PhaseFunctions:
     ``problem.states(phase)``, the path constraint functions in the order of ``path``, and the
     integrands of the problem's integrals over this phase in the order of ``integrals``.
 
-    >>> from judo.interesso.compile import compile_phase
+    >>> from judo.interesso.compilation.compile import compile_phase
     >>> from judo.interface import Problem
     >>> problem = Problem(); _ = problem.add_phase("t"); x = problem.add_variable("x", phase=0)
     >>> problem.add_dynamics(x, -x); functions = compile_phase(problem, 0, [])
@@ -251,7 +251,7 @@ def compile_phase(problem: Problem, phase: int, integrals: list[Integral]) -> Ph
     A refinement transcribes the same problem on every mesh; the functions compiled from the
     same expressions are kept and given again (see :data:`_PHASES`).
 
-    >>> from judo.interesso.compile import compile_phase
+    >>> from judo.interesso.compilation.compile import compile_phase
     >>> from judo.interface import Problem
     >>> problem = Problem(); _ = problem.add_phase("t"); x = problem.add_variable("x", phase=0)
     >>> problem.add_dynamics(x, -x); functions = compile_phase(problem, 0, [])
@@ -321,10 +321,10 @@ def _phase_function(
 
 
 def compile_kinks(problem: Problem, phase: int, arguments: list[Expression]) -> casadi.Function:
-    """The kink arguments of a phase (:func:`judo.interesso.kinks.kink_arguments`) as one
+    """The kink arguments of a phase (:func:`judo.interesso.switching.kinks.kink_arguments`) as one
     CasADi function of ``(x, t, p)``, the arguments in their order.
 
-    >>> from judo.interesso.compile import compile_kinks
+    >>> from judo.interesso.compilation.compile import compile_kinks
     >>> from judo.interface import Problem
     >>> problem = Problem(); _ = problem.add_phase("t"); x = problem.add_variable("x", phase=0)
     >>> problem.add_dynamics(x, -x)  # x is a state
@@ -364,7 +364,7 @@ def function_name(prefix: str, name: str, index: int) -> str:
     name may be any string (``"stage 1"``, ``"τ"``, ``"t__1"``), so a name CasADi would refuse
     is replaced by the object's index. Messages and summaries keep the user's name.
 
-    >>> from judo.interesso.compile import function_name
+    >>> from judo.interesso.compilation.compile import function_name
     >>> function_name("phase", "burn", 0), function_name("phase", "stage 1", 1)
     ('phase_burn', 'phase_1')
     """
@@ -384,7 +384,7 @@ class BoundaryFunctions:
     integrals ``I`` (in the order of ``integrals``); its outputs the objective and the
     boundary constraint functions (in the order of ``constraints``).
 
-    >>> from judo.interesso.compile import compile_boundary
+    >>> from judo.interesso.compilation.compile import compile_boundary
     >>> from judo.interface import Problem
     >>> problem = Problem(); _ = problem.add_phase("t"); _ = problem.add_variable("x", phase=0)
     >>> compile_boundary(problem, []).function.name_in()
@@ -400,7 +400,7 @@ class BoundaryFunctions:
 def collect_integrals(problem: Problem) -> list[Integral]:
     """Every distinct ``integral(...)`` node of the objective and the boundary constraints.
 
-    >>> from judo.interesso.compile import collect_integrals
+    >>> from judo.interesso.compilation.compile import collect_integrals
     >>> from judo.interface import Integral, Problem
     >>> from judo.interface.problem import Objective, ObjectiveSense
     >>> problem = Problem(); _ = problem.add_phase("t"); x = problem.add_variable("x", phase=0)
@@ -423,7 +423,7 @@ def at_points(problem: Problem) -> dict[int, tuple[float, ...]]:
     """The times of the ``x.at(...)`` terms of the objective and the boundary constraints, by
     phase: sorted fractions of each phase's span (:func:`~judo.interface.at_fraction`).
 
-    >>> from judo.interesso.compile import at_points
+    >>> from judo.interesso.compilation.compile import at_points
     >>> from judo.interface import At, Constant, Problem
     >>> from judo.interface.problem import Objective, ObjectiveSense
     >>> from judo.interface.sets import EqualTo
@@ -461,7 +461,7 @@ def _at_fractions(problem: Problem) -> dict[int, tuple[int, float]]:
 def compile_boundary(problem: Problem, integrals: list[Integral]) -> BoundaryFunctions:
     """Compile the objective and the boundary constraints.
 
-    >>> from judo.interesso.compile import collect_integrals, compile_boundary
+    >>> from judo.interesso.compilation.compile import collect_integrals, compile_boundary
     >>> from judo.interface import Final, Integral, Problem
     >>> from judo.interface.problem import Objective, ObjectiveSense
     >>> problem = Problem(); _ = problem.add_phase("t"); x = problem.add_variable("x", phase=0)

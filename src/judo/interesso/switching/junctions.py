@@ -1,6 +1,6 @@
-"""The switches of a whole solved problem: its controls' (:mod:`judo.interesso.switches`),
+"""The switches of a whole solved problem: its controls' (:mod:`judo.interesso.switching.switches`),
 the junctions of its path constraints, the arcs of its states on their bounds, and the
-crossings of its kinks (:mod:`judo.interesso.kinks`).
+crossings of its kinks (:mod:`judo.interesso.switching.kinks`).
 
 A path constraint's junction is where it becomes active or inactive (the controls kink there,
 as on a mixed constraint's boundary arc), found from the constraint's own values at the nodes;
@@ -8,7 +8,7 @@ a state's arc on a bound is reported by its first and last node on it.
 
 >>> from judo.interesso import Optimizer
 >>> from judo.problems import problem
->>> from judo.interesso.junctions import switches_of
+>>> from judo.interesso.switching.junctions import switches_of
 >>> dop = problem("min_fuel_double_integrator").build(Optimizer(tolerance=None))
 >>> dop.optimize()
 >>> sorted({str(switch.kind) for switch in switches_of(dop.problem, dop.solution)})
@@ -22,8 +22,8 @@ import math
 
 import numpy as np
 
-from judo.interesso.kinks import crossings
-from judo.interesso.switches import find_switches
+from judo.interesso.switching.kinks import crossings
+from judo.interesso.switching.switches import find_switches
 from judo.interface.evaluate import evaluate
 from judo.interface.expressions import VariableRef, walk
 from judo.interface.problem import ConstraintKind
@@ -46,7 +46,7 @@ def switches_of(problem, solution) -> list[Switch]:  # noqa: ANN001
     >>> from judo.problems import problem
     >>> dop = problem("double_integrator_irrational_switch").build(Optimizer(tolerance=None))
     >>> dop.optimize()
-    >>> from judo.interesso.junctions import switches_of
+    >>> from judo.interesso.switching.junctions import switches_of
     >>> switches = switches_of(dop.problem, dop.solution)
     >>> [(str(s.kind), str(s.source), round(s.time, 2)) for s in switches]
     [('bang-bang', 'u', 0.22)]
@@ -182,7 +182,7 @@ def on_bound(values: np.ndarray, bound: float, scale: float) -> np.ndarray:
     """Which of a state's node values are on ``bound`` (within ``ON_BOUND`` of ``scale``).
 
     >>> import numpy as np
-    >>> from judo.interesso.junctions import on_bound
+    >>> from judo.interesso.switching.junctions import on_bound
     >>> on_bound(np.array([1.0, 1.0 - 1e-9, 0.9]), 1.0, 2.0).tolist()
     [True, True, False]
     """

@@ -1,7 +1,7 @@
 """Starting points and scales of the NLP, from the user's guesses, bounds and boundary values.
 
 >>> import numpy as np
->>> from judo.interesso.starts import node_guess, variable_scale
+>>> from judo.interesso.transcription.starts import node_guess, variable_scale
 >>> from judo.interface.problem import VariableData
 >>> x = VariableData(0, "x", phase=0, lower=0.0, upper=2.0, start=lambda t: 2 * t)
 >>> times = np.array([0.0, 0.5, 1.0])
@@ -51,7 +51,7 @@ def node_guess(
     zero; in every case moved into the bounds.
 
     >>> import numpy as np
-    >>> from judo.interesso.starts import node_guess
+    >>> from judo.interesso.transcription.starts import node_guess
     >>> from judo.interface import VariableData
     >>> x = VariableData(0, "x", phase=0)  # no guess; fixed at 1 initially and 3 finally
     >>> lower, upper = np.array([1.0, -np.inf, 3.0]), np.array([1.0, np.inf, 3.0])
@@ -95,7 +95,7 @@ def magnitude(guess: float, bounds: tuple[float, float], floor: float = 0.0) -> 
     bound's size where that bound is within :data:`NEAR` times the guess; the bounds alone
     where the guess is zero (no guess); never below ``floor``; 1 where nothing says more.
 
-    >>> from judo.interesso.starts import magnitude
+    >>> from judo.interesso.transcription.starts import magnitude
     >>> magnitude(5.0, (0.1, 12.0)), magnitude(5.0, (0.1, 1e6)), magnitude(0.0, (-1e3, 1e3))
     (12.0, 5.0, 1000.0)
     """
@@ -121,7 +121,7 @@ def variable_scale(
     the bound is near it (see :func:`magnitude`) or there is no guess.
 
     >>> import numpy as np
-    >>> from judo.interesso.starts import variable_scale
+    >>> from judo.interesso.transcription.starts import variable_scale
     >>> from judo.interface import VariableData
     >>> variable_scale(VariableData(0, "h", phase=0, lower=0.0, start=2.6e5), np.zeros(2), (0, 1))
     260000.0
@@ -140,7 +140,7 @@ def time_scale(guess: float, bounds: tuple[float, float], span: tuple[float, flo
     """The scale of a free phase time: its guess's size, at least the guessed duration (a
     time near 0 still moves on the phase's time scale), from a bound only where it is near.
 
-    >>> from judo.interesso.starts import time_scale
+    >>> from judo.interesso.transcription.starts import time_scale
     >>> time_scale(5.0, (0.1, 12.0), (0.0, 5.0)), time_scale(5.0, (0.1, 1e6), (0.0, 5.0))
     (12.0, 5.0)
     >>> time_scale(0.0, (-1.0, 1.0), (0.0, 20.0))  # a free start of a 20 s phase
@@ -169,7 +169,7 @@ def duration_floor(
     longest the bounds allow if that is shorter, or if the guess has no length); 0 where the
     bounds keep the phase at least that long already, or where nothing gives a length.
 
-    >>> from judo.interesso.starts import duration_floor
+    >>> from judo.interesso.transcription.starts import duration_floor
     >>> inf = float("inf")
     >>> duration_floor((0.0, 3.0), (0.0, 0.0), (-inf, 15.0))  # final(t) <= 15, guessed 3
     0.003

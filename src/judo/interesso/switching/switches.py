@@ -24,8 +24,8 @@ time is estimated in the interval(s) that hold the transition:
   same integral match with the continued arc in place of ``u_b``.
 
 >>> from judo.interesso.mesh import Mesh
->>> from judo.interesso.switch_mesh import mesh_with_switches
->>> from judo.interesso.switches import find_switches
+>>> from judo.interesso.switching.switch_mesh import mesh_with_switches
+>>> from judo.interesso.switching.switches import find_switches
 >>> import numpy as np
 >>> edges = np.array([0.0, 1.0, 2.0, 3.0])
 >>> supports = [np.array([0.0, 0.5, 1.0]), np.array([1.0, 1.5, 2.0]), np.array([2.0, 2.5, 3.0])]
@@ -116,7 +116,7 @@ def find_switches(
     this looks for.
 
     >>> import numpy as np
-    >>> from judo.interesso.switches import find_switches
+    >>> from judo.interesso.switching.switches import find_switches
     >>> edges = np.array([0.0, 1.0, 2.0])
     >>> supports = [np.array([0.2, 0.8]), np.array([1.2, 1.8])]
     >>> from judo.interface.solution import VariableSource
@@ -181,7 +181,7 @@ def _leaving_bounds(kinds: list[int], onto_arcs_only: bool = False) -> list[tupl
     most two mixed intervals, interval j is at the other bound or between (between only, with
     ``onto_arcs_only``).
 
-    >>> from judo.interesso.switches import MIXED, _leaving_bounds
+    >>> from judo.interesso.switching.switches import MIXED, _leaving_bounds
     >>> _leaving_bounds([1, 1, MIXED, -1, -1, 0])
     [(1, 3), (4, 5)]
     """
@@ -374,7 +374,7 @@ def total_variation(values: np.ndarray) -> float:
     """The total variation of a sequence of node values.
 
     >>> import numpy as np
-    >>> from judo.interesso.switches import total_variation
+    >>> from judo.interesso.switching.switches import total_variation
     >>> total_variation(np.array([0.0, 1.0, 0.0]))
     2.0
     """
@@ -388,7 +388,7 @@ def chattering(values: np.ndarray, lower: float, upper: float, changes: int = 3)
     once or twice in an interval).
 
     >>> import numpy as np
-    >>> from judo.interesso.switches import chattering
+    >>> from judo.interesso.switching.switches import chattering
     >>> chattering(np.array([0.0, 0.1, -0.1, 0.1, -0.1, 0.0]), -1.0, 1.0)
     True
     >>> chattering(np.linspace(-0.5, 0.5, 6), -1.0, 1.0)

@@ -3,16 +3,16 @@
 
 The re-simulation integrates ``x' = f(t, x, u)`` under the solved controls with SciPy's
 ``solve_ivp``, which calls the right-hand side thousands of times with small arrays. The
-dynamics are compiled with the transcription's own compiler (:func:`~judo.interesso.compile.
-to_casadi`), the solution's static variables and boundary values (``initial``, ``final``,
-``at``) fixed as numbers, and called through CasADi's function buffers (measured on a
-function of six states and two controls, on a loaded machine: 1.8 microseconds a call,
-against 68 through ``Function.__call__`` with numpy arrays).
+dynamics are compiled with the transcription's own compiler
+(:func:`~judo.interesso.compilation.compile.to_casadi`), the solution's static variables and
+boundary values (``initial``, ``final``, ``at``) fixed as numbers, and called through
+CasADi's function buffers (measured on a function of six states and two controls, on a loaded
+machine: 1.8 microseconds a call, against 68 through ``Function.__call__`` with numpy arrays).
 
 >>> import numpy as np
 >>> from judo import DynModel, derivative, final, initial
 >>> from judo.interface.testing import MockOptimizer
->>> from judo.interesso.resimulation import phase_dynamics
+>>> from judo.interesso.compilation.resimulation import phase_dynamics
 >>> model = DynModel(MockOptimizer); t = model.phase("t")
 >>> _ = model.constraint(initial(t) == 0); _ = model.constraint(final(t) == 1)
 >>> x = model.variable("x", defined_on=t, start=1.0); _ = model.constraint(derivative(x) == -x)
@@ -29,7 +29,7 @@ import math
 import casadi
 import numpy as np
 
-from judo.interesso.compile import function_name, to_casadi
+from judo.interesso.compilation.compile import function_name, to_casadi
 from judo.interface.errors import UnsupportedError
 from judo.interface.evaluate import evaluate
 from judo.interface.expressions import (
@@ -80,7 +80,7 @@ class PhaseDynamics:
     come back as values, never as exceptions.
 
     >>> import casadi, numpy as np
-    >>> from judo.interesso.resimulation import PhaseDynamics
+    >>> from judo.interesso.compilation.resimulation import PhaseDynamics
     >>> t, x, u = casadi.SX.sym("t"), casadi.SX.sym("x", 1), casadi.SX.sym("u", 1)
     >>> f = PhaseDynamics(casadi.Function("f", [t, x, u], [u - x]))
     >>> f.mapped(np.zeros(2), np.array([[1.0, 2.0]]), np.array([[0.0, 1.0]])).tolist()
@@ -122,7 +122,7 @@ class Deviation:
     ``e``. The Jacobian in ``e`` is exact (CasADi's), for the implicit methods.
 
     >>> import casadi, numpy as np
-    >>> from judo.interesso.resimulation import PhaseDynamics
+    >>> from judo.interesso.compilation.resimulation import PhaseDynamics
     >>> t, x, u = casadi.SX.sym("t"), casadi.SX.sym("x", 1), casadi.SX.sym("u", 0)
     >>> deviation = PhaseDynamics(casadi.Function("f", [t, x, u], [-x])).deviation(1, 1)
     >>> # p = 1 - tau (the series 0.5 - 0.5 T_1), p' = -1, on [0, 2]: e' = 2 (-(p + e)) + 1
@@ -245,7 +245,7 @@ def phase_dynamics(problem: Problem, solution: Solution, phase: int) -> PhaseDyn
     >>> import numpy as np
     >>> from judo import DynModel, derivative, final, initial
     >>> from judo.interface.testing import MockOptimizer
-    >>> from judo.interesso.resimulation import phase_dynamics
+    >>> from judo.interesso.compilation.resimulation import phase_dynamics
     >>> model = DynModel(MockOptimizer); t = model.phase("t")
     >>> _ = model.constraint(initial(t) == 0); _ = model.constraint(final(t) == 2)
     >>> p = model.variable("p", start=3.0); x = model.variable("x", defined_on=t, start=1.0)

@@ -8,7 +8,7 @@ each solve such a control's node values are unwrapped along the phase (consecuti
 than pi apart), which changes no value of the model at the nodes.
 
 >>> import numpy as np
->>> from judo.interesso.periodic import periodic_controls, unwrap
+>>> from judo.interesso.transcription.periodic import periodic_controls, unwrap
 >>> from judo.interface.problem import Problem
 >>> from judo.interface.expressions import Unary
 >>> problem = Problem(); _ = problem.add_phase("t")
@@ -34,7 +34,7 @@ from judo.interface.expressions import Binary, Expression, NamedRef, Unary, Vari
 from judo.interface.problem import Problem
 
 if TYPE_CHECKING:
-    from judo.interesso.nlp import NLPResult
+    from judo.interesso.solvers.nlp import NLPResult
     from judo.interesso.transcription.mapping import Transcription
 
 __all__ = ["periodic_controls", "unwrap", "unwrap_angles"]

@@ -5,7 +5,7 @@
 the refinement (which intervals to refine), the NLP solver's own tolerance, and the residual
 methods' bounds and slacks.
 
->>> from judo.interesso.tolerance import Tolerance
+>>> from judo.interesso.assessment.tolerance import Tolerance
 >>> tolerance = Tolerance(1e-6)
 >>> tolerance.refines, tolerance.residual_bound, tolerance.nlp_tol()
 (True, 1e-12, 1e-08)
@@ -36,11 +36,11 @@ class Tolerance:
 
     Attributes:
         value: the tolerance every assessed error must meet (see
-            :mod:`judo.interesso.accuracy`), or None.
+            :mod:`judo.interesso.assessment.accuracy`), or None.
         tightened: how many times the NLP tolerance was tightened by 100 after a stalled
             refinement (see :meth:`tighter`).
 
-    >>> from judo.interesso.tolerance import Tolerance
+    >>> from judo.interesso.assessment.tolerance import Tolerance
     >>> Tolerance(1e-4).objective_slack(2.0), Tolerance(1e-4).residual_bound
     (0.0002, 1e-08)
     """
@@ -67,7 +67,7 @@ class Tolerance:
         """The least bound the alternating method relaxes ``E_ki`` to (tolerance^2, or a tiny
         positive number on a fixed mesh).
 
-        >>> from judo.interesso.tolerance import Tolerance
+        >>> from judo.interesso.assessment.tolerance import Tolerance
         >>> Tolerance(None).residual_floor
         1e-30
         """
@@ -77,7 +77,7 @@ class Tolerance:
         """How far the alternating method's residual step may raise the objective it starts
         from: the tolerance relative to ``max(1, |objective|)``.
 
-        >>> from judo.interesso.tolerance import Tolerance
+        >>> from judo.interesso.assessment.tolerance import Tolerance
         >>> Tolerance(1e-4).objective_slack(500.0)
         0.05
         """
@@ -89,7 +89,7 @@ class Tolerance:
         tightening, at least 1e-13 (None: IPOPT's own default, for one solve). The assessed
         residual cannot fall below what the NLP solver leaves in the defects.
 
-        >>> from judo.interesso.tolerance import Tolerance
+        >>> from judo.interesso.assessment.tolerance import Tolerance
         >>> Tolerance(1e-7).nlp_tol(), Tolerance(1e-6, tightened=1).nlp_tol()
         (1e-09, 1e-10)
         """
@@ -101,7 +101,7 @@ class Tolerance:
     def tighter(self) -> Tolerance | None:
         """The same tolerance with the NLP's tightened by 100, or None once it is at 1e-12.
 
-        >>> from judo.interesso.tolerance import Tolerance
+        >>> from judo.interesso.assessment.tolerance import Tolerance
         >>> Tolerance(1e-6).tighter().nlp_tol()
         1e-10
         """

@@ -8,15 +8,16 @@ interval: the collocation equations at the nodes either side see different branc
 IPOPT cycles as the nodes near the kink change sides (measured on
 ``derivative(x) == u - 2 * fmax(x, 0)``: ITERATION_LIMIT on every mesh). The refinement puts a
 free boundary at each crossing, with the argument held at zero there (``Mesh.kink_pins``), as
-it does for the switches of controls (:mod:`judo.interesso.switch_mesh`): each interval then
+it does for the switches of controls (:mod:`judo.interesso.switching.switch_mesh`): each interval
+then
 holds one branch, and the NLP is smooth.
 
 An argument that involves a control is not a kink of the states: the control's own switches
-are found by :mod:`judo.interesso.switches`.
+are found by :mod:`judo.interesso.switching.switches`.
 
 >>> from judo import DynModel, derivative, fmax
 >>> from judo.interesso import Optimizer
->>> from judo.interesso.kinks import kink_arguments
+>>> from judo.interesso.switching.kinks import kink_arguments
 >>> dop = DynModel(Optimizer)
 >>> t = dop.phase("t")
 >>> x = dop.variable("x", defined_on=t); u = dop.variable("u", defined_on=t)
@@ -48,7 +49,7 @@ class KinkArgument:
     """The argument of a kink of a phase's functions, zero at the kink, and the kinked
     function's text (for messages).
 
-    >>> from judo.interesso.kinks import KinkArgument
+    >>> from judo.interesso.switching.kinks import KinkArgument
     >>> from judo.interface.expressions import VariableRef
     >>> KinkArgument(VariableRef(0, "x", phase=0), "abs(x)").function
     'abs(x)'
@@ -66,7 +67,7 @@ def kink_arguments(problem: Problem, phase: int) -> list[KinkArgument]:
 
     >>> from judo import DynModel, derivative, if_else
     >>> from judo.interesso import Optimizer
-    >>> from judo.interesso.kinks import kink_arguments
+    >>> from judo.interesso.switching.kinks import kink_arguments
     >>> dop = DynModel(Optimizer)
     >>> t = dop.phase("t")
     >>> x = dop.variable("x", defined_on=t); u = dop.variable("u", defined_on=t)
@@ -93,7 +94,7 @@ def kink_arguments(problem: Problem, phase: int) -> list[KinkArgument]:
 
 def _sources(problem: Problem, phase: int) -> Iterator[Expression]:
     """The phase's dynamic equations' right-hand sides, path constraints and integrands."""
-    from judo.interesso.compile import collect_integrals  # compile imports CasADi
+    from judo.interesso.compilation.compile import collect_integrals  # compile imports CasADi
 
     for index in problem.states(phase):
         yield problem.dynamics[index].rhs
@@ -135,7 +136,7 @@ def crossings(problem: Problem, solution) -> list[Switch]:  # noqa: ANN001
     root of the argument on the solution's polynomials. An argument that stays at zero over
     more than one node (an arc along the kink) has no crossing there.
 
-    >>> from judo.interesso.kinks import crossings
+    >>> from judo.interesso.switching.kinks import crossings
     >>> crossings.__name__
     'crossings'
     """
@@ -208,7 +209,7 @@ def argument_values(expression: Expression, solution, times: np.ndarray) -> np.n
 
     >>> import numpy as np
     >>> from types import SimpleNamespace
-    >>> from judo.interesso.kinks import argument_values
+    >>> from judo.interesso.switching.kinks import argument_values
     >>> from judo.interface.expressions import VariableRef
     >>> solution = SimpleNamespace(trajectories={0: lambda t: t - 1.0}, static_values={},
     ...                            phase_initial=[0.0], phase_final=[2.0])

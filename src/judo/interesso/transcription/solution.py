@@ -1,8 +1,8 @@
 """Trajectories as the method's own piecewise polynomials, evaluated by barycentric formulas.
 
->>> from judo.interesso.solution import PiecewisePolynomial
+>>> from judo.interesso.transcription.solution import PiecewisePolynomial
 >>> from judo.interesso.mesh import Mesh
->>> from judo.interesso.grid import Grid
+>>> from judo.interesso.transcription.grid import Grid
 >>> grid = Grid(Mesh.uniform(2, 3))
 >>> values = grid.state_tau**3  # a cubic is exact on degree-3 intervals
 >>> trajectory = PiecewisePolynomial.for_state(grid, values, 0.0, 2.0)
@@ -14,8 +14,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from judo.interesso.grid import Grid
 from judo.interesso.points import barycentric_weights
+from judo.interesso.transcription.grid import Grid
 from judo.interface.solution import Trajectory
 
 __all__ = ["PiecewisePolynomial"]
@@ -30,7 +30,7 @@ class PiecewisePolynomial(Trajectory):
         values: per interval, the values at those nodes.
 
     >>> import numpy as np
-    >>> from judo.interesso.solution import PiecewisePolynomial
+    >>> from judo.interesso.transcription.solution import PiecewisePolynomial
     >>> p = PiecewisePolynomial([0.0, 1.0], [np.array([0.0, 1.0])], [np.array([1.0, 3.0])])
     >>> p(0.25), p.nodes
     (1.5, array([0., 1.]))
@@ -52,8 +52,8 @@ class PiecewisePolynomial(Trajectory):
     def for_state(cls, grid: Grid, values: np.ndarray, t0: float, tf: float) -> PiecewisePolynomial:
         """A state's trajectory from its values at the grid's state nodes.
 
-        >>> from judo.interesso.grid import Grid
-        >>> from judo.interesso.solution import PiecewisePolynomial
+        >>> from judo.interesso.transcription.grid import Grid
+        >>> from judo.interesso.transcription.solution import PiecewisePolynomial
         >>> from judo.interesso.mesh import Mesh
         >>> grid = Grid(Mesh.uniform(2, 3))
         >>> x = PiecewisePolynomial.for_state(grid, 1 + grid.state_tau, 0.0, 2.0)
@@ -69,8 +69,8 @@ class PiecewisePolynomial(Trajectory):
         """A control's trajectory from its values at the grid's collocation nodes.
 
         >>> import numpy as np
-        >>> from judo.interesso.grid import Grid
-        >>> from judo.interesso.solution import PiecewisePolynomial
+        >>> from judo.interesso.transcription.grid import Grid
+        >>> from judo.interesso.transcription.solution import PiecewisePolynomial
         >>> from judo.interesso.mesh import Mesh
         >>> grid = Grid(Mesh.uniform(2, 3))
         >>> u = PiecewisePolynomial.for_control(grid, np.full(6, 4.0), 0.0, 2.0)
@@ -93,8 +93,8 @@ class PiecewisePolynomial(Trajectory):
         by interval: interval k's nodes are ``tau[a:b]`` for ``(a, b) = slices[k]``.
 
         >>> import numpy as np
-        >>> from judo.interesso.grid import Grid
-        >>> from judo.interesso.solution import PiecewisePolynomial
+        >>> from judo.interesso.transcription.grid import Grid
+        >>> from judo.interesso.transcription.solution import PiecewisePolynomial
         >>> from judo.interesso.mesh import Mesh
         >>> grid = Grid(Mesh.uniform(1, 2))
         >>> p = PiecewisePolynomial.on_nodes(grid, np.array([0.25, 0.75]), [(0, 2)],
@@ -114,7 +114,7 @@ class PiecewisePolynomial(Trajectory):
         """The distinct node times of the trajectory, increasing.
 
         >>> import numpy as np
-        >>> from judo.interesso.solution import PiecewisePolynomial
+        >>> from judo.interesso.transcription.solution import PiecewisePolynomial
         >>> supports = [np.array([0.0, 1.0]), np.array([1.0, 2.0])]
         >>> PiecewisePolynomial([0.0, 1.0, 2.0], supports, [np.zeros(2), np.ones(2)]).nodes
         array([0., 1., 2.])

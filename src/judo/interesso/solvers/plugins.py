@@ -1,7 +1,7 @@
 """The NLP solver plugins of CasADi that Interesso runs, and those it refuses: now
 :mod:`judo.interesso.solvers.casadi_plugin`, re-exported here.
 
->>> from judo.interesso.plugins import REFUSED, plugin_status
+>>> from judo.interesso.solvers.plugins import REFUSED, plugin_status
 >>> sorted(REFUSED)
 ['ampl', 'scpgen']
 >>> plugin_status("sqpmethod", {"success": False, "unified_return_status": "SOLVER_RET_LIMITED"})

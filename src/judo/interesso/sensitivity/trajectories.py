@@ -2,7 +2,7 @@
 
 A parameter is an NLP column held at its value by equal bounds (see
 :meth:`~judo.interesso.transcription.mapping.Transcription.parameter_columns`). Its
-``dz*/dp`` comes from the KKT system at the solution (:mod:`judo.interesso.kkt`): the
+``dz*/dp`` comes from the KKT system at the solution (:mod:`judo.interesso.sensitivity.kkt`): the
 Hessian of the Lagrangian and the constraints' Jacobian, which CasADi's ``nlpsol`` has built
 for the solve, evaluated once at the solution; the matrix factorised once per active set, one
 solve per parameter. :func:`solution_derivative` maps ``dz`` back through the transcription:
@@ -30,11 +30,11 @@ import casadi
 import numpy as np
 import scipy.sparse
 
-from judo.interesso.kkt import KKT, Point
 from judo.interesso.points import barycentric_weights
-from judo.interesso.solution import PiecewisePolynomial
+from judo.interesso.sensitivity.kkt import KKT, Point
 from judo.interesso.solvers.functions import nlp_functions
 from judo.interesso.transcription.mapping import NLP, PhaseMap, Transcription
+from judo.interesso.transcription.solution import PiecewisePolynomial
 from judo.interface.errors import UnsupportedError
 from judo.interface.sensitivity import Sensitivities, SolutionDerivative
 
@@ -201,7 +201,7 @@ def _differentiation_matrix(nodes: np.ndarray) -> np.ndarray:
     """The derivative at ``nodes`` of the polynomial through values at ``nodes``.
 
     >>> import numpy as np
-    >>> from judo.interesso.sensitivity import _differentiation_matrix
+    >>> from judo.interesso.sensitivity.trajectories import _differentiation_matrix
     >>> nodes = np.array([0.0, 0.5, 2.0])
     >>> np.round(_differentiation_matrix(nodes) @ nodes**2, 12).tolist()  # 2 t
     [0.0, 1.0, 4.0]
@@ -245,7 +245,7 @@ def objective_is_users(nlp: NLP) -> bool:
 
     >>> import casadi
     >>> import numpy as np
-    >>> from judo.interesso.sensitivity import objective_is_users
+    >>> from judo.interesso.sensitivity.trajectories import objective_is_users
     >>> from judo.interesso.transcription.mapping import NLP
     >>> z = casadi.MX.sym("z"); ones = np.ones(1)
     >>> nlp = NLP(z, -1.0 * z**2, casadi.MX(0, 1), -ones, ones, ones[:0], ones[:0], z0=ones)

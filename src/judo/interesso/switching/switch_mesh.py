@@ -1,6 +1,7 @@
 """Switches put on the mesh: boundaries at them, made free, with the control pinned beside.
 
-:mod:`judo.interesso.switches` finds the switches of a solved mesh; this module makes the next
+:mod:`judo.interesso.switching.switches` finds the switches of a solved mesh; this module makes the
+next
 mesh from them. :func:`mesh_with_switches` puts a boundary at each (moving the nearest, else
 splitting); :func:`freed` makes those boundaries NLP variables with the control held at its
 bound on the interval either side (the switch point approach); :func:`guarded` holds state
@@ -9,7 +10,7 @@ refinement step that does all this instead of raising or splitting an interval t
 switch.
 
 >>> from judo.interesso.mesh import Mesh
->>> from judo.interesso.switch_mesh import mesh_with_switches
+>>> from judo.interesso.switching.switch_mesh import mesh_with_switches
 >>> mesh_with_switches(Mesh.uniform(3, 3), [0.5]).boundaries
 (0.0, 0.3333333333333333, 0.5, 0.6666666666666666, 1.0)
 """
@@ -22,8 +23,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from judo.interesso.junctions import on_bound
 from judo.interesso.mesh import Mesh
+from judo.interesso.switching.junctions import on_bound
 from judo.interface.solution import (
     ConstraintSource,
     KinkSource,
@@ -67,7 +68,7 @@ def mesh_with_switches(
     boundary (or of the ends) changes nothing. A boundary at one of ``kept`` (the times of
     ``x.at(...)`` terms) never moves.
 
-    >>> from judo.interesso.switch_mesh import mesh_with_switches
+    >>> from judo.interesso.switching.switch_mesh import mesh_with_switches
     >>> from judo.interesso.mesh import Mesh
     >>> mesh_with_switches(Mesh.uniform(4, 3), [0.26, 0.6]).boundaries
     (0.0, 0.26, 0.5, 0.6, 0.75, 1.0)
@@ -137,7 +138,7 @@ def freed(
     another switch is not pinned, and a boundary at one of ``kept`` is not freed.
 
     >>> from judo.interesso.mesh import Mesh
-    >>> from judo.interesso.switch_mesh import freed
+    >>> from judo.interesso.switching.switch_mesh import freed
     >>> from judo.interface.solution import Switch, VariableSource
     >>> switch = Switch(0.6, VariableSource(4, "u"), "bang-bang", 1.0, -1.0)
     >>> mesh = freed(Mesh((0.0, 0.3, 1.0), (3, 3)), [switch], 0.0, 2.0, {4: (0, -1.0, 1.0)})
@@ -286,7 +287,7 @@ def guarded(
     (The same for path constraints, where their multipliers are not zero, was measured worse
     on rayleigh_mixed: its error rose from 6e-5 to 8e-4 and stalled.)
 
-    >>> from judo.interesso.switch_mesh import guarded
+    >>> from judo.interesso.switching.switch_mesh import guarded
     >>> from judo.interesso.mesh import Mesh
     >>> guarded(Mesh.uniform(2, 3), None, None, 0, 0.0, 1.0).guards  # nothing solved: none
     ()
@@ -408,7 +409,7 @@ def phase_taus(
     (once the chattering remedy smooths the controls, which moves their junctions); a path
     constraint's kinks with ``junctions`` (see :func:`placeable`).
 
-    >>> from judo.interesso.switch_mesh import phase_taus
+    >>> from judo.interesso.switching.switch_mesh import phase_taus
     >>> from judo.interface.solution import Switch, VariableSource
     >>> phase_taus([Switch(1.5, VariableSource(0, "u"), "bang-bang", 1.0, -1.0)], 0, 1.0, 3.0)
     [0.25]
@@ -435,7 +436,7 @@ def at_free_boundaries(
     alternating between 6.4e-6 and 1.2e-4 on the same mesh).
 
     >>> from judo.interesso.mesh import Mesh
-    >>> from judo.interesso.switch_mesh import at_free_boundaries
+    >>> from judo.interesso.switching.switch_mesh import at_free_boundaries
     >>> from judo.interface.solution import Switch, VariableSource
     >>> mesh = Mesh((0.0, 0.5, 1.0), (3, 3), free=(1,))
     >>> kink = Switch(0.998, VariableSource(0, "u"), "kink", 1.0, 0.9)
@@ -467,7 +468,7 @@ def apart_from_controls(
     pins and Radau(3) x 10 ended at error 4.3e-6 where it passed without).
 
     >>> from judo.interesso.mesh import Mesh
-    >>> from judo.interesso.switch_mesh import apart_from_controls
+    >>> from judo.interesso.switching.switch_mesh import apart_from_controls
     >>> from judo.interface.solution import ConstraintSource, Switch, VariableSource
     >>> switches = [Switch(0.51, VariableSource(0, "u"), "bang-bang", 1.0, 0.0),
     ...             Switch(0.52, ConstraintSource(1, "c"), "kink", 0.0, -1.0)]
@@ -500,7 +501,7 @@ def placeable(
     holds the discrete junction near itself, and the estimate with it; on rayleigh_mixed the
     error then wandered between 2.6e-5 and 4e-4 over ten refinements (unplaced: 9.3e-5).
 
-    >>> from judo.interesso.switch_mesh import placeable
+    >>> from judo.interesso.switching.switch_mesh import placeable
     >>> from judo.interface.solution import Switch, VariableSource
     >>> u = VariableSource(0, "u")
     >>> switches = [Switch(1.5, u, "jump", 1.0, 0.2), Switch(2.0, u, "kink", 1.0, 0.8)]
@@ -539,7 +540,7 @@ def refine_at_switches(
     left where it is (the mesh resolves it already). A switch nearer a boundary than that
     moves it, and the intervals either side are refined for their errors as any other.
 
-    >>> from judo.interesso.switch_mesh import refine_at_switches
+    >>> from judo.interesso.switching.switch_mesh import refine_at_switches
     >>> import numpy as np
     >>> from judo.interesso.mesh import Mesh
     >>> from judo.interesso.refinement import PHRefinement

@@ -3,7 +3,7 @@
 The backends, their options and status tables live in :mod:`judo.interesso.solvers`; this
 module keeps the entry points the rest of Interesso calls.
 
->>> from judo.interesso.nlp import IPOPT_STATUS
+>>> from judo.interesso.solvers.nlp import IPOPT_STATUS
 >>> IPOPT_STATUS["Solve_Succeeded"].name
 'LOCALLY_SOLVED'
 """
@@ -27,7 +27,7 @@ def check_solver_options(which: str | NLPSolver, options: Mapping[str, Any]) -> 
     """Raise InvalidOption now if the solver cannot run here with ``options``.
 
     >>> from judo import InvalidOption
-    >>> from judo.interesso.nlp import check_solver_options
+    >>> from judo.interesso.solvers.nlp import check_solver_options
     >>> check_solver_options("ipopt", {"max_iter": 100})
     >>> try:
     ...     check_solver_options("ipopt", {"max_itr": 100})
@@ -52,7 +52,7 @@ def solve_nlp(
 
     >>> import casadi
     >>> import numpy as np
-    >>> from judo.interesso.nlp import solve_nlp
+    >>> from judo.interesso.solvers.nlp import solve_nlp
     >>> from judo.interesso.transcription.mapping import NLP
     >>> z = casadi.MX.sym("z"); bounds = np.zeros(1), np.full(1, 5.0), np.zeros(0), np.zeros(0)
     >>> nlp = NLP(z, (z - 2) ** 2, casadi.MX(0, 1), *bounds, z0=np.ones(1))  # 0 <= z <= 5

@@ -13,13 +13,14 @@ second and at the end of each mesh. ``progress=None`` (the default) turns it on 
 notebook's main thread only: scripts, tests and batch workers stay silent.
 
 The solver's side is one hook: :func:`nlp_options` adds CasADi's ``iteration_callback`` to
-the options of ``nlpsol`` in :func:`judo.interesso.nlp.solve_nlp` while a reporter is active,
+the options of ``nlpsol`` in :func:`judo.interesso.solvers.nlp.solve_nlp` while a reporter is
+active,
 and :func:`solve_finished` closes the line after the solve. The optimizer activates a
 reporter for the duration of ``optimize`` (:func:`reporting`) and names each mesh
 (:func:`step`).
 
 >>> import io
->>> from judo.interesso.progress import Reporter, _TextWriter
+>>> from judo.interesso.solving.progress import Reporter, _TextWriter
 >>> out = io.StringIO()
 >>> reporter = Reporter(_TextWriter(out, live=False))
 >>> reporter.step("refinement 0: 20 intervals")
@@ -275,7 +276,7 @@ def user_objective(callback: Any, z: Any, nlp_objective: float) -> float:
     no function for it.
 
     >>> from types import SimpleNamespace
-    >>> from judo.interesso.progress import user_objective
+    >>> from judo.interesso.solving.progress import user_objective
     >>> user_objective(SimpleNamespace(objective=None), None, 2.5)
     2.5
     """
@@ -302,7 +303,7 @@ def report(iteration: int, objective: float, infeasibility: float, force: bool =
     """Update the active reporter's line with a solver's iterate, for a backend without
     CasADi's iteration callback (nothing when no reporter is active).
 
-    >>> from judo.interesso.progress import report
+    >>> from judo.interesso.solving.progress import report
     >>> report(3, 1.0, 0.0)  # no reporter active: nothing shown
     """
     reporter = _ACTIVE.get()

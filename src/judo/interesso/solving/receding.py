@@ -8,7 +8,7 @@ has IPOPT's warm-start options (:data:`WARM_IPOPT`), so that it starts from the 
 multipliers near the given point instead of moving to the centre of the feasible set.
 
 >>> from judo import DynModel, derivative, final, initial, integral, interesso
->>> from judo.interesso.receding import FixedMeshNLP
+>>> from judo.interesso.solving.receding import FixedMeshNLP
 >>> dop = DynModel(interesso.Optimizer(intervals=4, tolerance=None))
 >>> t = dop.phase("t"); _ = dop.constraint(initial(t) == 0); _ = dop.constraint(final(t) == 1)
 >>> x0 = dop.parameter("x0", 1.0)
@@ -36,11 +36,11 @@ import casadi
 import numpy as np
 
 from judo.interesso import solvers
-from judo.interesso.compile import at_points
-from judo.interesso.meshsolve import MeshSolver, SolverSettings
+from judo.interesso.assessment.tolerance import Tolerance
+from judo.interesso.compilation.compile import at_points
 from judo.interesso.methods.collocation import Collocation
 from judo.interesso.solvers.nlpsol import CasadiNlpsol, quiet
-from judo.interesso.tolerance import Tolerance
+from judo.interesso.solving.meshsolve import MeshSolver, SolverSettings
 from judo.interesso.transcription.transcribe import transcribe
 from judo.interface.errors import InvalidOption, ModelError
 from judo.interface.problem import Problem
@@ -71,7 +71,7 @@ class Iterate:
     """An NLP point with its multipliers: of the variables' bounds and of the constraints.
 
     >>> import numpy as np
-    >>> from judo.interesso.receding import Iterate
+    >>> from judo.interesso.solving.receding import Iterate
     >>> Iterate(np.ones(2), np.zeros(2), np.zeros(1)).z.tolist()
     [1.0, 1.0]
     """
@@ -86,7 +86,7 @@ class Resolved:
     """One solve of a :class:`FixedMeshNLP`: the point reached, the status and its cost.
 
     >>> import numpy as np
-    >>> from judo.interesso.receding import Iterate, Resolved
+    >>> from judo.interesso.solving.receding import Iterate, Resolved
     >>> from judo.interface import TerminationStatus
     >>> point = Iterate(np.ones(1), np.zeros(1), np.zeros(0))
     >>> Resolved(point, TerminationStatus.LOCALLY_SOLVED, "Solve_Succeeded", 3, 0.01, 2.0).usable
@@ -271,7 +271,7 @@ class FixedMeshNLP:
         intervals of a uniform mesh.
 
         >>> from judo import DynModel, derivative, final, initial, interesso
-        >>> from judo.interesso.receding import FixedMeshNLP
+        >>> from judo.interesso.solving.receding import FixedMeshNLP
         >>> dop = DynModel(interesso.Optimizer(intervals=2, tolerance=None))
         >>> t = dop.phase("t"); _ = dop.constraint(initial(t) == 0)
         >>> _ = dop.constraint(final(t) == 1); x = dop.variable("x", defined_on=t)

@@ -29,7 +29,7 @@ bang-bang minimum time, not converging as its mesh is refined), and solves witho
 duals are not measured.
 
 >>> import numpy as np
->>> from judo.interesso.hamiltonian import per_interval
+>>> from judo.interesso.assessment.hamiltonian import per_interval
 >>> per_interval(np.array([0.1, 0.3, 0.2]), np.array([0, 0, 1]), 2).tolist()
 [0.3, 0.2]
 """
@@ -38,8 +38,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from judo.interesso.accuracy import PhaseAccuracy, _evaluate, polynomials_at
-from judo.interesso.meshsolve import MeshSolve
+from judo.interesso.assessment.accuracy import PhaseAccuracy, _evaluate, polynomials_at
+from judo.interesso.solving.meshsolve import MeshSolve
 from judo.interesso.transcription.mapping import PhaseMap, Transcription
 from judo.interface.problem import Problem
 
@@ -83,8 +83,8 @@ def with_hamiltonian(phase: PhaseAccuracy, deviation: np.ndarray) -> PhaseAccura
     """``phase`` with the Hamiltonian's deviation per interval as one more measured column.
 
     >>> import numpy as np
-    >>> from judo.interesso.accuracy import PhaseAccuracy
-    >>> from judo.interesso.hamiltonian import with_hamiltonian
+    >>> from judo.interesso.assessment.accuracy import PhaseAccuracy
+    >>> from judo.interesso.assessment.hamiltonian import with_hamiltonian
     >>> phase = PhaseAccuracy("t", ("x",), np.array([0.0, 1.0]), np.array([[1e-9]]))
     >>> with_hamiltonian(phase, np.array([3e-6])).by_kind()
     {'dynamics': 1e-09, 'hamiltonian': 3e-06}

@@ -7,9 +7,9 @@ multipliers of the method's dynamics rows (:func:`read_costates`) and the duals 
 constraints (:func:`read_duals`, by each constraint's key: its rows are
 ``Transcription.constraint_rows[key]``).
 
->>> from judo.interesso.readback import read_solution
+>>> from judo.interesso.transcription.readback import read_solution
 >>> from judo.interface.problem import Problem
->>> from judo.interesso.nlp import solve_nlp
+>>> from judo.interesso.solvers.nlp import solve_nlp
 >>> from judo.interesso.mesh import Mesh
 >>> from judo.interesso.transcription.transcribe import transcribe
 >>> from judo.interface.problem import Objective, ObjectiveSense
@@ -32,9 +32,9 @@ from typing import Any
 import numpy as np
 
 from judo.interesso.methods.discretisation import Discretisation as Method
-from judo.interesso.nlp import NLPResult
-from judo.interesso.solution import PiecewisePolynomial
+from judo.interesso.solvers.nlp import NLPResult
 from judo.interesso.transcription.ends import state_end
+from judo.interesso.transcription.solution import PiecewisePolynomial
 from judo.interesso.transcription.transcribe import Transcription
 from judo.interface.problem import Constraint, ConstraintKind, ObjectiveSense, Problem
 from judo.interface.solution import Solution, SolveSummary, Trajectory

@@ -28,7 +28,7 @@ lowered by ten after each solve without chattering, singular_tracking's junction
 unresolved again at 1e-7 (error 2.6e-4) and goddard_single_phase swung back to chattering.
 The objective reported is the user's, without the penalty.
 
->>> from judo.interesso.smoothing import SmoothedCollocation
+>>> from judo.interesso.switching.smoothing import SmoothedCollocation
 >>> SmoothedCollocation(weight=1e-6).name
 'collocation'
 """
@@ -54,11 +54,11 @@ from judo.interesso.methods.discretisation import (
     PhaseDynamics,
 )
 from judo.interesso.methods.scheme import Scheme, SolveOnMesh
-from judo.interesso.switches import chattering
+from judo.interesso.switching.switches import chattering
 
 if TYPE_CHECKING:
-    from judo.interesso.grid import Grid
-    from judo.interesso.tolerance import Tolerance
+    from judo.interesso.assessment.tolerance import Tolerance
+    from judo.interesso.transcription.grid import Grid
     from judo.interface.problem import Problem
 
 __all__ = [
@@ -85,7 +85,7 @@ class Smoothed(Method):
     of its scheme (a residual method's collocation step too) is made with the penalty.
 
     >>> from judo.interesso import IntegratedResiduals, Optimizer
-    >>> from judo.interesso.smoothing import Smoothed
+    >>> from judo.interesso.switching.smoothing import Smoothed
     >>> Optimizer(method=Smoothed(IntegratedResiduals("penalty"), 1e-6)).method.describe()
     'integrated residuals (penalty), its control steps penalised (weight 1.0e-06)'
     """
@@ -159,7 +159,7 @@ class SmoothedScheme(Scheme):
     wrapped ``scheme`` runs with a ``solve`` that wraps each discretisation it is given.
 
     >>> from judo.interesso.methods.scheme import OneSolve
-    >>> from judo.interesso.smoothing import SmoothedScheme
+    >>> from judo.interesso.switching.smoothing import SmoothedScheme
     >>> SmoothedScheme(OneSolve(), 1e-6).weight
     1e-06
     """
@@ -195,7 +195,7 @@ class _SmoothedSolve:
 def SmoothedCollocation(weight: float = WEIGHT) -> Smoothed:  # noqa: N802 (the former class)
     """Collocation with the penalty of ``weight``: ``Smoothed(Collocation(), weight)``.
 
-    >>> from judo.interesso.smoothing import SmoothedCollocation
+    >>> from judo.interesso.switching.smoothing import SmoothedCollocation
     >>> SmoothedCollocation(1e-6).method
     Collocation()
     """
@@ -227,7 +227,7 @@ def smoothed(method: Method, weight: float) -> Method:
     """``method`` with the penalty of weight ``weight`` (if positive), else unchanged.
 
     >>> from judo.interesso.methods.collocation import Collocation
-    >>> from judo.interesso.smoothing import smoothed
+    >>> from judo.interesso.switching.smoothing import smoothed
     >>> smoothed(Collocation(), 0.0), smoothed(Collocation(), 1e-6)
     (Collocation(), Smoothed(method=Collocation(), weight=1e-06))
     """
@@ -239,7 +239,8 @@ def smoothed(method: Method, weight: float) -> Method:
 
 def chattering_controls(problem, solution, least: int = 1) -> list[str]:  # noqa: ANN001
     """The controls whose nodes chatter on at least ``least`` pairs of adjacent intervals
-    (:func:`~judo.interesso.switches.chattering` on the nodes of both, 4 sign changes of the
+    (:func:`~judo.interesso.switching.switches.chattering` on the nodes of both, 4 sign changes of
+    the
     node-to-node steps; a smooth arc makes at most two over two intervals).
 
     Only controls with both bounds finite are looked at: measured, the unbounded control of
@@ -250,7 +251,7 @@ def chattering_controls(problem, solution, least: int = 1) -> list[str]:  # noqa
     >>> from judo.problems import problem
     >>> dop = problem("double_integrator_irrational_switch").build(Optimizer(tolerance=None))
     >>> dop.optimize()
-    >>> from judo.interesso.smoothing import chattering_controls
+    >>> from judo.interesso.switching.smoothing import chattering_controls
     >>> chattering_controls(dop.problem, dop.solution)  # bang-bang: no chattering
     []
     """
@@ -259,7 +260,8 @@ def chattering_controls(problem, solution, least: int = 1) -> list[str]:  # noqa
 
 def _chattering_pairs(problem, solution) -> dict[str, tuple[int, int]]:  # noqa: ANN001
     """For each bounded control, by name: its pairs of adjacent intervals whose nodes chatter
-    (:func:`~judo.interesso.switches.chattering`, 4 sign changes of the node-to-node steps),
+    (:func:`~judo.interesso.switching.switches.chattering`, 4 sign changes of the node-to-node
+    steps),
     and its pairs in all."""
     counts = {}
     for phase in range(len(problem.phases)):
@@ -298,7 +300,7 @@ def chattering_share(problem, solution) -> float:  # noqa: ANN001
     >>> from judo.problems import problem
     >>> dop = problem("double_integrator_irrational_switch").build(Optimizer(tolerance=None))
     >>> dop.optimize()
-    >>> from judo.interesso.smoothing import chattering_share
+    >>> from judo.interesso.switching.smoothing import chattering_share
     >>> chattering_share(dop.problem, dop.solution)
     0.0
     """
@@ -309,7 +311,7 @@ class Remedy(NamedTuple):
     """The chattering remedy's decision after a solve: the method of the next solves, this
     solve's chattering share and error, and a note of what changed (None for nothing).
 
-    >>> from judo.interesso.smoothing import Remedy
+    >>> from judo.interesso.switching.smoothing import Remedy
     >>> Remedy._fields
     ('method', 'share', 'note')
     """
@@ -340,7 +342,7 @@ def remedied(
 
     >>> from judo.interesso import Optimizer
     >>> from judo.interesso.methods import Collocation
-    >>> from judo.interesso.smoothing import remedied
+    >>> from judo.interesso.switching.smoothing import remedied
     >>> from judo.problems import problem
     >>> dop = problem("singular_arc").build(Optimizer(tolerance=None)); dop.optimize()
     >>> method = Collocation()

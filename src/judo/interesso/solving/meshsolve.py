@@ -2,18 +2,19 @@
 
 :class:`MeshSolver` holds what the solves of one ``optimize`` call share (the NLP solver and its
 options) and nothing that changes; :meth:`MeshSolver.on` binds it to one refinement iteration's
-meshes, point family and resolved :class:`~judo.interesso.tolerance.Tolerance`, and a method's
+meshes, point family and resolved :class:`~judo.interesso.assessment.tolerance.Tolerance`, and a
+method's
 :class:`~judo.interesso.methods.scheme.Scheme` calls that as often as it needs, each call
 returning a :class:`MeshSolve` with its own :class:`Cost`.
 
->>> from judo.interesso.meshsolve import MeshSolver, SolverSettings
+>>> from judo.interesso.solving.meshsolve import MeshSolver, SolverSettings
 >>> from judo.interface.problem import Objective, ObjectiveSense, Problem
 >>> from judo.interface.expressions import Final
 >>> from judo.interface.sets import EqualTo
 >>> from judo.interesso.methods import Collocation
 >>> from judo.interesso.mesh import Mesh
 >>> from judo.interesso.points import Radau
->>> from judo.interesso.tolerance import Tolerance
+>>> from judo.interesso.assessment.tolerance import Tolerance
 >>> problem = Problem(); _ = problem.add_phase("t", EqualTo(0.0), EqualTo(1.0))
 >>> x = problem.add_variable("x", 0); problem.add_dynamics(x, 0.0 * x + 1.0)
 >>> problem.objective = Objective(ObjectiveSense.MIN, Final(x * x, 0))
@@ -32,17 +33,23 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from judo.interesso import sensitivity, solvers
-from judo.interesso.accuracy import PhaseAccuracy, assess_phase, summarise
-from judo.interesso.diagnose import non_finite, worst_violations
-from judo.interesso.grid import Grid
+from judo.interesso import solvers
+from judo.interesso.assessment.accuracy import PhaseAccuracy, assess_phase, summarise
+from judo.interesso.assessment.diagnose import non_finite, worst_violations
+from judo.interesso.assessment.tolerance import Tolerance
 from judo.interesso.mesh import Mesh
-from judo.interesso.nlp import NLPResult, solve_nlp
-from judo.interesso.periodic import unwrap_angles
 from judo.interesso.points import Points
-from judo.interesso.readback import read_costates, read_duals, read_parameter_duals, read_solution
+from judo.interesso.sensitivity import trajectories as sensitivity
 from judo.interesso.solvers import NLPSolver
-from judo.interesso.tolerance import Tolerance
+from judo.interesso.solvers.nlp import NLPResult, solve_nlp
+from judo.interesso.transcription.grid import Grid
+from judo.interesso.transcription.periodic import unwrap_angles
+from judo.interesso.transcription.readback import (
+    read_costates,
+    read_duals,
+    read_parameter_duals,
+    read_solution,
+)
 from judo.interesso.transcription.transcribe import NLP, Transcription, transcribe
 from judo.interface.problem import Problem
 from judo.interface.solution import IntervalErrors, Solution
@@ -58,7 +65,7 @@ __all__ = ["Cost", "MeshSolve", "MeshSolver", "OnMesh", "SolverSettings", "usabl
 class Cost:
     """What NLP solves cost: build and solve seconds, and the solver's iterations.
 
-    >>> from judo.interesso.meshsolve import Cost
+    >>> from judo.interesso.solving.meshsolve import Cost
     >>> (Cost(1.0, 2.0, 3) + Cost(0.5, 0.5, 1)).iterations
     4
     """
@@ -94,7 +101,7 @@ class MeshSolve:
     See the module's example; what a solve on a mesh returns:
 
     >>> import dataclasses
-    >>> from judo.interesso.meshsolve import MeshSolve
+    >>> from judo.interesso.solving.meshsolve import MeshSolve
     >>> [field.name for field in dataclasses.fields(MeshSolve)][:3]
     ['solution', 'accuracy', 'transcription']
     """
@@ -134,7 +141,7 @@ def usable(status: TerminationStatus) -> bool:
     IPOPT's relaxed ('acceptable') tolerances.
 
     >>> from judo import TerminationStatus
-    >>> from judo.interesso.meshsolve import usable
+    >>> from judo.interesso.solving.meshsolve import usable
     >>> usable(TerminationStatus.ALMOST_LOCALLY_SOLVED), usable(TerminationStatus.INFEASIBLE)
     (True, False)
     """
@@ -145,7 +152,7 @@ def usable(status: TerminationStatus) -> bool:
 class SolverSettings:
     """How every NLP of a solve is built and solved (the ``Optimizer``'s options).
 
-    >>> from judo.interesso.meshsolve import SolverSettings
+    >>> from judo.interesso.solving.meshsolve import SolverSettings
     >>> SolverSettings(options={"max_iter": 50}).solver
     'ipopt'
     """
@@ -167,8 +174,8 @@ class MeshSolver:
     """The one way the NLP solves of an ``optimize`` call are made, from settings that do not
     change during it (the family, tolerance and meshes of each solve are its arguments).
 
-    >>> from judo.interesso.meshsolve import MeshSolver, SolverSettings
-    >>> from judo.interesso.tolerance import Tolerance
+    >>> from judo.interesso.solving.meshsolve import MeshSolver, SolverSettings
+    >>> from judo.interesso.assessment.tolerance import Tolerance
     >>> solver = MeshSolver(SolverSettings())
     >>> tighter = solver.tightened(Tolerance(1e-6))
     >>> solver.nlp_options(Tolerance(1e-6))["tol"], solver.nlp_options(tighter)["tol"]
@@ -332,7 +339,8 @@ def _read_sensitivities(
     method: Discretisation,
 ) -> None:
     """The parameters' duals, and what computes the solution's sensitivities when asked
-    (:mod:`judo.interesso.sensitivity`): at a local optimum of the user's objective only."""
+    (:mod:`judo.interesso.sensitivity.trajectories`): at a local optimum of the user's objective
+    only."""
     priced = method.prices_objective and sensitivity.objective_is_users(nlp)
     if priced and usable(result.status):
         solution.parameter_duals = read_parameter_duals(problem, transcription, result, True)
@@ -346,7 +354,7 @@ class Built:
     problem again when only its parameters' values changed (``Problem.parameters``): their
     columns' bounds are set to the new values, and the solve starts from ``z``.
 
-    >>> from judo.interesso.meshsolve import Built
+    >>> from judo.interesso.solving.meshsolve import Built
     >>> Built.__dataclass_fields__.keys() >= {"nlp", "transcription", "function", "z"}
     True
     """
@@ -371,9 +379,9 @@ class OnMesh:
     refinement sums; ``reuse`` holds an NLP built before, offered to the first solve only.
 
     >>> from judo.interesso.mesh import Mesh
-    >>> from judo.interesso.meshsolve import MeshSolver, SolverSettings
+    >>> from judo.interesso.solving.meshsolve import MeshSolver, SolverSettings
     >>> from judo.interesso.points import Radau
-    >>> from judo.interesso.tolerance import Tolerance
+    >>> from judo.interesso.assessment.tolerance import Tolerance
     >>> on = MeshSolver(SolverSettings()).on([Mesh.uniform(2, 2)], Tolerance(1e-6), Radau)
     >>> on.tolerance.value, on.meshes[0].intervals
     (1e-06, 2)
