@@ -41,9 +41,9 @@ from judo.interface.errors import (
     WarmstartError,
 )
 from judo.interface.functions import if_else, pi
-from judo.interface.solution import Trajectory
 from judo.interface.status import ResultStatus, TerminationStatus
 from judo.interface.tables import Interpolant, interpolant
+from judo.interface.trajectory import Trajectory
 from judo.model import (
     ArrayTrajectory,
     ConstraintRef,

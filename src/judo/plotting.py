@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from judo.interface.errors import ModelError, UnsupportedError
-from judo.interface.solution import VariableSource
+from judo.interface.switches import VariableSource
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes

@@ -12,7 +12,7 @@ import pytest
 
 from judo import DynModel, TerminationStatus, derivative, final, initial, phase_final
 from judo.interesso import Optimizer
-from judo.interface.solution import ConstraintSource, SwitchKind, VariableSource
+from judo.interface.switches import ConstraintSource, SwitchKind, VariableSource
 
 
 def _speed_limited(vmax: float, upper: float, path: bool) -> tuple[DynModel, object]:

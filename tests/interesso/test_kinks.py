@@ -20,7 +20,7 @@ from judo.interesso import Mesh, Optimizer
 from judo.interesso.switching.kinks import crossings, kink_arguments
 from judo.interesso.switching.pins import _kink_pins_hold
 from judo.interface.errors import InvalidOption
-from judo.interface.solution import KinkSource, SwitchKind
+from judo.interface.switches import KinkSource, SwitchKind
 from judo.problems.random import draw
 from judo.problems.random._runner import solve_instance
 from judo.problems.random.kinked import kinked_decay_cost

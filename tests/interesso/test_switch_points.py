@@ -10,7 +10,7 @@ from judo.interesso import Optimizer
 from judo.interesso.mesh import Mesh
 from judo.interesso.switching.switch_mesh import freed, guarded
 from judo.interesso.switching.switches import Switch
-from judo.interface.solution import ConstraintSource, VariableSource
+from judo.interface.switches import ConstraintSource, VariableSource
 from judo.problems import problem
 
 U = VariableSource(0, "u")  # the control of the hand-made switches

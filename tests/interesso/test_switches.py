@@ -12,7 +12,7 @@ from judo.interesso.refinement import PHRefinement
 from judo.interesso.switching.smoothing import SmoothedCollocation, smoothed
 from judo.interesso.switching.switch_mesh import mesh_with_switches, phase_taus, refine_at_switches
 from judo.interesso.switching.switches import Switch, chattering, find_switches
-from judo.interface.solution import VariableSource
+from judo.interface.switches import VariableSource
 from judo.problems import problem
 from judo.problems.nonsmooth import KNOWN_SWITCHES
 

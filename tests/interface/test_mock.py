@@ -8,9 +8,9 @@ import pytest
 from judo.interface.optimizer import AbstractOptimizer
 from judo.interface.problem import Problem
 from judo.interface.sets import EqualTo, GreaterThan, Interval, LessThan
-from judo.interface.solution import Trajectory
 from judo.interface.status import ResultStatus, TerminationStatus
 from judo.interface.testing import FunctionTrajectory, MockOptimizer
+from judo.interface.trajectory import Trajectory
 
 
 def one_phase(initial_time=None, final_time=None) -> Problem:  # noqa: ANN001

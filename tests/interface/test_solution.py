@@ -5,8 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from judo.interface.solution import Solution, SolveSummary, Trajectory
+from judo.interface.solution import Solution, SolveSummary
 from judo.interface.status import ResultStatus, TerminationStatus
+from judo.interface.trajectory import Trajectory
 
 
 class Square(Trajectory):

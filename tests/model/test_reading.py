@@ -7,9 +7,9 @@ import pytest
 
 from judo import DynModel, derivative, final, initial, integral, sin
 from judo.interface.errors import ModelError, OptimizeNotCalled, UnsupportedError, VariableNotOwned
-from judo.interface.solution import Trajectory
 from judo.interface.status import ResultStatus, TerminationStatus
 from judo.interface.testing import MockOptimizer
+from judo.interface.trajectory import Trajectory
 from judo.model.results import ExpressionTrajectory
 
 

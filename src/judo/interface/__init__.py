@@ -59,9 +59,10 @@ from judo.interface.problem import (
 )
 from judo.interface.sensitivity import Sensitivities, SolutionDerivative
 from judo.interface.sets import EqualTo, GreaterThan, Interval, LessThan, Set
-from judo.interface.solution import Solution, SolveSummary, Trajectory
+from judo.interface.solution import Solution, SolveSummary
 from judo.interface.status import ResultStatus, TerminationStatus
 from judo.interface.tables import Interpolant
+from judo.interface.trajectory import Trajectory
 
 __all__ = [
     "AbstractOptimizer",

@@ -18,7 +18,7 @@ from __future__ import annotations
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 
-from judo.interface.solution import Trajectory
+from judo.interface.trajectory import Trajectory
 
 __all__ = ["Sensitivities", "SolutionDerivative"]
 

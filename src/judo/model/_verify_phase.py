@@ -21,7 +21,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from judo.interface.problem import Problem
-from judo.interface.solution import Solution, Trajectory
+from judo.interface.solution import Solution
+from judo.interface.trajectory import Trajectory
 from judo.model._verify_report import StateDeviation, _reference
 from judo.model._verify_series import _Series
 

@@ -14,7 +14,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from judo.interface.solution import Trajectory
+from judo.interface.trajectory import Trajectory
 
 __all__ = ["_Series"]
 

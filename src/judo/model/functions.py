@@ -26,7 +26,7 @@ import numpy as np
 from judo.interface.arrays import ExpressionArray
 from judo.interface.errors import UnsupportedError  # noqa: F401 (used by the doctest)
 from judo.interface.expressions import Expression, ExpressionLike
-from judo.interface.solution import Trajectory
+from judo.interface.trajectory import Trajectory
 from judo.model.dynmodel import DynModel
 from judo.model.handles import Phase, Variable
 from judo.model.vectors import ArrayTrajectory

@@ -28,7 +28,8 @@ from judo.interface.errors import ModelError, UnsupportedError
 from judo.interface.expressions import ExpressionLike, Final, Initial, PhaseTime, as_expression
 from judo.interface.problem import ConstraintKind, Problem, classify
 from judo.interface.sensitivity import SolutionDerivative
-from judo.interface.solution import Solution, Trajectory
+from judo.interface.solution import Solution
+from judo.interface.trajectory import Trajectory
 from judo.model.handles import ConstraintRef, Phase, Variable, check_owned, owned_phase
 from judo.model.references import constraint_position
 from judo.model.results import ExpressionTrajectory, value_of

@@ -17,7 +17,8 @@ import numpy as np
 
 from judo.interface.evaluate import evaluate
 from judo.interface.expressions import Expression
-from judo.interface.solution import Solution, Trajectory
+from judo.interface.solution import Solution
+from judo.interface.trajectory import Trajectory
 
 __all__ = ["ExpressionTrajectory", "value_of"]
 

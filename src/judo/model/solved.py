@@ -26,8 +26,9 @@ from numpy.typing import ArrayLike
 
 from judo.interface.errors import ModelError
 from judo.interface.expressions import ExpressionLike
-from judo.interface.solution import Solution, SolveSummary, Trajectory
+from judo.interface.solution import Solution, SolveSummary
 from judo.interface.status import ResultStatus, TerminationStatus
+from judo.interface.trajectory import Trajectory
 from judo.model import export, reading
 from judo.model.handles import ConstraintRef, Phase, Variable
 from judo.model.vectors import ArrayTrajectory
@@ -179,7 +180,7 @@ class SolvedModel(ABC):
         self, constraint: ConstraintRef | Variable | np.ndarray
     ) -> float | Trajectory | np.ndarray:
         """The multiplier of a boundary constraint (a float) or of a path constraint (a
-        :class:`~judo.interface.solution.Trajectory`, its density in time; the reference's
+        :class:`~judo.interface.trajectory.Trajectory`, its density in time; the reference's
         ``kind`` says which), for an array of constraints an array of them, for the
         objective as minimised, with IPOPT's sign:
         the optimal objective changes by about ``-dual * delta`` when the constraint's bound

@@ -29,7 +29,7 @@ from numpy.typing import ArrayLike
 
 from judo.interface.arrays import ExpressionArray
 from judo.interface.errors import InvalidBound, ModelError, WarmstartError
-from judo.interface.solution import Trajectory
+from judo.interface.trajectory import Trajectory
 
 __all__ = ["ArrayTrajectory", "as_shape", "broadcast_bounds", "element_name", "split_guess"]
 
@@ -160,7 +160,7 @@ class ArrayTrajectory:
 
     Called on a float it returns an array of the variable's shape; on an array of times, an
     array of shape ``times.shape + shape``. Indexing gives an element's
-    :class:`~judo.interface.solution.Trajectory` (or a smaller array trajectory).
+    :class:`~judo.interface.trajectory.Trajectory` (or a smaller array trajectory).
 
     >>> import numpy as np
     >>> from judo import DynModel, final, initial

@@ -33,7 +33,7 @@ from scipy.integrate import solve_ivp
 
 from judo.interface.errors import ModelError
 from judo.interface.problem import Problem
-from judo.interface.solution import Trajectory
+from judo.interface.trajectory import Trajectory
 from judo.model.handles import Variable
 from judo.mpc.controller import Controller, StepRecord
 

@@ -57,7 +57,8 @@ import numpy as np
 from judo.interesso.transcription.grid import GaussRule
 from judo.interesso.transcription.transcribe import PhaseMap
 from judo.interface.problem import Problem
-from judo.interface.solution import Accuracy, Solution
+from judo.interface.records import Accuracy
+from judo.interface.solution import Solution
 
 __all__ = [
     "PhaseAccuracy",
@@ -377,7 +378,7 @@ def with_error(accuracy: Accuracy, kind: str, value: float, where: str) -> Accur
     (``where`` names it as the worst where it is the largest).
 
     >>> from judo.interesso.assessment.accuracy import with_error
-    >>> from judo.interface.solution import Accuracy
+    >>> from judo.interface.records import Accuracy
     >>> more = with_error(Accuracy(1e-8, 1e-6), "check", 3e-6, "the check")
     >>> more.max_error, more.errors, more.worst, more.met
     (3e-06, {'check': 3e-06}, 'the check', False)
@@ -409,7 +410,7 @@ def advice(accuracy: Accuracy) -> str:
     """What to do about the errors that are over the tolerance.
 
     >>> from judo.interesso.assessment.accuracy import advice
-    >>> from judo.interface.solution import Accuracy
+    >>> from judo.interface.records import Accuracy
     >>> advice(Accuracy(1e-3, 1e-6, errors={"path": 1e-3})).startswith("a path constraint")
     True
     """

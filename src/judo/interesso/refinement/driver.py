@@ -19,7 +19,7 @@ from judo.interesso.refinement.context import Loop
 from judo.interesso.refinement.policies import NEXT, SETTLE, Policy
 from judo.interesso.refinement.state import Entry, LoopState
 from judo.interesso.solving.meshsolve import Built, Cost, MeshSolve
-from judo.interface.solution import MeshRecord, RefinementStep
+from judo.interface.records import MeshRecord, RefinementStep
 
 __all__ = ["Record", "refine"]
 

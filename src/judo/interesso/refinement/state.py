@@ -29,7 +29,7 @@ if TYPE_CHECKING:
     from judo.interesso.methods.base import Method
     from judo.interesso.points import Points
     from judo.interface.problem import Problem
-    from judo.interface.solution import RefinementStep
+    from judo.interface.records import RefinementStep
 
 __all__ = ["Assessed", "Decision", "Entry", "LoopState"]
 

@@ -52,7 +52,8 @@ from judo.interesso.transcription.readback import (
 )
 from judo.interesso.transcription.transcribe import NLP, Transcription, transcribe
 from judo.interface.problem import Problem
-from judo.interface.solution import IntervalErrors, Solution
+from judo.interface.records import IntervalErrors
+from judo.interface.solution import Solution
 from judo.interface.status import TerminationStatus
 
 if TYPE_CHECKING:

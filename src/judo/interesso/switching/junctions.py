@@ -27,7 +27,7 @@ from judo.interesso.switching.switches import find_switches
 from judo.interface.evaluate import evaluate
 from judo.interface.expressions import VariableRef, walk
 from judo.interface.problem import ConstraintKind
-from judo.interface.solution import (
+from judo.interface.switches import (
     ConstraintSource,
     Switch,
     SwitchKind,

@@ -39,7 +39,7 @@ from judo.interface.calls import BinaryFunction, IfElse
 from judo.interface.evaluate import evaluate
 from judo.interface.expressions import Constant, Expression, PhaseTime, Unary, VariableRef, walk
 from judo.interface.problem import ConstraintKind, Problem
-from judo.interface.solution import KinkSource, Switch, SwitchKind
+from judo.interface.switches import KinkSource, Switch, SwitchKind
 
 __all__ = ["ZERO", "KinkArgument", "argument_values", "crossings", "kink_arguments"]
 

@@ -25,13 +25,7 @@ import numpy as np
 
 from judo.interesso.mesh import Mesh
 from judo.interesso.switching.junctions import on_bound
-from judo.interface.solution import (
-    ConstraintSource,
-    KinkSource,
-    Switch,
-    SwitchKind,
-    VariableSource,
-)
+from judo.interface.switches import ConstraintSource, KinkSource, Switch, SwitchKind, VariableSource
 
 __all__ = [
     "apart_from_controls",
@@ -139,7 +133,7 @@ def freed(
 
     >>> from judo.interesso.mesh import Mesh
     >>> from judo.interesso.switching.switch_mesh import freed
-    >>> from judo.interface.solution import Switch, VariableSource
+    >>> from judo.interface.switches import Switch, VariableSource
     >>> switch = Switch(0.6, VariableSource(4, "u"), "bang-bang", 1.0, -1.0)
     >>> mesh = freed(Mesh((0.0, 0.3, 1.0), (3, 3)), [switch], 0.0, 2.0, {4: (0, -1.0, 1.0)})
     >>> mesh.free, mesh.pins
@@ -410,7 +404,7 @@ def phase_taus(
     constraint's kinks with ``junctions`` (see :func:`placeable`).
 
     >>> from judo.interesso.switching.switch_mesh import phase_taus
-    >>> from judo.interface.solution import Switch, VariableSource
+    >>> from judo.interface.switches import Switch, VariableSource
     >>> phase_taus([Switch(1.5, VariableSource(0, "u"), "bang-bang", 1.0, -1.0)], 0, 1.0, 3.0)
     [0.25]
     """
@@ -437,7 +431,7 @@ def at_free_boundaries(
 
     >>> from judo.interesso.mesh import Mesh
     >>> from judo.interesso.switching.switch_mesh import at_free_boundaries
-    >>> from judo.interface.solution import Switch, VariableSource
+    >>> from judo.interface.switches import Switch, VariableSource
     >>> mesh = Mesh((0.0, 0.5, 1.0), (3, 3), free=(1,))
     >>> kink = Switch(0.998, VariableSource(0, "u"), "kink", 1.0, 0.9)
     >>> [s.time for s in at_free_boundaries([kink], mesh, 0, 0.0, 2.0)]
@@ -469,7 +463,7 @@ def apart_from_controls(
 
     >>> from judo.interesso.mesh import Mesh
     >>> from judo.interesso.switching.switch_mesh import apart_from_controls
-    >>> from judo.interface.solution import ConstraintSource, Switch, VariableSource
+    >>> from judo.interface.switches import ConstraintSource, Switch, VariableSource
     >>> switches = [Switch(0.51, VariableSource(0, "u"), "bang-bang", 1.0, 0.0),
     ...             Switch(0.52, ConstraintSource(1, "c"), "kink", 0.0, -1.0)]
     >>> [s.control for s in apart_from_controls(switches, Mesh.uniform(4, 3), 0.0, 1.0)]
@@ -502,7 +496,7 @@ def placeable(
     error then wandered between 2.6e-5 and 4e-4 over ten refinements (unplaced: 9.3e-5).
 
     >>> from judo.interesso.switching.switch_mesh import placeable
-    >>> from judo.interface.solution import Switch, VariableSource
+    >>> from judo.interface.switches import Switch, VariableSource
     >>> u = VariableSource(0, "u")
     >>> switches = [Switch(1.5, u, "jump", 1.0, 0.2), Switch(2.0, u, "kink", 1.0, 0.8)]
     >>> [str(switch.kind) for switch in placeable(switches, 0)]  # a jump is reported, not placed

@@ -30,7 +30,7 @@ time is estimated in the interval(s) that hold the transition:
 >>> edges = np.array([0.0, 1.0, 2.0, 3.0])
 >>> supports = [np.array([0.0, 0.5, 1.0]), np.array([1.0, 1.5, 2.0]), np.array([2.0, 2.5, 3.0])]
 >>> values = [np.ones(3), np.array([1.0, 0.0, -1.0]), -np.ones(3)]
->>> from judo.interface.solution import VariableSource
+>>> from judo.interface.switches import VariableSource
 >>> switch, = find_switches(edges, supports, values, -1.0, 1.0, VariableSource(0, "u"))
 >>> str(switch.kind), switch.source, round(switch.time, 12)
 ('bang-bang', VariableSource(index=0, name='u'), 1.5)
@@ -46,7 +46,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from judo.interesso.points import barycentric_weights
-from judo.interface.solution import Switch, SwitchKind, SwitchSource
+from judo.interface.switches import Switch, SwitchKind, SwitchSource
 
 __all__ = ["Switch", "chattering", "find_switches", "total_variation"]
 
@@ -119,7 +119,7 @@ def find_switches(
     >>> from judo.interesso.switching.switches import find_switches
     >>> edges = np.array([0.0, 1.0, 2.0])
     >>> supports = [np.array([0.2, 0.8]), np.array([1.2, 1.8])]
-    >>> from judo.interface.solution import VariableSource
+    >>> from judo.interface.switches import VariableSource
     >>> u = VariableSource(0, "u")
     >>> round(find_switches(edges, supports, [np.zeros(2), np.ones(2)], 0.0, 1.0, u)[0].time, 12)
     1.0

@@ -37,8 +37,9 @@ from judo.interesso.transcription.ends import state_end
 from judo.interesso.transcription.solution import PiecewisePolynomial
 from judo.interesso.transcription.transcribe import Transcription
 from judo.interface.problem import Constraint, ConstraintKind, ObjectiveSense, Problem
-from judo.interface.solution import Solution, SolveSummary, Trajectory
+from judo.interface.solution import Solution, SolveSummary
 from judo.interface.status import ResultStatus
+from judo.interface.trajectory import Trajectory
 
 __all__ = ["read_costates", "read_duals", "read_parameter_duals", "read_solution"]
 

@@ -16,7 +16,7 @@ import numpy as np
 
 from judo.interesso.points import barycentric_weights
 from judo.interesso.transcription.grid import Grid
-from judo.interface.solution import Trajectory
+from judo.interface.trajectory import Trajectory
 
 __all__ = ["PiecewisePolynomial"]
 

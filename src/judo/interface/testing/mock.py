@@ -23,8 +23,9 @@ import numpy as np
 
 from judo.interface.optimizer import AbstractOptimizer
 from judo.interface.problem import PhaseData, Problem
-from judo.interface.solution import Solution, SolveSummary, Trajectory
+from judo.interface.solution import Solution, SolveSummary
 from judo.interface.status import ResultStatus, TerminationStatus
+from judo.interface.trajectory import Trajectory
 
 __all__ = ["MockOptimizer", "FunctionTrajectory"]
 
