@@ -4,7 +4,7 @@ import casadi
 import numpy as np
 import pytest
 
-from judo.interesso.compilation.compile import to_casadi
+from judo.interesso.compilation.expressions import to_casadi
 from judo.interface.elementary import FUNCTIONS
 from judo.interface.evaluate import evaluate
 from judo.interface.expressions import Binary, Constant, NamedRef, Unary, VariableRef

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from judo import atan2, erf, fmax, fmin, hypot, if_else, interpolant, log10, sign
-from judo.interesso.compilation.compile import compile_phase, to_casadi
+from judo.interesso.compilation.compile import compile_phase
+from judo.interesso.compilation.expressions import to_casadi
 from judo.interesso.compilation.resimulation import phase_dynamics
 from judo.interface import Problem, Solution, TerminationStatus
 from judo.interface.evaluate import evaluate

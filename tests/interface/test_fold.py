@@ -17,7 +17,7 @@ X = VariableRef(0, "x", phase=0)
 
 
 def _backends() -> dict:
-    from judo.interesso.compilation.compile import casadi_handlers
+    from judo.interesso.compilation.expressions import casadi_handlers
 
     return {
         "numpy": numpy_handlers({}.__getitem__, None, None),
@@ -60,7 +60,7 @@ def test_expm1_and_log1p_are_judo_functions(name: str) -> None:
 @pytest.mark.parametrize("name", ["expm1", "log1p"])
 def test_expm1_and_log1p_compile_to_casadi(name: str) -> None:
     casadi = pytest.importorskip("casadi")
-    from judo.interesso.compilation.compile import to_casadi
+    from judo.interesso.compilation.expressions import to_casadi
 
     symbol = casadi.SX.sym("s")
     compiled = to_casadi(getattr(judo, name)(X), {id(X): symbol}.get, {})

@@ -8,9 +8,8 @@ at random finite inputs:
 
 * by :func:`judo.interface.evaluate.evaluate`, judo's numpy evaluator (NaN where a function is
   undefined), which ``dyn_value`` and ``verify()`` use;
-* by :func:`judo.interesso.compilation.compile.to_casadi` made into a ``casadi.Function``, which is
-what
-  the solver sees;
+* by :func:`judo.interesso.compilation.expressions.to_casadi` made into a ``casadi.Function``,
+  which is what the solver sees;
 * by this module's own walk of the tree, applying numpy's function of each node (IEEE
   arithmetic node by node) and carrying a bound of how far a few ulps of difference in one
   node (numpy's ``pow`` against CasADi's products, say) can move the result.
@@ -41,7 +40,7 @@ from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 import judo
-from judo.interesso.compilation.compile import to_casadi
+from judo.interesso.compilation.expressions import to_casadi
 from judo.interface.evaluate import evaluate
 from judo.interface.expressions import (
     Binary,

@@ -15,7 +15,7 @@ Both are integrated at two tolerances, ``rtol`` and ``1e-2 * rtol``; the deviati
 the tighter run and the difference between the runs estimates the integrator's own error.
 
 The right-hand side is compiled by Interesso's CasADi compiler (the transcription's own,
-:func:`judo.interesso.compilation.compile.to_casadi`, checked against judo's numpy evaluator on
+:func:`judo.interesso.compilation.expressions.to_casadi`, checked against judo's numpy evaluator on
 every
 function by the tests), with the Chebyshev series of the solved references and controls summed
 inside the compiled function (:mod:`judo.interesso.compilation.resimulation`); Interesso is

@@ -4,7 +4,7 @@
 The re-simulation integrates ``x' = f(t, x, u)`` under the solved controls with SciPy's
 ``solve_ivp``, which calls the right-hand side thousands of times with small arrays. The
 dynamics are compiled with the transcription's own compiler
-(:func:`~judo.interesso.compilation.compile.to_casadi`), the solution's static variables and
+(:func:`~judo.interesso.compilation.expressions.to_casadi`), the solution's static variables and
 boundary values (``initial``, ``final``, ``at``) fixed as numbers, and called through
 CasADi's function buffers (measured on a function of six states and two controls, on a loaded
 machine: 1.8 microseconds a call, against 68 through ``Function.__call__`` with numpy arrays).
@@ -29,7 +29,8 @@ import math
 import casadi
 import numpy as np
 
-from judo.interesso.compilation.compile import function_name, to_casadi
+from judo.interesso.compilation.compile import function_name
+from judo.interesso.compilation.expressions import to_casadi
 from judo.interface.errors import UnsupportedError
 from judo.interface.evaluate import evaluate
 from judo.interface.expressions import (
