@@ -13,8 +13,7 @@ from concurrent.futures import Executor, Future, ThreadPoolExecutor
 import pytest
 
 from judo import solve_batch
-from judo.batch import ERROR, pool
-from judo.batch import solve as batch_solve
+from judo.batch import ERROR, _running, pool
 from judo.batch.faults import worker_died
 from tests.batch import builders
 
@@ -87,7 +86,7 @@ def test_on_a_dask_like_executor_the_killer_is_worker_died_and_no_healthy_case_i
 def test_a_cluster_without_workers_ends_its_cases_within_the_grace(monkeypatch) -> None:
     """All workers gone for good (and the cluster cannot start them): every case not run ends
     as WorkerDied naming it, within the grace, instead of waiting for ever."""
-    monkeypatch.setattr(batch_solve, "NO_WORKER_GRACE", 2.0)
+    monkeypatch.setattr(_running, "NO_WORKER_GRACE", 2.0)
     monkeypatch.setattr(pool, "live_workers", lambda executor: 0)
     monkeypatch.setattr(pool, "restart_workers", lambda executor: False)
 
