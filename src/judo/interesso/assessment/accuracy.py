@@ -175,19 +175,7 @@ def assess_phase(
     errors = np.zeros((grid.mesh.intervals, len(names)))
     scale = None
     if names:
-        slope = (rule.derivative @ states.T).T / duration
-        residual = slope - dynamics
-        squared = np.zeros((grid.mesh.intervals, len(names)))
-        np.add.at(squared, rule.interval, (residual**2 * (duration * rule.weights)).T)
-        lengths = duration * grid.mesh.widths()
-        scale = 1.0 + np.max(np.abs(states), axis=1)
-        with np.errstate(invalid="ignore"):
-            errors = np.sqrt(lengths[:, None] * squared) / scale[None, :]
-        errors = np.where(np.isfinite(errors), errors, np.inf)
-        errors = np.maximum(
-            errors,
-            _bound_violations(problem, phase_map.states, x, rule, scale, grid.mesh.intervals),
-        )
+        errors, scale = _dynamics_errors(problem, phase_map, rule, states, x, dynamics, duration)
     others, kinds, columns = [], [], []
     fine, nlp = _integral_errors(
         phase_map, states, controls, integrands, rule, t0, duration, statics, quadrature
@@ -200,16 +188,7 @@ def assess_phase(
         others.append(f"integral({node.argument})")
         kinds.append("integral")
         integral_values[id(node)] = float(fine[:, k].sum())
-    overshoot = {}
-    if controls.size:
-        control_scale = 1.0 + np.max(np.abs(controls), axis=1)
-        excess = _bound_violations(
-            problem, phase_map.controls, u_polynomial, rule, control_scale, grid.mesh.intervals
-        )
-        overshoot = {
-            problem.variables[index].name: float(excess[:, row].max())
-            for row, index in enumerate(phase_map.controls)
-        }
+    overshoot = _control_overshoot(problem, phase_map, controls, u_polynomial, rule)
     for row, position in enumerate(phase_map.functions.path):
         constraint = problem.constraints[position]
         columns.append(
@@ -231,6 +210,60 @@ def assess_phase(
         integral_values,
         overshoot,
     )
+
+
+def _dynamics_errors(
+    problem: Problem,
+    phase_map: PhaseMap,
+    rule: GaussRule,
+    states: np.ndarray,
+    x: np.ndarray,
+    dynamics: np.ndarray,
+    duration: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Each interval's integrated dynamics residual per state, relative to the state's scale
+    (with the state's overshoot of its bounds), and those scales."""
+    grid = phase_map.grid
+    slope = (rule.derivative @ states.T).T / duration
+    residual = slope - dynamics
+    squared = np.zeros((grid.mesh.intervals, states.shape[0]))
+    np.add.at(squared, rule.interval, (residual**2 * (duration * rule.weights)).T)
+    lengths = duration * grid.mesh.widths()
+    scale = 1.0 + np.max(np.abs(states), axis=1)
+    with np.errstate(invalid="ignore"):
+        errors = np.sqrt(lengths[:, None] * squared) / scale[None, :]
+    errors = np.where(np.isfinite(errors), errors, np.inf)
+    errors = np.maximum(
+        errors,
+        _bound_violations(problem, phase_map.states, x, rule, scale, grid.mesh.intervals),
+    )
+    return errors, scale
+
+
+def _control_overshoot(
+    problem: Problem,
+    phase_map: PhaseMap,
+    controls: np.ndarray,
+    u_polynomial: np.ndarray,
+    rule: GaussRule,
+) -> dict[str, float]:
+    """How far each control's polynomial leaves its bounds between the nodes, by name,
+    relative to its scale."""
+    if not controls.size:
+        return {}
+    control_scale = 1.0 + np.max(np.abs(controls), axis=1)
+    excess = _bound_violations(
+        problem,
+        phase_map.controls,
+        u_polynomial,
+        rule,
+        control_scale,
+        phase_map.grid.mesh.intervals,
+    )
+    return {
+        problem.variables[index].name: float(excess[:, row].max())
+        for row, index in enumerate(phase_map.controls)
+    }
 
 
 def polynomials_at(

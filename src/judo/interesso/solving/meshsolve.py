@@ -249,15 +249,10 @@ class MeshSolver:
         started = time.perf_counter()
         scaling = self.settings.scaling
         plain = data is None  # a step with data (residual bounds) is not solved again
-        if reuse is not None and plain and reuse.matches(method, family, meshes):
-            nlp, transcription, function = reuse.nlp, reuse.transcription, reuse.function
-            nlp.z0 = np.array(reuse.z, dtype=float)
-            for index, column in transcription.parameter_columns(problem).items():
-                value = problem.variables[index].lower
-                nlp.lbz[column] = nlp.ubz[column] = nlp.z0[column] = value
-        else:
-            nlp, transcription = transcribe(problem, meshes, scaling, method, data, family)
-            function = None
+        reused = reuse if reuse is not None and plain else None
+        nlp, transcription, function = _nlp_of(
+            problem, meshes, method, family, data, reused, scaling
+        )
         transcribed = time.perf_counter()
         options = {**self.nlp_options(tolerance), **(extra_options or {})}
         if warm:
@@ -270,23 +265,14 @@ class MeshSolver:
             self.settings.verbose,
             function,
         )
-        solved_meshes = [phase.solved_mesh(result.z) for phase in transcription.phases]
-        for phase, mesh in zip(transcription.phases, solved_meshes):
-            if mesh is not phase.grid.mesh:  # the NLP moved its free boundaries
-                phase.grid = Grid(mesh, family)
+        solved_meshes = _solved_meshes(transcription, result.z, family)
         unwrap_angles(problem, transcription, result)
         cost = Cost(
             (transcribed - started) + result.build_time, result.solve_time, result.iterations
         )
         solution, accuracy = _read(problem, transcription, result, method, tolerance)
         _read_sensitivities(solution, problem, nlp, transcription, result, method)
-        summary = solution.summary
-        summary.mesh = {
-            data.name: mesh.describe() for data, mesh in zip(problem.phases, solved_meshes)
-        }
-        summary.variables, summary.constraints = nlp.z.numel(), nlp.g.numel()
-        if not result.status.is_success or result.status is TerminationStatus.ALMOST_LOCALLY_SOLVED:
-            _diagnose(solution, nlp, transcription, result)
+        _describe(solution, problem, nlp, transcription, result, solved_meshes)
         size = (nlp.z.numel(), nlp.g.numel())
         lam_z = None if result.lam_z is None else np.asarray(result.lam_z, dtype=float)
         built = (
@@ -306,6 +292,56 @@ class MeshSolver:
             cost,
             family,
         )
+
+
+def _nlp_of(
+    problem: Problem,
+    meshes: list[Mesh],
+    method: Discretisation,
+    family: type[Points],
+    data: object,
+    reuse: Built | None,
+    scaling: bool,
+) -> tuple[NLP, Transcription, Any]:
+    """The NLP to solve, its transcription and its built solver function (or None): the one
+    ``reuse`` holds, from its last point with the parameters' new values, if it is this one;
+    else a new transcription."""
+    if reuse is not None and reuse.matches(method, family, meshes):
+        nlp, transcription = reuse.nlp, reuse.transcription
+        nlp.z0 = np.array(reuse.z, dtype=float)
+        for index, column in transcription.parameter_columns(problem).items():
+            value = problem.variables[index].lower
+            nlp.lbz[column] = nlp.ubz[column] = nlp.z0[column] = value
+        return nlp, transcription, reuse.function
+    nlp, transcription = transcribe(problem, meshes, scaling, method, data, family)
+    return nlp, transcription, None
+
+
+def _solved_meshes(transcription: Transcription, z: Any, family: type[Points]) -> list[Mesh]:
+    """Each phase's mesh as solved (the NLP may move its free boundaries), its grid renewed
+    where it moved."""
+    solved_meshes = [phase.solved_mesh(z) for phase in transcription.phases]
+    for phase, mesh in zip(transcription.phases, solved_meshes):
+        if mesh is not phase.grid.mesh:  # the NLP moved its free boundaries
+            phase.grid = Grid(mesh, family)
+    return solved_meshes
+
+
+def _describe(
+    solution: Solution,
+    problem: Problem,
+    nlp: NLP,
+    transcription: Transcription,
+    result: NLPResult,
+    solved_meshes: list[Mesh],
+) -> None:
+    """Write the mesh solved on and the NLP's size into the solution's summary, and, after a
+    failed or only almost successful solve, the diagnosis."""
+    summary = solution.summary
+    summary.mesh = {data.name: mesh.describe() for data, mesh in zip(problem.phases, solved_meshes)}
+    summary.variables, summary.constraints = nlp.z.numel(), nlp.g.numel()
+    if not result.status.is_success or result.status is TerminationStatus.ALMOST_LOCALLY_SOLVED:
+        _diagnose(solution, nlp, transcription, result)
 
 
 def _read(
