@@ -105,37 +105,8 @@ class _PhaseCheck:
 
     def run(self) -> tuple[list[StateDeviation], tuple[str, float] | None]:
         """The rows of the phase's states, and ``(message, time reached)`` if it failed."""
-        n = len(self.states)
-        nan = np.full((n,) + self.times.shape, np.nan)
-        runs: dict[tuple[str, float], np.ndarray] = {}
-        failures: dict[str, tuple[str, float]] = {}
-        for rtol, atol in ((self.rtol, self.atol), (_reference(self.rtol), _reference(self.atol))):
-            scaled = atol * self.scales
-            runs["local", rtol] = runs["drift", rtol] = nan
-            try:
-                if not np.all(np.isfinite(self.initial)):
-                    raise _Stopped("the solved initial state is not finite", self.edges[0])
-                runs["local", rtol] = self._shoot(
-                    np.zeros((1,) + self.start_offsets.shape), rtol, scaled
-                )[0]
-            except _Stopped as stop:
-                failures.setdefault("local", (stop.message, stop.time))
-            try:
-                if not np.all(np.isfinite(self.initial)):
-                    raise _Stopped("the solved initial state is not finite", self.edges[0])
-                runs["drift", rtol] = self._drift(rtol, scaled)
-            except _Stopped as stop:
-                failures.setdefault("drift", (stop.message, stop.time))
-        failure = None
-        # The drift's failure is the simulation's; the local check's is reported without one.
-        for check, label in (("drift", ""), ("local", " (local check)")):
-            if check in failures:
-                message, time = failures[check]
-                failure = (
-                    f"phase {self.name!r}{label}: {message} at {self.name} = {time:.6g}",
-                    time,
-                )
-                break
+        runs, failures = self._runs()
+        failure = self._failure(failures)
         loose, tight = self.rtol, _reference(self.rtol)
         local, drift = runs["local", tight], runs["drift", tight]
         local_error = _relative_max(runs["local", loose] - local, self.scales)
@@ -169,6 +140,43 @@ class _PhaseCheck:
                 )
             )
         return rows, failure
+
+    def _runs(
+        self,
+    ) -> tuple[dict[tuple[str, float], np.ndarray], dict[str, tuple[str, float]]]:
+        """The local and drift runs at the user's and the reference tolerances, by (check,
+        rtol), NaN where one stopped, and each check's first stop (message, time)."""
+        n = len(self.states)
+        nan = np.full((n,) + self.times.shape, np.nan)
+        runs: dict[tuple[str, float], np.ndarray] = {}
+        failures: dict[str, tuple[str, float]] = {}
+        for rtol, atol in ((self.rtol, self.atol), (_reference(self.rtol), _reference(self.atol))):
+            scaled = atol * self.scales
+            runs["local", rtol] = runs["drift", rtol] = nan
+            try:
+                if not np.all(np.isfinite(self.initial)):
+                    raise _Stopped("the solved initial state is not finite", self.edges[0])
+                runs["local", rtol] = self._shoot(
+                    np.zeros((1,) + self.start_offsets.shape), rtol, scaled
+                )[0]
+            except _Stopped as stop:
+                failures.setdefault("local", (stop.message, stop.time))
+            try:
+                if not np.all(np.isfinite(self.initial)):
+                    raise _Stopped("the solved initial state is not finite", self.edges[0])
+                runs["drift", rtol] = self._drift(rtol, scaled)
+            except _Stopped as stop:
+                failures.setdefault("drift", (stop.message, stop.time))
+        return runs, failures
+
+    def _failure(self, failures: dict[str, tuple[str, float]]) -> tuple[str, float] | None:
+        """The phase's failure message and time, or None."""
+        # The drift's failure is the simulation's; the local check's is reported without one.
+        for check, label in (("drift", ""), ("local", " (local check)")):
+            if check in failures:
+                message, time = failures[check]
+                return f"phase {self.name!r}{label}: {message} at {self.name} = {time:.6g}", time
+        return None
 
     def _shoot(self, carried: np.ndarray, rtol: float, atol: np.ndarray) -> np.ndarray:
         """The deviations of every interval from given start deviations, all integrated at once.
