@@ -135,3 +135,20 @@ def test_a_bang_bang_phase_is_not_measured_by_its_hamiltonian() -> None:
     assert dop.termination_status() is TerminationStatus.LOCALLY_SOLVED
     assert "hamiltonian" not in dop.summary().accuracy.errors
     assert np.isfinite(dop.objective_value())
+
+
+def test_a_check_out_of_its_budget_is_made_on_the_other_point_family(monkeypatch) -> None:
+    # On goddard_three_phase at RadauIIA(3) x 50 the halved mesh's NLP took MUMPS minutes to
+    # factor (its workspace doubled three times at the first iteration); the check is then
+    # made on Gauss points on the solve's own meshes. Here the halved check is given no time.
+    import judo.interesso.refinement.check as check
+
+    budgets = iter([{"max_wall_time": 1e-9}])
+    monkeypatch.setattr(check, "_budget", lambda loop, solved: next(budgets, {}))
+    dop = problem("brachistochrone").build(Optimizer())
+    dop.optimize()
+    notes = dop.summary().notes
+    assert dop.termination_status() is TerminationStatus.LOCALLY_SOLVED, notes
+    assert any("TIME_LIMIT; on Gauss points on the solve's meshes instead" in n for n in notes)
+    assert any("the solve stands" in note for note in notes), notes
+    assert math.isclose(dop.objective_value(), problem("brachistochrone").optimum, rel_tol=1e-6)

@@ -34,6 +34,7 @@ from judo.interesso.accuracy import with_error, with_objective_change
 from judo.interesso.hamiltonian import KIND, MARGIN, deviations, with_hamiltonian
 from judo.interesso.mesh import Mesh
 from judo.interesso.meshsolve import MeshSolve
+from judo.interesso.points import Gauss, RadauIIA
 from judo.interesso.refinement.context import Loop
 from judo.interesso.refinement.state import Decision, Entry, LoopState
 from judo.interesso.solvers.ipopt import Ipopt
@@ -119,17 +120,36 @@ class Check:
                 break
             again, spent = loop.solve(checked, start=start, warm=warm, options=budget)
             cost += spent
+        kinks = any(mesh.kink_pins for mesh in checked.meshes)
+        fixed = "fixed but at kinks" if kinks else "fixed"
+        note = (
+            f"checked on {intervals} intervals (every interval halved, no pins, the free "
+            f"boundaries {fixed}): {again.status}"
+        )
+        other = None
+        if again.status in OUT_OF_BUDGET:
+            # The halved mesh's NLP can be one the linear solver cannot factor in time (on
+            # goddard_three_phase, RadauIIA(3) x 100 took 3.6 s an IPOPT iteration, x 50 and
+            # x 70 milliseconds): the other point family on the solve's own meshes, without
+            # its pins, is an independent discretisation too.
+            other = Gauss if state.family is not Gauss else RadauIIA
+            alternative = state.replace(
+                meshes=tuple(mesh.unpinned() for mesh in state.meshes),
+                start=warm_started(loop.problem, solved.solution),
+                warm=True,
+            )
+            again, spent = loop.solve(alternative, family=other, options=budget)
+            cost += spent
+            note += (
+                f"; on {other.__name__} points on the solve's meshes instead (no pins, the "
+                f"free boundaries fixed): {again.status}"
+            )
         change = math.inf
         if again.usable:
             again.solution.accuracy = with_objective_change(again.solution, objective)
             moved = again.solution.accuracy.objective_change
             change = math.inf if moved is None else moved
-        kinks = any(mesh.kink_pins for mesh in checked.meshes)
-        fixed = "fixed but at kinks" if kinks else "fixed"
-        note = (
-            f"checked on {intervals} intervals (every interval halved, no pins, the free "
-            f"boundaries {fixed}): {again.status}, the objective moved by {change:.1e}"
-        )
+        note += f", the objective moved by {change:.1e}"
         if again.usable:
             checked = checked.replace(last_objective=again.solution.objective_value)
         # The change counts in the solve's accuracy.
@@ -157,7 +177,7 @@ class Check:
             return Decision(state, cost=cost, notes=(note,), stop=True)
         note += ": not met, the refinement goes on"
         checks = (*state.checks, change)
-        if not again.usable:
+        if not again.usable or other is not None:  # (not from another family's solve)
             return Decision(state.replace(checks=checks), cost=cost, notes=(note,), proceed=True)
         return Decision(
             checked.replace(checks=checks), again, cost, (note,), append=True, proceed=True
