@@ -15,7 +15,9 @@ assessment's Gauss points against its mean, relative to the size of its terms,
 
     e_k = max over the points of interval k of |H(t) - mean H| / max_t (sum |w g| + sum |lambda f|)
 
-divided by ``MARGIN`` (100), and a solve whose e_k exceeds the tolerance is not met. The margin
+divided by ``MARGIN`` (100) and multiplied by ``min(1, |J|)`` (the objective's own measure is
+relative to ``max(1, |J|)``, and H off by e of its terms moves J by about e |J|), and a solve
+whose e_k exceeds the tolerance is not met. The margin
 is the costate estimates' own error: they are the NLP's multipliers divided by the quadrature
 weights, so that the NLP solver's error in its duals grows as the mesh is refined (on the Space
 Shuttle at a tolerance of 1e-8, H varied by 4.0e-8 of its terms on 78 intervals and 8.8e-8 on
@@ -59,8 +61,8 @@ def per_interval(values: np.ndarray, interval: np.ndarray, count: int) -> np.nda
 
 def deviations(problem: Problem, solved: MeshSolve) -> dict[int, np.ndarray]:
     """Each measured phase's deviation of H from its mean, per interval (relative to its
-    terms, over ``MARGIN``), by the phase's position in ``solved.accuracy`` (see the module);
-    empty where nothing is measured."""
+    terms, over ``MARGIN``, times ``min(1, |J|)``), by the phase's position in
+    ``solved.accuracy`` (see the module); empty where nothing is measured."""
     solution = solved.solution
     transcription = solved.transcription
     if not solution.costates or transcription.integral_slopes is None:
@@ -69,13 +71,19 @@ def deviations(problem: Problem, solved: MeshSolve) -> dict[int, np.ndarray]:
     if weights is None:
         return {}
     statics = np.array(list(transcription.static_values(solved.z).values()))
+    # In the objective's own measure (relative to max(1, |J|)): a deviation of H by e of its
+    # terms can move J by about e |J|. Without it, a brachistochrone in a time unit of 1e3
+    # (J = 5e-6, its costates held by IPOPT's absolute dual tolerance to 1 % of themselves)
+    # was refined 14 times for an H that varied by 1e-2, its objective right to 1e-10.
+    objective = abs(float(solution.objective_value))
+    size = min(1.0, objective) if np.isfinite(objective) else 1.0
     found = {}
     for position, phase_map in enumerate(transcription.phases):
         if not _measured(phase_map, solution.costates) or _at_bounds(problem, phase_map, solved):
             continue
         deviation = _phase_deviation(problem, solved, phase_map, weights, statics)
         if deviation is not None:
-            found[position] = deviation
+            found[position] = size * deviation
     return found
 
 
