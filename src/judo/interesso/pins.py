@@ -44,8 +44,10 @@ def pins_hold(problem, solved, meshes: Sequence[Mesh]) -> bool:  # noqa: ANN001
     other after (else the pin, not the problem, put a zero there).
 
     Not checked: a node on a free boundary (the switching function is zero there, its sign
-    noise), and a control that enters a path constraint (the constraint's multiplier shares
-    the bound's, as on min_fuel_double_integrator's ``up + um <= 1``).
+    noise), a control pinned beside a state held on its boundary arc (``Mesh.state_pins``, or
+    a path pin: the arc junction's), and a control that enters a path constraint (the
+    constraint's multiplier shares the bound's, as on min_fuel_double_integrator's
+    ``up + um <= 1``).
 
     >>> from judo.interesso.mesh import Mesh
     >>> from judo.interesso.pins import pins_hold
@@ -67,8 +69,12 @@ def pins_hold(problem, solved, meshes: Sequence[Mesh]) -> bool:  # noqa: ANN001
             in_path = set(phase_map.functions.function.sparsity_jac(1, 1).get_col())
         knots = np.array([grid.mesh.boundaries[b] for b in grid.mesh.free])
         rows = len(phase_map.controls)
+        # Beside a state (or state constraint) held on its arc, the control's pin shares its
+        # multiplier with that equality, whose sign is free: not judged (measured: a speed
+        # limit's full thrust before the arc had multipliers of the lower bound's sign).
+        arcs = {k for k, _, _ in (*mesh.state_pins, *mesh.path_pins)}
         for k, row, value, part in mesh.pins:
-            if part != "nodes" or row in in_path:
+            if part != "nodes" or row in in_path or {k - 1, k + 1} & arcs:
                 continue
             first, last = grid.collocation_slices[k]
             columns = [
