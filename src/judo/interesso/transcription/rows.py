@@ -6,6 +6,8 @@ column by column as CasADi's ``vec`` does; a column may belong to a node with a 
 time tau in [0, 1] of a phase.
 
 >>> import numpy as np
+
+from judo.interface.problem import Constraint
 >>> from judo.interesso.transcription.rows import RowBlock
 >>> block = RowBlock(10, 16, ("the dynamics of x", "the dynamics of v"), np.array([0, 0.5, 1]), 0)
 >>> block.locate(13, {0: (0.0, 2.0)})
@@ -19,7 +21,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-__all__ = ["ConstraintRows", "Label", "RowBlock", "Violation", "locate"]
+from judo.interface.problem import Constraint
+
+__all__ = ["ConstraintRows", "Label", "RowBlock", "Violation", "constraint_label", "locate"]
 
 
 @dataclass(frozen=True)
@@ -120,3 +124,17 @@ class Label(NamedTuple):
     taus: np.ndarray | None = None
     phase: int | None = None
     scaled: bool = False
+
+
+def constraint_label(constraint: Constraint) -> str:
+    """How a constraint is named in messages: ``constraint c3: `x <= 1.0``` (for messages
+    only: its rows are found by its key, ``Transcription.constraint_rows``).
+
+    >>> from judo.interesso.transcription.rows import constraint_label
+    >>> from judo.interface import Constraint, ConstraintKind
+    >>> from judo.interface.expressions import Constant
+    >>> from judo.interface.sets import LessThan
+    >>> constraint_label(Constraint(Constant(1.0), LessThan(2.0), ConstraintKind.PATH, 0, "c3"))
+    'constraint c3: `1.0 <= 2`'
+    """
+    return f"constraint {constraint.name}: `{constraint.function} {constraint.set}`"

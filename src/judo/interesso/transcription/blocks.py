@@ -1,0 +1,136 @@
+"""The NLP as it is accumulated: blocks of variables and of rows, with their bounds, labels
+and keys (the base of the transcription's builder, :mod:`~judo.interesso.transcription.transcribe`).
+"""
+
+from __future__ import annotations
+
+import casadi
+import numpy as np
+
+from judo.interesso.methods.discretisation import Discretisation, PhaseLimits
+from judo.interesso.transcription.mapping import PhaseMap, _Bounds
+from judo.interesso.transcription.rows import ConstraintRows, Label, RowBlock, constraint_label
+from judo.interesso.transcription.starts import (
+    variable_scale,
+)
+from judo.interface.guesses import linked_time_guesses
+from judo.interface.problem import Problem
+
+
+class NLPBlocks:
+    """Accumulates NLP variables and constraints as labelled blocks, with their bounds.
+
+    >>> from judo.interface import Problem
+    >>> from judo.interesso.methods.collocation import Collocation
+    >>> from judo.interesso.transcription.blocks import NLPBlocks
+    >>> blocks = NLPBlocks(Problem(), True, Collocation(), None)
+    >>> _ = blocks._free_variables("w", 3); blocks.count
+    3
+    """
+
+    def __init__(
+        self,
+        problem: Problem,
+        scaling: bool,
+        method: Discretisation,
+        data: object,
+    ) -> None:
+        self.problem = problem
+        self.scaling = scaling
+        self.method = method
+        self.data = data  # the method's, opaque here
+        self.terms: list[casadi.MX] = []
+        self.penalties: list[casadi.MX] = []
+        self.variables: list[casadi.MX] = []
+        self.local: list[bool] = []  # whether each block of variables is local (see _new)
+        self.count = 0
+        self.bounds = _Bounds()
+        self.constraints: list[casadi.MX] = []  # each block of rows less its linear part
+        self.linear: dict[int, casadi.MX] = {}  # a block's linear part, by block
+        self.constraint_bounds = _Bounds()
+        self.rows = 0
+        self.maps: list[PhaseMap] = []
+        self.static_symbols = casadi.MX()
+        self.row_blocks: list[RowBlock] = []
+        self.phase_data = linked_time_guesses(problem)  # free times guessed through linkages
+        self.columns: list[RowBlock] = []
+        self.constraint_rows: dict[int, ConstraintRows] = {}  # by Constraint.key
+
+    def _keyed(self, positions: list[int], scales: np.ndarray | None = None) -> None:
+        """Record the last block of rows as the constraints at ``positions`` (of
+        ``problem.constraints``), one row of the block each, by their keys; ``scales``: what
+        each row's function is divided by."""
+        block, constraints = self.row_blocks[-1], self.problem.constraints
+        for row, position in enumerate(positions):
+            scale = 1.0 if scales is None else float(scales[row])
+            self.constraint_rows[constraints[position].key] = ConstraintRows(block, row, scale)
+
+    def _new(
+        self,
+        name: str,
+        shape: tuple[int, int],
+        label: Label | None = None,
+        local: bool = False,
+    ) -> tuple[casadi.MX, slice]:
+        """A block of NLP variables; ``local``: node (or interval) values, each coupled to its
+        neighbours only, unlike the times, statics and mesh boundaries (see NLP.blocks)."""
+        symbol = casadi.MX.sym(name, shape[0] * shape[1])
+        self.variables.append(symbol)
+        self.local.append(local)
+        block = slice(self.count, self.count + symbol.numel())
+        self.count += symbol.numel()
+        label = Label((name,)) if label is None else label
+        self.columns.append(RowBlock(block.start, block.stop, *label))
+        return casadi.reshape(symbol, shape[0], shape[1]), block
+
+    def _limits(self, states: list[int], controls: list[int], path: list[int]) -> PhaseLimits:
+        """The bounds of a phase's states, controls and path constraints, as arrays."""
+        variables, constraints = self.problem.variables, self.problem.constraints
+
+        def pairs(bounds: list[tuple[float, float]]) -> tuple[np.ndarray, np.ndarray]:
+            array = np.array(bounds, dtype=float).reshape(-1, 2)
+            return array[:, 0], array[:, 1]
+
+        return PhaseLimits(
+            pairs([(variables[i].lower, variables[i].upper) for i in states]),
+            pairs([(variables[i].lower, variables[i].upper) for i in controls]),
+            pairs([constraints[i].set.bounds() for i in path]),
+            tuple(constraint_label(constraints[i]) for i in path),
+        )
+
+    def _equations(self, states: list[int]) -> tuple[str, ...]:
+        """Each state's dynamic equation as text, for messages."""
+        variables, dynamics = self.problem.variables, self.problem.dynamics
+        return tuple(
+            f"the dynamic equation `derivative({variables[i].name}) == {dynamics[i].rhs}`"
+            for i in states
+        )
+
+    def _free_variables(self, name: str, count: int) -> casadi.MX:
+        """``count`` unbounded NLP variables that start at zero (a method's own variables)."""
+        symbol, _ = self._new(name, (count, 1), local=True)
+        self.bounds.add(np.full(count, -np.inf), np.full(count, np.inf), np.zeros(count))
+        return symbol
+
+    def _constrain(
+        self,
+        expression: casadi.MX,
+        lower: np.ndarray,
+        upper: np.ndarray,
+        label: Label | None = None,
+        linear: casadi.MX | None = None,
+    ) -> slice:
+        # The rows are expression + linear; a linear part's Jacobian is taken once, as a
+        # constant (see NLP.linear).
+        if linear is not None:
+            self.linear[len(self.constraints)] = casadi.vec(linear)
+        self.constraints.append(casadi.vec(expression))
+        self.constraint_bounds.add(lower, upper)
+        rows = slice(self.rows, self.rows + expression.numel())
+        self.rows += expression.numel()
+        label = Label(("a constraint of the transcription",)) if label is None else label
+        self.row_blocks.append(RowBlock(rows.start, rows.stop, *label))
+        return rows
+
+    def _scale(self, index: int, times: np.ndarray | None, span: tuple[float, float]) -> float:
+        return variable_scale(self.problem.variables[index], times, span) if self.scaling else 1.0

@@ -1,0 +1,217 @@
+"""A phase's rows besides its dynamics: its times (free or fixed, with the duration's floor),
+the bounds of its node values, its path constraints and the constraints on its ends (a base
+of the transcription's builder, :mod:`~judo.interesso.transcription.transcribe`).
+"""
+
+from __future__ import annotations
+
+import casadi
+import numpy as np
+
+from judo.interesso.compilation.compile import (
+    PhaseFunctions,
+)
+from judo.interesso.methods.discretisation import PhaseLimits
+from judo.interesso.transcription.blocks import NLPBlocks
+from judo.interesso.transcription.ends import state_end
+from judo.interesso.transcription.grid import Grid
+from judo.interesso.transcription.rows import Label
+from judo.interesso.transcription.starts import (
+    duration_floor,
+    node_guess,
+    phase_time_guess,
+    time_scale,
+)
+from judo.interesso.transcription.switch_points import (
+    moves_knots,
+)
+from judo.interface.errors import InvalidModel
+from judo.interface.expressions import VariableRef, walk
+
+
+class PhaseRows(NLPBlocks):
+    """The rows of a phase's times, node bounds, path and end constraints.
+
+    >>> from judo.interesso.transcription.blocks import NLPBlocks
+    >>> from judo.interesso.transcription.phase_rows import PhaseRows
+    >>> issubclass(PhaseRows, NLPBlocks)
+    True
+    """
+
+    def _moves_knots(self, grid: Grid) -> bool:
+        return moves_knots(self.method, grid)
+
+    def _add_times(self, phase: int):  # noqa: ANN202
+        """The phase's initial and final times: constants when fixed, else NLP variables.
+
+        A free end is kept :func:`~judo.interesso.transcription.starts.duration_floor` away from a
+        fixed
+        other end by its bound (IPOPT never leaves its bounds, so the phase never ends before
+        it starts); with both ends free, :meth:`_add_duration` constrains their difference.
+        Returns, for each end, ``(expression, value or NLP index, free, scale)``, the guessed
+        span and the floor.
+        """
+        data = self.phase_data[phase]
+        span = phase_time_guess(data)
+        bounds = [data.initial_time.bounds(), data.final_time.bounds()]
+        floor = duration_floor(span, bounds[0], bounds[1])
+        fixed = [lower == upper for lower, upper in bounds]
+        if fixed[0] and not fixed[1]:
+            bounds[1] = (max(bounds[1][0], bounds[0][0] + floor), bounds[1][1])
+        elif fixed[1] and not fixed[0]:
+            bounds[0] = (bounds[0][0], min(bounds[0][1], bounds[1][1] - floor))
+        ends = []
+        for label, (lower, upper), start in zip(("t0", "tf"), bounds, span):
+            if lower == upper:
+                ends.append((casadi.MX(lower), float(lower), False, 1.0))
+                continue
+            scale = time_scale(start, (lower, upper), span) if self.scaling else 1.0
+            end = "initial" if label == "t0" else "final"
+            symbol, block = self._new(
+                f"{label}_{phase}", (1, 1), Label((f"{end}({data.name})",), scaled=True)
+            )
+            self.bounds.add(
+                np.array([lower / scale]), np.array([upper / scale]), np.array([start / scale])
+            )
+            ends.append((symbol * scale, block.start, True, scale))
+        return ends[0], ends[1], span, floor
+
+    def _add_duration(self, phase: int, duration: casadi.MX, floor: float) -> None:
+        """``final - initial >= floor`` for a phase whose both ends are free."""
+        name = self.problem.phases[phase].name
+        self._constrain(
+            duration,
+            np.full(1, floor),
+            np.full(1, np.inf),
+            Label((f"final({name}) - initial({name}) >= {floor:g}",)),
+        )
+
+    def _add_node_bounds(
+        self,
+        phase: int,
+        indices: list[int],
+        times: np.ndarray,
+        scale: np.ndarray,
+        span: tuple[float, float],
+        boundary: bool,
+        pins: list[tuple[int, slice, float]] | None = None,
+    ) -> None:
+        """Bounds and guesses of a block of node values; boundary conditions become bounds;
+        ``pins`` (row, columns, value) hold a row's columns at a value."""
+        count = times.size
+        lower = np.empty((len(indices), count))
+        upper = np.empty((len(indices), count))
+        start = np.empty((len(indices), count))
+        for row, index in enumerate(indices):
+            variable = self.problem.variables[index]
+            lower[row], upper[row] = variable.lower, variable.upper
+            if boundary:
+                self._boundary_bounds(index, lower[row], upper[row])
+            start[row] = node_guess(variable, times, span, lower[row], upper[row])
+        for row, columns, value in pins or []:
+            lower[row, columns] = upper[row, columns] = start[row, columns] = value
+        self.bounds.add(lower / scale[:, None], upper / scale[:, None], start / scale[:, None])
+
+    def _boundary_bounds(self, index: int, lower: np.ndarray, upper: np.ndarray) -> None:
+        """Turn ``initial(x) in S`` and ``final(x) in S`` of state x into its end nodes' bounds."""
+        for constraint in self.problem.constraints:
+            end = state_end(constraint, self.problem)
+            if end is None or end[0] != index:
+                continue
+            node = end[1]
+            low, high = constraint.set.bounds()
+            lower[node], upper[node] = max(lower[node], low), min(upper[node], high)
+            if lower[node] > upper[node]:
+                raise InvalidModel(
+                    f"constraint {constraint.name} (`{constraint.function} {constraint.set}`) "
+                    f"conflicts with the bounds of {self.problem.variables[index].name}"
+                )
+
+    def _add_path_constraints(
+        self,
+        limits: PhaseLimits,
+        values: casadi.MX,
+        nodes: int,
+        grid: Grid,
+        phase: int,
+        positions: list[int],
+    ) -> None:
+        """The path constraints (at ``positions`` of ``problem.constraints``) at the
+        collocation nodes, recorded by their keys."""
+        if not limits.path_names:
+            return
+        lower, upper = (np.repeat(b[:, None], nodes, axis=1) for b in limits.path)
+        if self._moves_knots(grid):
+            controls = set(self.problem.controls(phase))
+            edges = grid.mesh.boundaries
+            for k, row, value in grid.mesh.path_pins:  # active beside a free junction
+                first, last = grid.collocation_slices[k]
+                lower[row, first:last] = upper[row, first:last] = value
+                function = self.problem.constraints[positions[row]].function
+                if any(isinstance(n, VariableRef) and n.index in controls for n in walk(function)):
+                    continue
+                # A state constraint on its arc: at the interval's start too, where that is a
+                # collocation node of the interval before (Radau's), so that the free boundary
+                # is where the state reaches its bound.
+                if first > 0 and abs(grid.collocation_tau[first - 1] - edges[k]) < 1e-12:
+                    lower[row, first - 1] = upper[row, first - 1] = value
+        # Each row in units of its own bound, as the boundary rows (see _add_boundary...):
+        # Bryson-Denham's x <= 1.2e-4 (its states in units 100 times larger) held to IPOPT's
+        # absolute 1e-8 was violated by 8e-5 of itself, and certified 8.3e-5 low.
+        scales = self._row_scales(limits)
+        size = casadi.DM(np.repeat(scales[:, None], nodes, axis=1))
+        label = Label(limits.path_names, grid.collocation_tau, phase, bool(np.any(scales != 1.0)))
+        self._constrain(values / size, lower / scales[:, None], upper / scales[:, None], label)
+        self._keyed(positions, scales)
+
+    def _row_scales(self, limits: PhaseLimits) -> np.ndarray:
+        """What each path constraint's rows are divided by (:func:`bound_scales`)."""
+        lower, upper = limits.path
+        return bound_scales(lower, upper) if self.scaling else np.ones(len(lower))
+
+    def _add_end_constraints(
+        self,
+        phase: int,
+        grid: Grid,
+        functions: PhaseFunctions,
+        limits: PhaseLimits,
+        X: casadi.MX,
+        t0: casadi.MX,
+        tf: casadi.MX,
+        p: casadi.MX,
+    ) -> None:
+        """The path constraints that do not involve controls, at a phase end that is not a
+        collocation node (the end of a Radau grid, both ends of a Gauss grid): there the
+        state is a node of the solution. (A control at such an end is the extrapolation of
+        its last polynomial, which no equation uses; bounding it would distort the interval.)"""
+        if not functions.path or X.size1() == 0:
+            return
+        dependence = functions.function.sparsity_jac(1, 1)
+        rows_using_u = set(dependence.row()) if dependence.nnz() else set()
+        control_free = [row for row in range(len(functions.path)) if row not in rows_using_u]
+        if not control_free:
+            return
+        names = tuple(limits.path_names[row] for row in control_free)
+        scales = self._row_scales(limits)[control_free]
+        lower, upper = (b[control_free] / scales for b in limits.path)
+        u = casadi.MX.zeros(len(self.problem.controls(phase)), 1)  # not used by these rows
+        for tau, column, time in ((0.0, 0, t0), (1.0, -1, tf)):
+            if np.isclose(grid.collocation_tau, tau).any():
+                continue
+            values = functions.function(X[:, column], u, time, p)[1][control_free]
+            label = Label(names, np.array([tau]), phase, bool(np.any(scales != 1.0)))
+            self._constrain(values / casadi.DM(scales), lower, upper, label)
+
+
+def bound_scales(lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
+    """What each boundary row is divided by: the size of its largest finite bound, or 1
+    where its bounds are 0 or infinite.
+
+    >>> import numpy as np
+    >>> from judo.interesso.transcription.phase_rows import bound_scales
+    >>> bound_scales(np.array([-np.inf, 0.0, 2.0]), np.array([7e-5, 0.0, 2.0])).tolist()
+    [7e-05, 1.0, 2.0]
+    """
+    sizes = np.where(np.isfinite(lower), np.abs(lower), 0.0)
+    sizes = np.maximum(sizes, np.where(np.isfinite(upper), np.abs(upper), 0.0))
+    return np.where(sizes > 0.0, sizes, 1.0)
