@@ -8,7 +8,8 @@ import pytest
 from judo import InvalidOption
 from judo.interesso import Optimizer
 from judo.interesso.mesh import Mesh
-from judo.interesso.switching.switch_mesh import freed, guarded
+from judo.interesso.switching.free_boundaries import freed
+from judo.interesso.switching.guards import guarded
 from judo.interesso.switching.switches import Switch
 from judo.interface.switches import ConstraintSource, VariableSource
 from judo.problems import problem

@@ -17,12 +17,12 @@ from judo.interesso.refinement.context import Loop
 from judo.interesso.refinement.ph import Refinement
 from judo.interesso.refinement.state import Assessed
 from judo.interesso.solving.meshsolve import MeshSolve
+from judo.interesso.switching.free_boundaries import freed
+from judo.interesso.switching.guards import guarded
 from judo.interesso.switching.junctions import switches_of
 from judo.interesso.switching.switch_mesh import (
     apart_from_controls,
     at_free_boundaries,
-    freed,
-    guarded,
     phase_taus,
     placeable,
     refine_at_switches,

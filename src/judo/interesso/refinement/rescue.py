@@ -31,8 +31,9 @@ from judo.interesso.points import Gauss, Points, RadauIIA
 from judo.interesso.refinement.context import Loop
 from judo.interesso.refinement.state import Decision, Entry, LoopState
 from judo.interesso.solving.meshsolve import Cost, MeshSolve
+from judo.interesso.switching.free_boundaries import freed
 from judo.interesso.switching.kinks import crossings
-from judo.interesso.switching.switch_mesh import freed, mesh_with_switches, phase_taus
+from judo.interesso.switching.switch_mesh import mesh_with_switches, phase_taus
 from judo.interesso.transcription.starts import DURATION_FLOOR, warm_started
 from judo.interface.expressions import Constant
 from judo.interface.guesses import linked_time_guesses, phase_time_guess

@@ -1,6 +1,8 @@
 """A phase's rows besides its dynamics: its times (free or fixed, with the duration's floor),
-the bounds of its node values, its path constraints and the constraints on its ends (a base
-of the transcription's builder, :mod:`~judo.interesso.transcription.transcribe`).
+the bounds of its node values, its path constraints, the constraints on its ends, and the
+rows of the switch point refinement (control joins, kink pins, guards; see
+:mod:`~judo.interesso.transcription.switch_points`). A base of the transcription's builder
+(:mod:`~judo.interesso.transcription.transcribe`).
 """
 
 from __future__ import annotations
@@ -10,8 +12,12 @@ import numpy as np
 
 from judo.interesso.compilation.compile import (
     PhaseFunctions,
+    compile_kinks,
 )
-from judo.interesso.methods.discretisation import PhaseLimits
+from judo.interesso.methods.discretisation import (
+    PhaseLimits,
+)
+from judo.interesso.switching.kinks import kink_arguments
 from judo.interesso.transcription.blocks import NLPBlocks
 from judo.interesso.transcription.ends import state_end
 from judo.interesso.transcription.grid import Grid
@@ -23,6 +29,8 @@ from judo.interesso.transcription.starts import (
     time_scale,
 )
 from judo.interesso.transcription.switch_points import (
+    control_joins,
+    guard_rows,
     moves_knots,
 )
 from judo.interface.errors import InvalidModel
@@ -30,7 +38,7 @@ from judo.interface.expressions import VariableRef, walk
 
 
 class PhaseRows(NLPBlocks):
-    """The rows of a phase's times, node bounds, path and end constraints.
+    """The rows of a phase's times, node bounds, path and end constraints, pins and guards.
 
     >>> from judo.interesso.transcription.blocks import NLPBlocks
     >>> from judo.interesso.transcription.phase_rows import PhaseRows
@@ -201,6 +209,61 @@ class PhaseRows(NLPBlocks):
             values = functions.function(X[:, column], u, time, p)[1][control_free]
             label = Label(names, np.array([tau]), phase, bool(np.any(scales != 1.0)))
             self._constrain(values / casadi.DM(scales), lower, upper, label)
+
+    def _add_control_joins(self, grid: Grid, U: casadi.MX, phase: int) -> None:
+        """The mesh's ``"start"``/``"end"`` pins (see :func:`control_joins`)."""
+        if self._moves_knots(grid):
+            names = [self.problem.variables[i].name for i in self.problem.controls(phase)]
+            for expression, label in control_joins(grid, U, names):
+                self._constrain(expression, np.zeros(1), np.zeros(1), label)
+
+    def _add_kink_pins(
+        self,
+        phase: int,
+        grid: Grid,
+        X: casadi.MX,
+        t0: casadi.MX,
+        duration: casadi.MX,
+        p: casadi.MX,
+        knots: casadi.MX | None,
+    ) -> None:
+        """Each kink argument of ``Mesh.kink_pins`` zero at its free boundary (the state's node
+        there, the boundary's time), for a method that moves the boundaries."""
+        mesh = grid.mesh
+        if not mesh.kink_pins or knots is None or X.size1() == 0:
+            return
+        arguments = kink_arguments(self.problem, phase)
+        function = compile_kinks(self.problem, phase, [a.expression for a in arguments])
+        name = self.problem.phases[phase].name
+        for b, position in mesh.kink_pins:
+            if position >= len(arguments):
+                continue
+            time = t0 + duration * knots[mesh.free.index(b)]
+            value = function(X[:, grid.state_slices[b][0]], time, p)[position]
+            label = Label(
+                (f"{arguments[position].function} at its kink at the boundary {b} of {name}",)
+            )
+            self._constrain(value, np.zeros(1), np.zeros(1), label)
+
+    def _add_guards(
+        self,
+        grid: Grid,
+        X: casadi.MX,
+        indices: list[int],
+        scale: np.ndarray,
+        phase: int,
+        controls: bool = False,
+    ) -> None:
+        """The states' (or with ``controls`` the controls') bounds between the nodes of the
+        guarded intervals (see :func:`guard_rows`), for a method that imposes them only at
+        the nodes."""
+        guarded = grid.mesh.control_guards if controls else grid.mesh.guards
+        if not guarded or not self.method.moves_knots or not indices:
+            return
+        variables = [self.problem.variables[i] for i in indices]
+        rows = guard_rows(grid, X, variables, scale, phase, controls)
+        if rows is not None:
+            self._constrain(*rows)
 
 
 def bound_scales(lower: np.ndarray, upper: np.ndarray) -> np.ndarray:

@@ -24,14 +24,17 @@ from judo.interesso.compilation.compile import (
     PhaseFunctions,
     collect_integrals,
     compile_boundary,
-    compile_kinks,
     compile_phase,
 )
 from judo.interesso.mesh import Mesh
 from judo.interesso.methods.collocation import Collocation
-from judo.interesso.methods.discretisation import Discretisation, Imposed, PhaseDynamics
+from judo.interesso.methods.discretisation import (
+    Discretisation,
+    Imposed,
+    PhaseDynamics,
+    PhaseLimits,
+)
 from judo.interesso.points import Points, Radau
-from judo.interesso.switching.kinks import kink_arguments
 from judo.interesso.transcription.ends import ends, state_end, values_at
 from judo.interesso.transcription.grid import Grid
 from judo.interesso.transcription.mapping import NLP, PhaseMap, Transcription
@@ -41,8 +44,6 @@ from judo.interesso.transcription.starts import (
     node_guess,
 )
 from judo.interesso.transcription.switch_points import (
-    control_joins,
-    guard_rows,
     knot_nodes,
     node_pins,
     scaled_columns,
@@ -143,20 +144,13 @@ class _Builder(PhaseRows):
             self._add_times(phase)
         )
         values = self._add_node_values(phase, grid, span)
-        Zx, X, U, x_slice, u_slice, x_scale, u_scale = values[:7]
+        X, U, x_slice, u_slice, x_scale, u_scale = values[1:7]
         duration = tf - t0
         nodes = grid.collocation_count
         knots, (tau, ratio), knot_symbols = self._add_knots(phase, grid)
         T = t0 + duration * tau
         p = self.static_symbols if self.static_symbols.numel() else casadi.MX(0, 1)
-        Xc = X[:, list(grid.collocation_index)] if states else casadi.MX(0, nodes)
-        Uc = U if controls else casadi.MX(0, nodes)
-        mapped = functions.function.map(nodes, "serial")
-        dynamics, path, integrands = mapped(Xc, Uc, T, casadi.repmat(p, 1, nodes))
-        if ratio is not None:
-            # Each interval's width is its fixed one times its ratio (free boundaries): the
-            # defects' B and the quadrature weights scale with it (see Grid.defects).
-            dynamics = scaled_columns(dynamics, ratio)
+        dynamics, path, integrands = _mapped(functions, grid, X, U, T, p, ratio)
         phase_map = PhaseMap(
             grid,
             states,
@@ -177,24 +171,8 @@ class _Builder(PhaseRows):
         limits = self._limits(states, controls, functions.path)
         imposed = None  # a phase without states has no dynamics to impose
         if states:
-            context = PhaseDynamics(
-                grid=grid,
-                functions=functions,
-                Zx=Zx,
-                X=X,
-                U=U,
-                t0=t0,
-                duration=duration,
-                statics=p,
-                x_scale=x_scale,
-                dynamics=dynamics,
-                add_variable=self._free_variables,
-                u_scale=u_scale,
-                limits=limits,
-                state_names=values.state_names,
-                control_names=values.control_names,
-                equations=self._equations(states),
-                phase=phase,
+            context = self._dynamics_context(
+                phase, grid, functions, values, (t0, duration), p, dynamics, limits
             )
             imposed = self._impose(context, phase_map)
         self._add_path_constraints(limits, path, nodes, grid, phase, functions.path)
@@ -210,61 +188,6 @@ class _Builder(PhaseRows):
         integral_values = _integral_values(grid, ratio, own, duration, integrands, functions)
         boundary = ends(grid, X, U, t0, tf) + values_at(grid, X, U, t0, tf, points, phase)
         return boundary, integral_values
-
-    def _add_control_joins(self, grid: Grid, U: casadi.MX, phase: int) -> None:
-        """The mesh's ``"start"``/``"end"`` pins (see :func:`control_joins`)."""
-        if self._moves_knots(grid):
-            names = [self.problem.variables[i].name for i in self.problem.controls(phase)]
-            for expression, label in control_joins(grid, U, names):
-                self._constrain(expression, np.zeros(1), np.zeros(1), label)
-
-    def _add_kink_pins(
-        self,
-        phase: int,
-        grid: Grid,
-        X: casadi.MX,
-        t0: casadi.MX,
-        duration: casadi.MX,
-        p: casadi.MX,
-        knots: casadi.MX | None,
-    ) -> None:
-        """Each kink argument of ``Mesh.kink_pins`` zero at its free boundary (the state's node
-        there, the boundary's time), for a method that moves the boundaries."""
-        mesh = grid.mesh
-        if not mesh.kink_pins or knots is None or X.size1() == 0:
-            return
-        arguments = kink_arguments(self.problem, phase)
-        function = compile_kinks(self.problem, phase, [a.expression for a in arguments])
-        name = self.problem.phases[phase].name
-        for b, position in mesh.kink_pins:
-            if position >= len(arguments):
-                continue
-            time = t0 + duration * knots[mesh.free.index(b)]
-            value = function(X[:, grid.state_slices[b][0]], time, p)[position]
-            label = Label(
-                (f"{arguments[position].function} at its kink at the boundary {b} of {name}",)
-            )
-            self._constrain(value, np.zeros(1), np.zeros(1), label)
-
-    def _add_guards(
-        self,
-        grid: Grid,
-        X: casadi.MX,
-        indices: list[int],
-        scale: np.ndarray,
-        phase: int,
-        controls: bool = False,
-    ) -> None:
-        """The states' (or with ``controls`` the controls') bounds between the nodes of the
-        guarded intervals (see :func:`guard_rows`), for a method that imposes them only at
-        the nodes."""
-        guarded = grid.mesh.control_guards if controls else grid.mesh.guards
-        if not guarded or not self.method.moves_knots or not indices:
-            return
-        variables = [self.problem.variables[i] for i in indices]
-        rows = guard_rows(grid, X, variables, scale, phase, controls)
-        if rows is not None:
-            self._constrain(*rows)
 
     def _add_knots(
         self, phase: int, grid: Grid
@@ -327,6 +250,40 @@ class _Builder(PhaseRows):
         X = casadi.mtimes(casadi.diag(casadi.DM(x_scale)), Zx) if states else Zx
         U = casadi.mtimes(casadi.diag(casadi.DM(u_scale)), Zu) if controls else Zu
         return _NodeValues(Zx, X, U, x_slice, u_slice, x_scale, u_scale, state_names, control_names)
+
+    def _dynamics_context(
+        self,
+        phase: int,
+        grid: Grid,
+        functions: PhaseFunctions,
+        values: _NodeValues,
+        times: tuple[casadi.MX, casadi.MX],
+        statics: casadi.MX,
+        dynamics: casadi.MX,
+        limits: PhaseLimits,
+    ) -> PhaseDynamics:
+        """What the method is given to impose a phase's dynamics (``times``: its initial
+        time and duration)."""
+        t0, duration = times
+        return PhaseDynamics(
+            grid=grid,
+            functions=functions,
+            Zx=values.Zx,
+            X=values.X,
+            U=values.U,
+            t0=t0,
+            duration=duration,
+            statics=statics,
+            x_scale=values.x_scale,
+            dynamics=dynamics,
+            add_variable=self._free_variables,
+            u_scale=values.u_scale,
+            limits=limits,
+            state_names=values.state_names,
+            control_names=values.control_names,
+            equations=self._equations(self.problem.states(phase)),
+            phase=phase,
+        )
 
     def _impose(self, context: PhaseDynamics, phase_map: PhaseMap) -> Imposed:
         """The method's rows of a phase's dynamics, its objective terms and penalty; the rows
@@ -468,3 +425,26 @@ def _integral_values(
         duration * casadi.mtimes(integrands[k, :], weights) if own is None else own[k]
         for k in range(len(functions.integrals))
     ]
+
+
+def _mapped(
+    functions: PhaseFunctions,
+    grid: Grid,
+    X: casadi.MX,
+    U: casadi.MX,
+    T: casadi.MX,
+    statics: casadi.MX,
+    ratio: list[tuple[slice, casadi.MX]] | None,
+) -> tuple[casadi.MX, casadi.MX, casadi.MX]:
+    """The phase's function mapped over its collocation nodes: its dynamics, path
+    constraints and integrands there."""
+    nodes = grid.collocation_count
+    Xc = X[:, list(grid.collocation_index)] if X.size1() else casadi.MX(0, nodes)
+    Uc = U if U.size1() else casadi.MX(0, nodes)
+    mapped = functions.function.map(nodes, "serial")
+    dynamics, path, integrands = mapped(Xc, Uc, T, casadi.repmat(statics, 1, nodes))
+    if ratio is not None:
+        # Each interval's width is its fixed one times its ratio (free boundaries): the
+        # defects' B and the quadrature weights scale with it (see Grid.defects).
+        dynamics = scaled_columns(dynamics, ratio)
+    return dynamics, path, integrands

@@ -1,0 +1,140 @@
+"""Guards: the bounds of states and controls held between the nodes, on the intervals of the
+next mesh where the solved polynomials overshot them (:func:`guarded`).
+
+>>> from judo.interesso.mesh import Mesh
+>>> from judo.interesso.switching.guards import guarded
+>>> guarded(Mesh.uniform(2, 3), None, None, 0, 0.0, 1.0).guards
+()
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from judo.interesso.mesh import Mesh
+from judo.interesso.switching.junctions import on_bound
+
+__all__ = ["guarded"]
+
+
+def guarded(
+    mesh: Mesh,
+    problem,  # noqa: ANN001
+    solution,  # noqa: ANN001
+    phase: int,
+    t0: float,
+    tf: float,
+    before: Mesh | None = None,
+    tolerance: float = 1e-6,
+    switches: Sequence[float] = (),
+) -> Mesh:
+    """The mesh with guards (``Mesh.guards``) where a state's polynomial left its bound
+    between the nodes in ``solution`` by more than ``OVERSHOOT`` times the tolerance (an
+    interval with a node on the bound, and its neighbours), and where ``before`` (the mesh
+    solved) had them, so that a guard that worked is kept. The objective profits from an
+    overshoot by about the bound's multiplier times it (on Bryson-Denham with l = 1/9, 9
+    times it, relatively), so that an overshoot of a hundredth of the tolerance is left.
+    (The same for path constraints, where their multipliers are not zero, was measured worse
+    on rayleigh_mixed: its error rose from 6e-5 to 8e-4 and stalled.)
+
+    >>> from judo.interesso.switching.guards import guarded
+    >>> from judo.interesso.mesh import Mesh
+    >>> guarded(Mesh.uniform(2, 3), None, None, 0, 0.0, 1.0).guards  # nothing solved: none
+    ()
+    """
+    if solution is None or not tf > t0:
+        return mesh
+    edges = np.asarray(mesh.boundaries)
+    touched: set[int] = set()
+    if before is not None and before.guards:
+        old = np.asarray(before.boundaries)
+        for k in before.guards:  # each old guarded interval, as the new intervals it spans
+            inside = (edges[:-1] < old[k + 1] - 1e-12) & (edges[1:] > old[k] + 1e-12)
+            touched |= set(np.flatnonzero(inside).tolist())
+    for index in problem.states(phase):
+        variable = problem.variables[index]
+        trajectory = solution.trajectories.get(index)
+        if trajectory is None or not hasattr(trajectory, "supports"):
+            continue
+        scale = 1.0 + float(np.max(np.abs(np.concatenate(trajectory.node_values))))
+        for support, values in zip(trajectory.supports, trajectory.node_values):
+            for bound in (variable.lower, variable.upper):
+                if not math.isfinite(bound) or not np.any(on_bound(values, bound, scale)):
+                    continue
+                between = trajectory(np.linspace(support[0], support[-1], 4 * support.size + 1))
+                side = 1.0 if bound == variable.upper else -1.0
+                if float(np.max(side * (between - bound))) > OVERSHOOT * tolerance * scale:
+                    touched |= _around(edges, support, t0, tf)
+    guards = {k for k in touched if 0 <= k < mesh.intervals}
+    control_guards = _control_overshoots(mesh, problem, solution, phase, t0, tf, before, switches)
+    if not guards and not control_guards:
+        return mesh
+    return dataclasses.replace(mesh, guards=tuple(guards), control_guards=tuple(control_guards))
+
+
+def _control_overshoots(
+    mesh: Mesh,
+    problem,  # noqa: ANN001
+    solution,  # noqa: ANN001
+    phase: int,
+    t0: float,
+    tf: float,
+    before: Mesh | None,
+    switches: Sequence[float],
+) -> set[int]:
+    """The intervals of ``mesh`` (and their neighbours) where a control's polynomial left its
+    bounds between its nodes in ``solution`` by more than ``CONTROL_OVERSHOOT`` of its range,
+    and those ``before`` guarded: its overshoot is applied clipped, as an actuator would, and
+    a polynomial free to swing between its nodes (a fed-batch feed from -1.8 to 3.8 between
+    nodes bounded by 0 and 2) keeps the dynamics' error at 0.1 however the interval is split.
+    Not an interval that holds one of ``switches`` (the times put on the mesh), or is next to
+    one: the jump's own overshoot and ringing, which the boundary placed there removes (guarded
+    too, the triple integrator's bang-bang solve took 112 IPOPT iterations instead of 47, the
+    guards taking their share of the pins' multipliers)."""
+    edges = np.asarray(mesh.boundaries)
+    touched: set[int] = set()
+    if before is not None and before.control_guards:
+        old = np.asarray(before.boundaries)
+        for k in before.control_guards:
+            inside = (edges[:-1] < old[k + 1] - 1e-12) & (edges[1:] > old[k] + 1e-12)
+            touched |= set(np.flatnonzero(inside).tolist())
+    for index in problem.controls(phase):
+        variable = problem.variables[index]
+        trajectory = solution.trajectories.get(index)
+        lower, upper = variable.lower, variable.upper
+        if trajectory is None or not hasattr(trajectory, "supports"):
+            continue
+        if not (math.isfinite(lower) and math.isfinite(upper)):
+            continue
+        for support in trajectory.supports:
+            width = support[-1] - support[0]
+            if any(support[0] - width <= time <= support[-1] + width for time in switches):
+                continue
+            between = trajectory(np.linspace(support[0], support[-1], 4 * support.size + 1))
+            excess = float(np.max(np.maximum(between - upper, lower - between)))
+            if excess > CONTROL_OVERSHOOT * (upper - lower):
+                touched |= _around(edges, np.array([0.5 * (support[0] + support[-1])]), t0, tf)
+    return {k for k in touched if 0 <= k < mesh.intervals}
+
+
+# A control's polynomial that leaves its bounds between the nodes by more than this fraction
+# of its range is guarded on the next mesh.
+CONTROL_OVERSHOOT = 0.1
+
+
+# A state's polynomial that leaves its bound between the nodes by more than this times the
+# tolerance, relative to 1 + max |x|, is guarded on the next mesh.
+OVERSHOOT = 1e-2
+
+
+def _around(edges: np.ndarray, times: np.ndarray, t0: float, tf: float) -> set[int]:
+    """The intervals (on normalised ``edges``) that hold ``times``, and their neighbours."""
+    found: set[int] = set()
+    for time in times:
+        k = int(np.clip(np.searchsorted(edges, (time - t0) / (tf - t0)) - 1, 0, edges.size - 2))
+        found |= {k - 1, k, k + 1}
+    return found
