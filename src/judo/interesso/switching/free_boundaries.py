@@ -70,11 +70,8 @@ def freed(
     kink_pins = set(mesh.kink_pins)
     state_pins = {(k, i): v for k, i, v in mesh.state_pins}
     for switch, tau in zip(switches, taus):
-        b = int(np.argmin(np.abs(edges - tau)))
-        if not 0 < b < edges.size - 1 or any(abs(edges[b] - k) < 1e-12 for k in kept):
-            continue
-        narrower = min(edges[b] - edges[b - 1], edges[b + 1] - edges[b])
-        if abs(edges[b] - tau) > NEAR * narrower:
+        b = _boundary_at(edges, tau, kept)
+        if b is None:
             continue
         sides = [(b - 1, switch.before, "end"), (b, switch.after, "start")]
         if not all(_alone(edges, k, taus) for k, _, _ in sides):
@@ -93,27 +90,12 @@ def freed(
             continue
         if not isinstance(source, VariableSource) or source.index not in controls:
             continue
-        row, lower, upper = controls[source.index]
-        bounds = (lower, upper)
-        at_bound = [(k, v) for k, v, _ in sides if v in bounds]
-        arc = None
-        if switch.kind is SwitchKind.BANG_BANG and len(at_bound) == 2:
-            held = [(k, row, v, "nodes") for k, v in at_bound]
-        elif switch.kind is SwitchKind.ARC_JUNCTION and len(at_bound) == 1:
-            # The bang side held at its bound, the arc's side on the state's.
-            arc_side = sides[1][0] if at_bound[0][0] == sides[0][0] else sides[0][0]
-            arc = _arc_pin(switch, arc_side, states or {}, paths, state_pins, path_pins)
-            if arc is None:
-                continue
-            held = [(k, row, v, "nodes") for k, v in at_bound]
-        elif switch.kind is SwitchKind.KINK and len(at_bound) == 1:
-            bound = at_bound[0][1]
-            held = [
-                (k, row, v, "nodes") if v in bounds else (k, row, bound, part)
-                for k, v, part in sides
-            ]
-        else:
+        decided = _control_pins(
+            switch, sides, controls[source.index], (states or {}, paths), state_pins, path_pins
+        )
+        if decided is None:
             continue
+        held, arc = decided
         if any(pins.get(pin[:2], pin[2:]) != pin[2:] for pin in held):
             continue
         free.add(b)
@@ -123,6 +105,18 @@ def freed(
             (state_pins if kind == "state" else path_pins)[key] = value
     if free == set(mesh.free):
         return mesh
+    return _with_pins(mesh, free, pins, path_pins, state_pins, kink_pins)
+
+
+def _with_pins(
+    mesh: Mesh,
+    free: set[int],
+    pins: dict[tuple[int, int], tuple[float, str]],
+    path_pins: dict[tuple[int, int], float],
+    state_pins: dict[tuple[int, int], float],
+    kink_pins: set[tuple[int, int]],
+) -> Mesh:
+    """The mesh with these free boundaries and pins (kept by interval and row)."""
     flat = tuple((k, i, v, part) for (k, i), (v, part) in pins.items())
     path_held = tuple((k, i, v) for (k, i), v in path_pins.items())
     state_held = tuple((k, i, v) for (k, i), v in state_pins.items())
@@ -134,6 +128,53 @@ def freed(
         state_pins=state_held,
         kink_pins=tuple(kink_pins),
     )
+
+
+def _boundary_at(edges: np.ndarray, tau: float, kept: Sequence[float]) -> int | None:
+    """The inner boundary a switch at ``tau`` is on (within ``NEAR`` of the narrower interval
+    beside it), or None: none, or one of ``kept``."""
+    b = int(np.argmin(np.abs(edges - tau)))
+    if not 0 < b < edges.size - 1 or any(abs(edges[b] - k) < 1e-12 for k in kept):
+        return None
+    narrower = min(edges[b] - edges[b - 1], edges[b + 1] - edges[b])
+    if abs(edges[b] - tau) > NEAR * narrower:
+        return None
+    return b
+
+
+def _control_pins(
+    switch: Switch,
+    sides: list[tuple[int, float, str]],
+    rows: tuple[int, float, float],
+    arcs: tuple[dict[int, int], dict[int, tuple[int, float, float]]],
+    state_pins: dict[tuple[int, int], float],
+    path_pins: dict[tuple[int, int], float],
+) -> tuple[list[tuple[int, int, float, str]], tuple[str, tuple[int, int], float] | None] | None:
+    """The pins ``(interval, row, value, part)`` that hold a control at its switch (``rows``:
+    its row among the phase's controls and its bounds), with an arc junction's pin of its state
+    or state constraint (see :func:`_arc_pin`; ``arcs``: the phase's states and path
+    constraints by index and key), or None where this switch is not pinned: a bang-bang
+    switch with both sides at a bound, an arc junction with one side at its bound, or a kink
+    with one side at its bound."""
+    row, lower, upper = rows
+    bounds = (lower, upper)
+    at_bound = [(k, v) for k, v, _ in sides if v in bounds]
+    if switch.kind is SwitchKind.BANG_BANG and len(at_bound) == 2:
+        return [(k, row, v, "nodes") for k, v in at_bound], None
+    if switch.kind is SwitchKind.ARC_JUNCTION and len(at_bound) == 1:
+        # The bang side held at its bound, the arc's side on the state's.
+        arc_side = sides[1][0] if at_bound[0][0] == sides[0][0] else sides[0][0]
+        states, paths = arcs
+        arc = _arc_pin(switch, arc_side, states, paths, state_pins, path_pins)
+        if arc is None:
+            return None
+        return [(k, row, v, "nodes") for k, v in at_bound], arc
+    if switch.kind is SwitchKind.KINK and len(at_bound) == 1:
+        bound = at_bound[0][1]
+        return [
+            (k, row, v, "nodes") if v in bounds else (k, row, bound, part) for k, v, part in sides
+        ], None
+    return None
 
 
 def _arc_pin(
