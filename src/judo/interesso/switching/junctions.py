@@ -141,36 +141,6 @@ def _arc_beside(
             if math.isfinite(bound) and np.all(np.abs(values[k] - bound) <= NEAR_ARC * scale):
                 return ConstraintSource(constraint.key, constraint.name), bound
     return None
-    edges = np.asarray(trajectory.edges)
-    k = int(np.clip(np.searchsorted(edges, switch.time, side="right") - 1, 0, edges.size - 2))
-    k += side
-    if not 0 <= k < edges.size - 1:
-        return False
-    for index in states:
-        variable, values = problem.variables[index], solution.trajectories[index]
-        if not hasattr(values, "node_values"):
-            continue
-        scale = 1.0 + float(np.max(np.abs(np.concatenate(values.node_values))))
-        nodes = np.asarray(values.node_values[k], dtype=float)
-        for bound in (variable.lower, variable.upper):
-            if math.isfinite(bound) and np.all(np.abs(nodes - bound) <= NEAR_ARC * scale):
-                return True
-    controls = set(problem.controls(phase))
-    for constraint in problem.constraints:
-        if constraint.kind is not ConstraintKind.PATH or constraint.phase != phase:
-            continue
-        if any(
-            isinstance(n, VariableRef) and n.index in controls for n in walk(constraint.function)
-        ):
-            continue
-        values = _constraint_values(constraint, solution, trajectory.supports)
-        if values is None:
-            continue
-        scale = 1.0 + float(np.max(np.abs(np.concatenate(values))))
-        for bound in constraint.set.bounds():
-            if math.isfinite(bound) and np.all(np.abs(values[k] - bound) <= NEAR_ARC * scale):
-                return True
-    return False
 
 
 # A state node is on its bound when within this much of it, relative to 1 + max |x| (IPOPT
