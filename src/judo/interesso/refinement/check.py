@@ -32,12 +32,12 @@ import numpy as np
 from judo.interesso.assessment.accuracy import with_error, with_objective_change
 from judo.interesso.assessment.hamiltonian import KIND, MARGIN, deviations, with_hamiltonian
 from judo.interesso.mesh import Mesh
-from judo.interesso.points import Gauss, RadauIIA
+from judo.interesso.points import Gauss, Points, RadauIIA
 from judo.interesso.refinement.context import Loop
 from judo.interesso.refinement.state import Decision, Entry, LoopState
 from judo.interesso.solvers.ipopt import Ipopt
 from judo.interesso.solving import progress
-from judo.interesso.solving.meshsolve import MeshSolve
+from judo.interesso.solving.meshsolve import Cost, MeshSolve
 from judo.interesso.transcription.starts import warm_started
 from judo.interface.status import TerminationStatus
 
@@ -110,16 +110,7 @@ class Check:
         intervals = sum(mesh.intervals for mesh in checked.meshes)
         progress.step(f"refinement {state.iteration} check: {intervals} intervals")
         budget = _budget(loop, solved)
-        again, cost = loop.solve(checked, reuse=loop.check_reuse, options=budget)
-        # A warm start at a point that is already optimal can stall IPOPT (SLOW_PROGRESS on a
-        # Zermelo problem in a time unit of 4e-3, from the solution's guesses with a small
-        # barrier or its own): then from the user's guesses, as the first solve was. Not
-        # after a check that ran out of its budget.
-        for start, warm in ((None, False), (loop.problem, False)):
-            if again.status.is_success or again.status in OUT_OF_BUDGET:
-                break
-            again, spent = loop.solve(checked, start=start, warm=warm, options=budget)
-            cost += spent
+        again, cost = _check_solve(checked, loop, budget)
         kinks = any(mesh.kink_pins for mesh in checked.meshes)
         fixed = "fixed but at kinks" if kinks else "fixed"
         note = (
@@ -128,27 +119,13 @@ class Check:
         )
         other = None
         if again.status in OUT_OF_BUDGET:
-            # The halved mesh's NLP can be one the linear solver cannot factor in time (on
-            # goddard_three_phase, RadauIIA(3) x 100 took 3.6 s an IPOPT iteration, x 50 and
-            # x 70 milliseconds): the other point family on the solve's own meshes, without
-            # its pins, is an independent discretisation too.
-            other = Gauss if state.family is not Gauss else RadauIIA
-            alternative = state.replace(
-                meshes=tuple(mesh.unpinned() for mesh in state.meshes),
-                start=warm_started(loop.problem, solved.solution),
-                warm=True,
-            )
-            again, spent = loop.solve(alternative, family=other, options=budget)
+            other, again, spent = _on_other_family(solved, state, loop, budget)
             cost += spent
             note += (
                 f"; on {other.__name__} points on the solve's meshes instead (no pins, the "
                 f"free boundaries fixed): {again.status}"
             )
-        change = math.inf
-        if again.usable:
-            again.solution.accuracy = with_objective_change(again.solution, objective)
-            moved = again.solution.accuracy.objective_change
-            change = math.inf if moved is None else moved
+        change = _objective_change(again, objective)
         note += f", the objective moved by {change:.1e}"
         if again.usable:
             checked = checked.replace(last_objective=again.solution.objective_value)
@@ -184,12 +161,58 @@ class Check:
         )
 
 
+def _check_solve(
+    checked: LoopState, loop: Loop, budget: dict[str, float]
+) -> tuple[MeshSolve, Cost]:
+    """The check's solve on the halved meshes, from the solution; again from other starts
+    if that one fails within its budget; and what they cost."""
+    again, cost = loop.solve(checked, reuse=loop.check_reuse, options=budget)
+    # A warm start at a point that is already optimal can stall IPOPT (SLOW_PROGRESS on a
+    # Zermelo problem in a time unit of 4e-3, from the solution's guesses with a small
+    # barrier or its own): then from the user's guesses, as the first solve was. Not
+    # after a check that ran out of its budget.
+    for start, warm in ((None, False), (loop.problem, False)):
+        if again.status.is_success or again.status in OUT_OF_BUDGET:
+            break
+        again, spent = loop.solve(checked, start=start, warm=warm, options=budget)
+        cost += spent
+    return again, cost
+
+
+def _objective_change(again: MeshSolve, objective: float | None) -> float:
+    """The check's relative change of the objective (written into its accuracy), or inf if
+    it has no usable solution or the change is unknown."""
+    if not again.usable:
+        return math.inf
+    again.solution.accuracy = with_objective_change(again.solution, objective)
+    moved = again.solution.accuracy.objective_change
+    return math.inf if moved is None else moved
+
+
+def _on_other_family(
+    solved: MeshSolve, state: LoopState, loop: Loop, budget: dict[str, float]
+) -> tuple[type[Points], MeshSolve, Cost]:
+    """The check made on the other point family, on the solve's own meshes without their
+    pins: the family, its solve and what it cost."""
+    # The halved mesh's NLP can be one the linear solver cannot factor in time (on
+    # goddard_three_phase, RadauIIA(3) x 100 took 3.6 s an IPOPT iteration, x 50 and
+    # x 70 milliseconds): the other point family on the solve's own meshes, without
+    # its pins, is an independent discretisation too.
+    other: type[Points] = Gauss if state.family is not Gauss else RadauIIA
+    alternative = state.replace(
+        meshes=tuple(mesh.unpinned() for mesh in state.meshes),
+        start=warm_started(loop.problem, solved.solution),
+        warm=True,
+    )
+    again, spent = loop.solve(alternative, family=other, options=budget)
+    return other, again, spent
+
+
 class Hamiltonian:
     """A met solve with a free time is measured against the free times' first-order
     conditions: its Hamiltonian constant along each autonomous phase
     (:mod:`judo.interesso.assessment.hamiltonian`). Where it varies by more than the tolerance,
-    relative
-    to its terms, the solve is not met and refinement goes on where it varies most.
+    relative to its terms, the solve is not met and refinement goes on where it varies most.
 
     >>> from types import SimpleNamespace
     >>> from judo.interesso.refinement.check import Hamiltonian
