@@ -58,8 +58,7 @@ class Optimizer(AbstractOptimizer):
         expand: expand the NLP into CasADi's scalar graph: faster evaluations, but a build
             that costs more than it saves on the meshes of a refinement (off by default).
         tolerance: the accuracy to refine the mesh to (see
-        :mod:`judo.interesso.assessment.accuracy`), or
-            None for one solve on the given mesh.
+            :mod:`judo.interesso.assessment.accuracy`), or None for one solve on the given mesh.
         max_refinements: the largest number of refined re-solves.
         refinement: the refinement strategy (:class:`~judo.interesso.refinement.PHRefinement`).
         verbose: print IPOPT's own output (silent by default); the refinement iterations are
