@@ -101,8 +101,9 @@ def test_a_path_pin_makes_the_constraint_an_equality_at_the_interval_nodes() -> 
     mesh = Mesh((0.0, 0.5, 1.0), (2, 2), free=(1,), path_pins=((0, 0, 2.0),))
     nlp, _ = transcribe(problem_, [mesh])
     lower, upper = np.asarray(nlp.lbg).ravel(), np.asarray(nlp.ubg).ravel()
-    equal_at_two = np.flatnonzero((lower == 2.0) & (upper == 2.0))
-    below_two = np.flatnonzero(np.isinf(lower) & (upper == 2.0))
+    # The rows are divided by the bound 2 (in units of the bound).
+    equal_at_two = np.flatnonzero((lower == 1.0) & (upper == 1.0))
+    below_two = np.flatnonzero(np.isinf(lower) & (upper == 1.0))
     assert equal_at_two.size == 2 and below_two.size == 2  # interval 0's nodes, interval 1's
 
 
@@ -170,6 +171,9 @@ def test_guarded_keeps_the_guards_of_the_mesh_solved() -> None:
 
     class NoStates:
         def states(self, phase: int) -> list:
+            return []
+
+        def controls(self, phase: int) -> list:
             return []
 
     assert guarded(after, NoStates(), Nothing(), 0, 0.0, 2.0, before).guards == (2, 3)
