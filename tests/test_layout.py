@@ -185,3 +185,23 @@ def test_the_circle_finder_finds_a_planted_circle() -> None:
 def test_the_line_counter_leaves_out_docstrings_comments_and_blanks() -> None:
     source = 'def f(x):\n    """Doc,\n    two lines."""\n\n    # a why\n    y = x\n    return y\n'
     assert list(function_code_lines(source)) == [("f", 1, 3)]
+
+
+def test_type_only_imports_are_edges_and_lazy_imports_are_not(tmp_path: Path) -> None:
+    files = {
+        "pkg/__init__.py": "",
+        "pkg/a.py": "from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    from pkg import b\n",
+        "pkg/b.py": "def f():\n    from pkg.a import x\n",
+        "pkg/c.py": "from . import a\nfrom .b import f\n",
+    }
+    modules = {}
+    for name, text in files.items():
+        path = tmp_path / name
+        path.parent.mkdir(exist_ok=True)
+        path.write_text(text)
+        dotted = name.removesuffix(".py").removesuffix("/__init__").replace("/", ".")
+        modules[dotted] = path
+    graph = import_graph(modules)
+    assert graph["pkg.a"] == {"pkg.b"}
+    assert graph["pkg.b"] == set()
+    assert graph["pkg.c"] == {"pkg.a", "pkg.b"}
