@@ -50,11 +50,8 @@ def guarded(
         return mesh
     edges = np.asarray(mesh.boundaries)
     touched: set[int] = set()
-    if before is not None and before.guards:
-        old = np.asarray(before.boundaries)
-        for k in before.guards:  # each old guarded interval, as the new intervals it spans
-            inside = (edges[:-1] < old[k + 1] - 1e-12) & (edges[1:] > old[k] + 1e-12)
-            touched |= set(np.flatnonzero(inside).tolist())
+    if before is not None:
+        touched |= _carried(edges, before, before.guards)
     for index in problem.states(phase):
         variable = problem.variables[index]
         trajectory = solution.trajectories.get(index)
@@ -74,6 +71,18 @@ def guarded(
     if not guards and not control_guards:
         return mesh
     return dataclasses.replace(mesh, guards=tuple(guards), control_guards=tuple(control_guards))
+
+
+def _carried(edges: np.ndarray, before: Mesh, guarded: tuple[int, ...]) -> set[int]:
+    """The intervals of the mesh ``edges`` inside the ``guarded`` intervals of ``before``
+    (each old guarded interval, as the new intervals it spans), so that a guard that worked is
+    kept."""
+    old = np.asarray(before.boundaries)
+    found: set[int] = set()
+    for k in guarded:
+        inside = (edges[:-1] < old[k + 1] - 1e-12) & (edges[1:] > old[k] + 1e-12)
+        found |= set(np.flatnonzero(inside).tolist())
+    return found
 
 
 def _control_overshoots(
@@ -97,11 +106,8 @@ def _control_overshoots(
     guards taking their share of the pins' multipliers)."""
     edges = np.asarray(mesh.boundaries)
     touched: set[int] = set()
-    if before is not None and before.control_guards:
-        old = np.asarray(before.boundaries)
-        for k in before.control_guards:
-            inside = (edges[:-1] < old[k + 1] - 1e-12) & (edges[1:] > old[k] + 1e-12)
-            touched |= set(np.flatnonzero(inside).tolist())
+    if before is not None:
+        touched |= _carried(edges, before, before.control_guards)
     for index in problem.controls(phase):
         variable = problem.variables[index]
         trajectory = solution.trajectories.get(index)

@@ -22,9 +22,8 @@ import math
 
 import numpy as np
 
-from judo.interesso.switching.kinks import crossings
+from judo.interesso.switching.kinks import argument_values, crossings
 from judo.interesso.switching.switches import find_switches
-from judo.interface.evaluate import evaluate
 from judo.interface.expressions import VariableRef, walk
 from judo.interface.problem import ConstraintKind
 from judo.interface.switches import (
@@ -292,25 +291,7 @@ def _constraint_arcs(constraint, density, values, phase: int) -> list[Switch]:  
 def _constraint_values(constraint, solution, supports) -> list[np.ndarray] | None:  # noqa: ANN001
     """A path constraint's function at each interval's nodes, on the solution (None where it
     cannot be evaluated there)."""
-
-    def variable(index: int) -> object:
-        if index in solution.trajectories:
-            return solution.trajectories[index]
-        return solution.static_values[index]
-
-    def span(phase: int) -> tuple[float, float]:
-        return solution.phase_initial[phase], solution.phase_final[phase]
-
-    try:
-        values = [
-            np.broadcast_to(
-                np.asarray(evaluate(constraint.function, variable, np.asarray(t), span), float),
-                np.shape(t),
-            )
-            for t in supports
-        ]
-    except (KeyError, IndexError, TypeError, ValueError):
-        return None
-    if not all(np.all(np.isfinite(v)) for v in values):
-        return None
-    return values
+    values = [
+        argument_values(constraint.function, solution, np.asarray(t, dtype=float)) for t in supports
+    ]
+    return None if any(v is None for v in values) else values  # type: ignore[return-value]
