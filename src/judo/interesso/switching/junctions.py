@@ -22,7 +22,7 @@ import math
 
 import numpy as np
 
-from judo.interesso.switching.kinks import argument_values, crossings
+from judo.interesso.switching.kinks import argument_values, crossings, node_trajectory
 from judo.interesso.switching.switches import find_switches
 from judo.interface.expressions import VariableRef, walk
 from judo.interface.problem import ConstraintKind
@@ -108,8 +108,8 @@ def _arc_beside(
     -1: before), and the bound; None if there is none."""
     phase = switch.phase
     states = problem.states(phase)
-    trajectory = solution.trajectories.get(states[0]) if states else None
-    if trajectory is None or not hasattr(trajectory, "supports"):
+    trajectory = node_trajectory(problem, solution, phase)
+    if trajectory is None:
         return None
     edges = np.asarray(trajectory.edges)
     k = int(np.clip(np.searchsorted(edges, switch.time, side="right") - 1, 0, edges.size - 2))

@@ -41,7 +41,14 @@ from judo.interface.expressions import Constant, Expression, PhaseTime, Unary, V
 from judo.interface.problem import ConstraintKind, Problem
 from judo.interface.switches import KinkSource, Switch, SwitchKind
 
-__all__ = ["ZERO", "KinkArgument", "argument_values", "crossings", "kink_arguments"]
+__all__ = [
+    "ZERO",
+    "KinkArgument",
+    "argument_values",
+    "crossings",
+    "kink_arguments",
+    "node_trajectory",
+]
 
 
 @dataclass(frozen=True)
@@ -143,9 +150,8 @@ def crossings(problem: Problem, solution) -> list[Switch]:  # noqa: ANN001
     found: list[Switch] = []
     for phase in range(len(problem.phases)):
         arguments = kink_arguments(problem, phase)
-        states = problem.states(phase)
-        trajectory = solution.trajectories.get(states[0]) if states else None
-        if not arguments or trajectory is None or not hasattr(trajectory, "supports"):
+        trajectory = node_trajectory(problem, solution, phase)
+        if not arguments or trajectory is None:
             continue
         supports = trajectory.supports
         times = np.concatenate([supports[0]] + [np.asarray(s)[1:] for s in supports[1:]])
@@ -201,6 +207,20 @@ def _root(function: Callable[[float], np.ndarray | None], left: float, right: fl
         return float(brentq(scalar, float(left), float(right), xtol=1e-14, rtol=1e-14))
     except ValueError:
         return math.nan
+
+
+def node_trajectory(problem: Problem, solution, phase: int):  # noqa: ANN001, ANN201
+    """The phase's first state's trajectory, if it is a polynomial on nodes (its ``supports``
+    and ``edges`` are the phase's grid), else None.
+
+    >>> from types import SimpleNamespace
+    >>> from judo.interesso.switching.kinks import node_trajectory
+    >>> node_trajectory(SimpleNamespace(states=lambda phase: []), None, 0) is None
+    True
+    """
+    states = problem.states(phase)
+    trajectory = solution.trajectories.get(states[0]) if states else None
+    return trajectory if hasattr(trajectory, "supports") else None
 
 
 def argument_values(expression: Expression, solution, times: np.ndarray) -> np.ndarray | None:  # noqa: ANN001

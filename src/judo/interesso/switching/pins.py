@@ -19,7 +19,12 @@ from collections.abc import Sequence
 import numpy as np
 
 from judo.interesso.mesh import Mesh
-from judo.interesso.switching.kinks import ZERO, argument_values, kink_arguments
+from judo.interesso.switching.kinks import (
+    ZERO,
+    argument_values,
+    kink_arguments,
+    node_trajectory,
+)
 
 __all__ = ["WRONG_SIGN", "pins_hold"]
 
@@ -98,9 +103,8 @@ def _kink_pins_hold(problem, solution, mesh: Mesh, phase: int) -> bool:  # noqa:
     if not mesh.kink_pins or solution is None:
         return True
     arguments = kink_arguments(problem, phase)
-    states = problem.states(phase)
-    trajectory = solution.trajectories.get(states[0]) if states else None
-    if trajectory is None or not hasattr(trajectory, "supports"):
+    trajectory = node_trajectory(problem, solution, phase)
+    if trajectory is None:
         return True
     for b, position in mesh.kink_pins:
         if position >= len(arguments):
