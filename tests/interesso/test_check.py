@@ -37,15 +37,18 @@ def test_halving_splits_every_interval_and_drops_pins_and_free_boundaries() -> N
 def test_a_coarse_first_mesh_in_small_units_is_not_certified_before_the_check_agrees() -> None:
     # Bryson-Denham with l = 0.07 v0 T in a time unit of 0.036: the first mesh's assessed
     # accuracy was 2.2e-7 with the objective 2.2e-5 below the closed form (a false
-    # certificate); the halved mesh moves the objective by 1.6e-5, so refinement goes on.
+    # certificate), until the halved mesh's check (the objective moved by 1.6e-5) refined
+    # further. With the state x (at most l = 0.0024) measured against its own bound rather than
+    # against 1 (assessment.accuracy.state_floors), the first mesh's error is 4.6e-5 by
+    # itself; the check confirms the last solve.
     instance = draw("bryson_denham", 425)
     row = solve_instance(instance, max_wall_time=20.0)
     assert row.verdict == "PASS", row
     dop = instance.problem().build(Optimizer())
     dop.optimize()
-    notes = dop.summary().notes
-    assert any("not met, the refinement goes on" in note for note in notes), notes
-    assert any("the solve stands" in note for note in notes), notes
+    summary = dop.summary()
+    assert summary.refinement[0].max_error > 10 * instance.tolerance, summary.refinement[0]
+    assert any("the solve stands" in note for note in summary.notes), summary.notes
 
 
 def test_the_check_confirms_the_reported_solve_and_check_false_skips_it() -> None:

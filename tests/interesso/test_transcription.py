@@ -55,13 +55,33 @@ def test_boundary_conditions_of_states_become_bounds_of_end_nodes() -> None:
 def test_scaling_divides_bounds_and_the_inverse_restores_values() -> None:
     nlp, inverse = transcribe(model(), [Mesh.uniform(4, 3)], scaling=True)
     phase = inverse.phases[0]
-    assert phase.x_scale[0] == 100.0 and phase.u_scale[0] == 2.0
-    assert np.isclose(nlp.lbz[phase.x_slice][0], 0.03)
+    # x has no guess: its scale is that of the line from 3 to 0 the NLP starts from (its
+    # bounds of 100 are far from it, see starts.NEAR); u's is its bound's.
+    assert phase.x_scale[0] == 3.0 and phase.u_scale[0] == 2.0
+    assert np.isclose(nlp.lbz[phase.x_slice][0], 1.0)
     values = phase.state_values(nlp.lbz)
     assert np.isclose(values[0, 0], 3.0) and values.shape == (1, 13)
     t0, tf = phase.times(nlp.z0)
     assert t0 == 0.0 and tf == 9.0  # inside final(t) <= 10 (judo.interface.guesses)
     assert inverse.static_values(nlp.z0) == {2: 1.0}
+
+
+def test_a_state_without_a_guess_is_scaled_by_its_boundary_values() -> None:
+    # The same state in a unit 1000 times smaller: the same scaled NLP (issue 32).
+    scales = []
+    for unit in (1.0, 1e-3):
+        dop = DynModel(MockOptimizer)
+        t = dop.phase("t")
+        dop.constraint(initial(t) == 0)
+        dop.constraint(final(t) == 1)
+        y = dop.variable("y", defined_on=t)
+        dop.constraint(derivative(y) == 3.62 / unit)
+        dop.constraint(initial(y) == 0)
+        dop.constraint(final(y) == 3.62 / unit)
+        nlp, inverse = transcribe(dop.problem, [Mesh.uniform(2, 2)])
+        scales.append(inverse.phases[0].x_scale[0] * unit)
+        assert np.allclose(np.asarray(nlp.z0).ravel()[inverse.phases[0].x_slice][[0, -1]], [0, 1])
+    assert scales == pytest.approx([3.62, 3.62])
 
 
 def test_guesses_are_the_straight_line_between_fixed_ends() -> None:

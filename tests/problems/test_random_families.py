@@ -472,6 +472,28 @@ def test_formerly_false_certificates_in_other_units(family, seed, exponent):
     assert row.verdict not in ("FALSE CERTIFICATE", "ERROR"), row
 
 
+# Met in their own units and honestly not met in one other (`random_families.py 75 0 --units`,
+# 17c4bcf): small states measured absolutely (`1 + max |x|`; the speed limits, Bryson-Denham,
+# the kink), a speed limit's path constraint measured against 1, and a brachistochrone whose
+# states had no guess and so no scale (IPOPT's NUMERICAL_ERROR after 4000 iterations).
+UNIT_VERDICTS = [
+    ("speed_limited_min_time", 0, 3),
+    ("speed_limited_min_time", 30, 2),
+    ("bryson_denham", 35, 1),
+    ("brachistochrone", 52, -3),
+]
+
+
+@pytest.mark.parametrize(
+    "family, seed, exponent",
+    UNIT_VERDICTS,
+    ids=[f"{f}#{s}@10^{k}" for f, s, k in UNIT_VERDICTS],
+)
+def test_met_in_their_own_units_and_in_others(family, seed, exponent):
+    row = solve_instance(draw(family, seed).scaled(exponent), max_wall_time=3 * WALL)
+    assert row.verdict == "PASS", row
+
+
 def test_totals_table_counts_every_instance():
     start = time.perf_counter()
     outcomes = run(CI_SAMPLE[2:4], max_wall_time=WALL)

@@ -4,11 +4,13 @@ The residual of state i is ``r_i(t) = x_i'(t) - f_i(x(t), u(t), t, p)``, evaluat
 solution's own polynomials (states and controls) at ``2 n + 3`` Gauss points of every interval of
 degree n, more than any rule used to solve. The error of interval k and state i is
 
-    e_ki = sqrt(h_k * integral over interval k of r_i(t)^2 dt) / (1 + max_t |x_i(t)|)
+    e_ki = sqrt(h_k * integral over interval k of r_i(t)^2 dt) / (f_i + max_t |x_i(t)|)
 
 where h_k is the interval's length in time. ``sqrt(h_k * integral r^2)`` bounds, by
 Cauchy-Schwarz, ``integral |r_i| dt``: the drift of state i that the residual of interval k can
-cause, so that e_ki is that drift relative to the state's scale (1 + its largest magnitude).
+cause, so that e_ki is that drift relative to the state's scale (its largest magnitude plus a
+floor f_i: 1, or the smallest nonzero value the problem bounds, starts or ends the state at if
+that is smaller; :func:`state_floors`), the same in every unit the user measures it in.
 A state that leaves its bounds between the nodes (where the NLP does not hold them) raises
 e_ki to that overshoot on the same scale, if it is larger.
 
@@ -28,7 +30,7 @@ error are measured on the same points, each per interval, named in the summary a
   the dynamics residual, the integrals and the path constraints; the largest overshoot of each
   control, relative to ``1 + max |u|``, is reported beside them (``overshoot``).
 - ``path``: how far a path constraint is violated between the nodes, relative to
-  ``max(1, |bound|)``.
+  the bound's size (1 for a bound 0).
 
 >>> import numpy as np
 >>> from judo.interesso.assessment.accuracy import assess_phase
@@ -54,6 +56,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from judo.interesso.assessment.scales import state_floors
 from judo.interesso.transcription.grid import GaussRule
 from judo.interesso.transcription.transcribe import PhaseMap
 from judo.interface.problem import Problem
@@ -229,7 +232,7 @@ def _dynamics_errors(
     squared = np.zeros((grid.mesh.intervals, states.shape[0]))
     np.add.at(squared, rule.interval, (residual**2 * (duration * rule.weights)).T)
     lengths = duration * grid.mesh.widths()
-    scale = 1.0 + np.max(np.abs(states), axis=1)
+    scale = state_floors(problem, phase_map.states) + np.max(np.abs(states), axis=1)
     with np.errstate(invalid="ignore"):
         errors = np.sqrt(lengths[:, None] * squared) / scale[None, :]
     errors = np.where(np.isfinite(errors), errors, np.inf)
@@ -367,15 +370,24 @@ def _path_violation(
     bounds: tuple[float, float], values: np.ndarray, rule: GaussRule, intervals: int
 ) -> np.ndarray:
     """How far a path constraint ``lower <= c <= upper`` is violated in each interval, relative
-    to ``max(1, |bound|)`` of the bound it crosses."""
+    to the size of the bound it crosses (1 for a bound 0).
+
+    A bound's own size, not ``max(1, |bound|)``: measured against 1, a speed limit of 5e-4 (a
+    speed in a unit 100 times larger) was an absolute measure, 2000 times more lenient than the
+    same limit of 0.05 (issue 32)."""
     lower, upper = bounds
     with np.errstate(invalid="ignore"):
-        above = (values - upper) / max(1.0, abs(upper)) if math.isfinite(upper) else 0 * values
-        below = (lower - values) / max(1.0, abs(lower)) if math.isfinite(lower) else 0 * values
+        above = (values - upper) / _size(upper) if math.isfinite(upper) else 0 * values
+        below = (lower - values) / _size(lower) if math.isfinite(lower) else 0 * values
         excess = np.maximum(np.maximum(above, below), 0.0)
     violations = np.zeros(intervals)
     np.maximum.at(violations, rule.interval, np.nan_to_num(excess, nan=np.inf))
     return violations
+
+
+def _size(bound: float) -> float:
+    """A bound's magnitude, 1 for a bound 0."""
+    return abs(bound) if bound != 0 else 1.0
 
 
 def summarise(

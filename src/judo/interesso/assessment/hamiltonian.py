@@ -28,7 +28,11 @@ than 100 tolerances; no discretisation check can see it.
 Phases that depend on time explicitly, phases where a state or control touches a bound or that
 have path constraints (collocation's costate estimates there are not accurate to 1e-6: 3e-3 on a
 bang-bang minimum time, not converging as its mesh is refined), and solves without costates or
-duals are not measured.
+duals are not measured. (Measured again with the kinks, junctions and guards placed, issue 32: H
+varied by 1e-11 to 3e-10 of its terms on the final meshes of bang-bang, speed-limited,
+brachistochrone and Zermelo instances, but on a bang-bang instance whose switch the switch point
+refinement could not place (bang_bang_min_time#241) by 4e-4 to 9e-3 on every mesh to 316
+intervals, its objective right to 6e-9: measured there, a right answer became a failure.)
 
 >>> import numpy as np
 >>> from judo.interesso.assessment.hamiltonian import per_interval

@@ -24,6 +24,8 @@ from judo.interesso.transcription.grid import Grid
 from judo.interesso.transcription.rows import Label
 from judo.interesso.transcription.starts import (
     duration_floor,
+    evaluate_guess,
+    magnitude,
     node_guess,
     phase_time_guess,
     time_scale,
@@ -119,6 +121,30 @@ class PhaseRows(NLPBlocks):
         for row, columns, value in pins or []:
             lower[row, columns] = upper[row, columns] = start[row, columns] = value
         self.bounds.add(lower / scale[:, None], upper / scale[:, None], start / scale[:, None])
+
+    def _state_scale(self, index: int, times: np.ndarray, span: tuple[float, float]) -> float:
+        """A state's scale: from its guess (:func:`variable_scale`), or without one, where
+        both its ends are fixed, from the line between them that the NLP starts from.
+
+        Without a guess, the scale had been 1 (or a bound's size), whatever its boundary
+        values: a brachistochrone to y = 3620 (in a unit 1000 times smaller) started 1000 times
+        further from its scale than the same problem to y = 3.62, and IPOPT ended
+        NUMERICAL_ERROR after 4000 iterations where the other took 25 (issue 32). One fixed
+        end says where a state starts, not its size over the phase: scaled by its initial 5,
+        the fed-batch bioreactor's substrate (consumed towards 0) refined to a different mesh
+        and ended 1.5e-6 short of its tolerance after 10 refinements, against met at 1.3e-6 off
+        scaled by 1 (tests/interesso/test_refinement_growth.py)."""
+        variable = self.problem.variables[index]
+        if not self.scaling or evaluate_guess(variable, times) is not None:
+            return self._scale(index, times, span)
+        lower = np.full(times.shape, variable.lower, dtype=float)
+        upper = np.full(times.shape, variable.upper, dtype=float)
+        self._boundary_bounds(index, lower, upper)
+        if not (lower[0] == upper[0] and lower[-1] == upper[-1]):
+            return self._scale(index, times, span)
+        start = node_guess(variable, times, span, lower, upper)
+        size = float(np.max(np.abs(start))) if start.size else 0.0
+        return magnitude(size, (variable.lower, variable.upper))
 
     def _boundary_bounds(self, index: int, lower: np.ndarray, upper: np.ndarray) -> None:
         """Turn ``initial(x) in S`` and ``final(x) in S`` of state x into its end nodes' bounds."""

@@ -219,7 +219,7 @@ class _Builder(PhaseRows):
         states, controls = problem.states(phase), problem.controls(phase)
         state_times = span[0] + (span[1] - span[0]) * grid.state_tau
         control_times = span[0] + (span[1] - span[0]) * grid.collocation_tau
-        x_scale = np.array([self._scale(i, state_times, span) for i in states])
+        x_scale = np.array([self._state_scale(i, state_times, span) for i in states])
         u_scale = np.array([self._scale(i, control_times, span) for i in controls])
         state_names = tuple(problem.variables[i].name for i in states)
         control_names = tuple(problem.variables[i].name for i in controls)
