@@ -173,6 +173,7 @@ class Controller:
                 "time a state with derivative(...) == 1 and its initial value a measured parameter"
             )
         self._made_for = _fingerprint(model.problem)
+        self._checked = -1  # the model's version at the last step's fingerprint (none yet)
         control_indices = model.problem.controls(0)
         by_index = {v.index: v for v in model.variables()}
         self.controls: list[Variable] = [by_index[i] for i in control_indices]
@@ -208,7 +209,12 @@ class Controller:
         """
         values = self._state_values(state)
         time = float(time)
-        if _fingerprint(self.model.problem) != self._made_for:
+        # The model's version counts its changes: unchanged since the last step's own
+        # set_value calls, it needs no fingerprint (8 us a step on the cart-pole).
+        if (
+            self.model._version != self._checked
+            and _fingerprint(self.model.problem) != self._made_for
+        ):
             raise ModelError(
                 "Controller.step: the model changed since the controller was made (a variable, "
                 "bound, constraint, equation or the objective), and its NLP is the old model's; "
@@ -218,6 +224,7 @@ class Controller:
             return self._fall_back(values, time, None, "the measured state is not finite")
         for parameter, value in zip(self.parameters, values):
             self.model.set_value(parameter, value)
+        self._checked = self.model._version
         solved = self._solve(time)
         rti = self.iterations is not None and solved.status is TerminationStatus.ITERATION_LIMIT
         finite = bool(np.all(np.isfinite(solved.iterate.z)))

@@ -7,6 +7,14 @@ once (``builds`` counts the solvers made: 2, a cold one and a warm one). The war
 has IPOPT's warm-start options (:data:`WARM_IPOPT`), so that it starts from the given
 multipliers near the given point instead of moving to the centre of the feasible set.
 
+Two things make the NLP the one an expert writes by hand for repeated solves. A constraint
+``initial(x) == p`` of a state ``x`` and a parameter ``p`` (the measured state of a
+controller) is no row: it is the bounds of ``x``'s first node, set to ``p``'s value at every
+solve (a :class:`Pin`; the multiplier of those bounds is the row's). And the expanded NLP is
+one scalar graph with its common subexpressions merged (``casadi.cse``: the model's
+``sin(theta)`` written four times is computed once), from which CasADi takes the Jacobian
+and the Hessian.
+
 >>> from judo import DynModel, derivative, final, initial, integral, interesso
 >>> from judo.interesso.solving.receding import FixedMeshNLP
 >>> dop = DynModel(interesso.Optimizer(intervals=4, tolerance=None))
@@ -26,6 +34,7 @@ multipliers near the given point instead of moving to the centre of the feasible
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from collections.abc import Callable, Mapping
@@ -40,6 +49,7 @@ from judo.interesso.assessment.tolerance import Tolerance
 from judo.interesso.compilation.compile import at_points
 from judo.interesso.methods.collocation import Collocation
 from judo.interesso.solvers.nlpsol import CasadiNlpsol, quiet
+from judo.interesso.solving._pinning import Pin, pins
 from judo.interesso.solving.meshsolve import MeshSolver, SolverSettings
 from judo.interesso.transcription.transcribe import transcribe
 from judo.interface.errors import InvalidOption, ModelError
@@ -50,7 +60,7 @@ if TYPE_CHECKING:
     from judo.interesso.optimizer import Optimizer
     from judo.interesso.transcription.rows import RowBlock
 
-__all__ = ["WARM_IPOPT", "FixedMeshNLP", "Iterate", "Resolved"]
+__all__ = ["WARM_IPOPT", "FixedMeshNLP", "Iterate", "Pin", "Resolved"]
 
 # IPOPT's options for a solve from a warm start: start from the given multipliers, push the
 # point and the multipliers off their bounds by little, and start the barrier small (a
@@ -157,6 +167,12 @@ class FixedMeshNLP:
                 f"...) and constraint(final({name}) == ...) (the horizon is the phase's duration)"
             )
         self.parameter_columns = self.transcription.parameter_columns(problem)
+        self.pins, pinned_rows = pins(problem, self.transcription, self.phase, self.nlp)
+        rows = np.arange(self.nlp.g.numel())
+        self._rows = rows[~np.isin(rows, pinned_rows)]  # the NLP rows the solvers have
+        # The solvers' bounds, set in place at each solve (the solver calls read these arrays).
+        self._bounds = (_floats(self.nlp.lbz), _floats(self.nlp.ubz))
+        self._row_bounds = (_floats(self.nlp.lbg[self._rows]), _floats(self.nlp.ubg[self._rows]))
         self.builds = 0
         settings = SolverSettings(
             optimizer.solver, optimizer.solver_options, optimizer.scaling, expand, optimizer.verbose
@@ -168,8 +184,11 @@ class FixedMeshNLP:
         warm = {**WARM_IPOPT, **base} if solver.name == "ipopt" else base
         warm = {**warm, **(warm_options or {})}
         self.verbose = optimizer.verbose
+        self._problem, self._derivatives = self._solver_problem(expand)
         self._cold = self._create(base, expand)
         self._warm = self._create(warm, expand)
+        self._cold_call = _Call(self._cold, self._bounds, self._row_bounds)
+        self._warm_call = _Call(self._warm, self._bounds, self._row_bounds)
         grid = self.phase.grid
         self._first_control = grid.control_end_rows()[0]
         # The mean over the first interval: its quadrature weights on [-1, 1], halved.
@@ -181,15 +200,25 @@ class FixedMeshNLP:
         self._control_upper = np.array([c.upper for c in controls], dtype=float)
         self._shifts: dict[float, tuple[np.ndarray, np.ndarray]] = {}
 
+    def _solver_problem(self, expand: bool) -> tuple[dict[str, Any], dict[str, Any]]:
+        """The NLP the solvers are made of (without the pinned rows) and the derivative
+        functions for them: expanded, one SX graph with its common subexpressions merged
+        (CasADi differentiates it itself); else the MX graph and the solver's derivatives."""
+        nlp, rows = self.nlp, self._rows.tolist()
+        f, g = casadi.densify(nlp.f), nlp.g[rows]
+        if not expand:
+            linear = None if nlp.linear is None else (nlp.linear[0][rows], nlp.linear[1][rows])
+            kept = dataclasses.replace(nlp, g=g, linear=linear)
+            return {"x": nlp.z, "f": f, "g": g}, self.solver.derivatives(kept, expand)
+        scalar = casadi.Function("nlp", [nlp.z], [f, g]).expand()
+        z = casadi.SX.sym("z", nlp.z.numel())
+        f_sx, g_sx = casadi.cse(scalar(z))
+        return {"x": z, "f": f_sx, "g": g_sx}, {}
+
     def _create(self, options: Mapping[str, Any], expand: bool) -> Any:
-        nlp = self.nlp
-        made = {
-            **self.solver.casadi_options(options, expand),
-            **self.solver.derivatives(nlp, expand),
-        }
-        problem = {"x": nlp.z, "f": casadi.densify(nlp.f), "g": nlp.g}
+        made = {**self.solver.casadi_options(options, expand), **self._derivatives}
         self.builds += 1
-        return self.solver.create(problem, made, options)
+        return self.solver.create(self._problem, made, options)
 
     @property
     def horizon(self) -> float:
@@ -210,49 +239,50 @@ class FixedMeshNLP:
         """The transcription's start (the problem's guesses) with zero multipliers."""
         nlp = self.nlp
         return Iterate(
-            np.array(nlp.z0, dtype=float), np.zeros(nlp.z.numel()), np.zeros(nlp.g.numel())
+            np.array(nlp.z0, dtype=float), np.zeros(nlp.z.numel()), np.zeros(self._rows.size)
         )
 
     def solve(self, start: Iterate, warm: bool = True) -> Resolved:
         """Solve from ``start`` with the problem's current parameter values, by the warm
-        solver (or the cold one); a solver that raises gives OTHER_ERROR and the start back."""
-        nlp = self.nlp
-        z0 = np.array(start.z, dtype=float)
+        solver (or the cold one); a solver that raises gives OTHER_ERROR and the start back.
+        A pinned state whose parameter's value is outside the state's bounds gives
+        INFEASIBLE and the start back, without a solve (``x(t0) == p`` cannot hold)."""
+        call = self._warm_call if warm else self._cold_call
+        z0 = call.start(start)
+        lower, upper = self._bounds
+        variables = self.problem.variables
         for index, column in self.parameter_columns.items():
-            value = self.problem.variables[index].lower
-            nlp.lbz[column] = nlp.ubz[column] = z0[column] = value
-        function = self._warm if warm else self._cold
-        arguments = {
-            "x0": z0,
-            "lbx": nlp.lbz,
-            "ubx": nlp.ubz,
-            "lbg": nlp.lbg,
-            "ubg": nlp.ubg,
-            "lam_x0": start.lam_x,
-            "lam_g0": start.lam_g,
-        }
+            lower[column] = upper[column] = z0[column] = variables[index].lower
+        for pin in self.pins:
+            value = pin.column_value(variables[pin.parameter].lower)
+            if pin.outside(value):
+                return self._refused(start, pin, value)
+            lower[pin.column] = upper[pin.column] = z0[pin.column] = value
         started = time.perf_counter()
         try:
             with quiet(self.solver.captures_output and not self.verbose):
-                result = function(**arguments)
+                iterate, f, stats = call()
         except RuntimeError as error:  # the plugin raised inside its solve
             seconds = time.perf_counter() - started
             message = str(error).strip().splitlines()[-1] if str(error).strip() else "an error"
-            back = Iterate(z0, start.lam_x, start.lam_g)
+            back = Iterate(z0.copy(), start.lam_x, start.lam_g)
             return Resolved(back, TerminationStatus.OTHER_ERROR, message, 0, seconds, math.nan)
         seconds = time.perf_counter() - started
-        stats = function.stats()
-        iterate = Iterate(
-            np.asarray(result["x"]).ravel(),
-            np.asarray(result["lam_x"]).ravel(),
-            np.asarray(result["lam_g"]).ravel(),
-        )
         status = self.solver.status(stats)
-        objective = self.transcription.objective(float(result["f"]))
         message = str(stats.get("return_status", "unknown"))
-        return Resolved(
-            iterate, status, message, int(stats.get("iter_count", 0)), seconds, objective
+        iterations = int(stats.get("iter_count", 0))
+        objective = self.transcription.objective(f)
+        return Resolved(iterate, status, message, iterations, seconds, objective)
+
+    def _refused(self, start: Iterate, pin: Pin, value: float) -> Resolved:
+        """INFEASIBLE without a solve: the parameter puts the pinned state outside its
+        bounds at the phase's start."""
+        bounds = f"[{pin.lower * pin.scale:g}, {pin.upper * pin.scale:g}]"
+        message = (
+            f"initial({pin.state}) == {value * pin.scale:g} is outside {pin.state}'s bounds "
+            f"{bounds}: no plan can start there"
         )
+        return Resolved(start, TerminationStatus.INFEASIBLE, message, 0, 0.0, math.nan)
 
     def initial_controls(self, z: np.ndarray, mean: bool = False) -> np.ndarray:
         """The controls at the phase's initial time at the point ``z``: each control's
@@ -286,9 +316,14 @@ class FixedMeshNLP:
     def _shift_indices(self, seconds: float) -> tuple[np.ndarray, np.ndarray]:
         delta = round(seconds / self.horizon, 12)
         if delta not in self._shifts:
+            rows = _shifted(self.transcription.rows, self.nlp.g.numel(), delta)
+            # The map in the solvers' rows (without the pinned ones, which have no times and
+            # so take their values from themselves).
+            kept = np.full(self.nlp.g.numel(), -1)
+            kept[self._rows] = np.arange(self._rows.size)
             self._shifts[delta] = (
                 _shifted(self.transcription.columns, self.nlp.z.numel(), delta),
-                _shifted(self.transcription.rows, self.nlp.g.numel(), delta),
+                kept[rows[self._rows]],
             )
         return self._shifts[delta]
 
@@ -309,6 +344,66 @@ class FixedMeshNLP:
             return np.asarray(dynamics(x, u, t, p)[0], dtype=float).ravel()
 
         return rates
+
+
+class _Call:
+    """A solver called through CasADi's ``FunctionBuffer``: its inputs and outputs are numpy
+    arrays made once, which the solver reads and writes in place, so that a call converts
+    nothing (the keyword call converts seven arrays to DM and six back: measured 0.4 ms of a
+    cart-pole step of 3 to 9 ms on this machine). The bounds are the given arrays themselves.
+
+    >>> import casadi
+    >>> import numpy as np
+    >>> from judo.interesso.solving.receding import Iterate, _Call
+    >>> z = casadi.SX.sym("z", 2)
+    >>> solver = casadi.nlpsol("s", "ipopt", {"x": z, "f": casadi.sumsqr(z - 1), "g": z[0]},
+    ...                        {"print_time": False, "ipopt": {"print_level": 0, "sb": "yes"}})
+    >>> bounds = np.full(2, -np.inf), np.full(2, np.inf)
+    >>> call = _Call(solver, bounds, (np.zeros(1), np.zeros(1)))  # z[0] == 0
+    >>> _ = call.start(Iterate(np.zeros(2), np.zeros(2), np.zeros(1)))
+    >>> iterate, f, stats = call()
+    >>> iterate.z.round(6).tolist(), round(f, 6), stats["return_status"]
+    ([0.0, 1.0], 1.0, 'Solve_Succeeded')
+    """
+
+    def __init__(
+        self,
+        function: Any,
+        bounds: tuple[np.ndarray, np.ndarray],
+        row_bounds: tuple[np.ndarray, np.ndarray],
+    ) -> None:
+        names_in, names_out = function.name_in(), function.name_out()
+        self.inputs = {n: np.zeros(function.nnz_in(i)) for i, n in enumerate(names_in)}
+        self.inputs.update(lbx=bounds[0], ubx=bounds[1], lbg=row_bounds[0], ubg=row_bounds[1])
+        self.outputs = {n: np.zeros(function.nnz_out(i)) for i, n in enumerate(names_out)}
+        self.buffer, self.trigger = function.buffer()
+        for i, name in enumerate(names_in):
+            self.buffer.set_arg(i, self.inputs[name].data)
+        for i, name in enumerate(names_out):
+            self.buffer.set_res(i, self.outputs[name].data)
+
+    def start(self, start: Iterate) -> np.ndarray:
+        """Copy ``start`` into the inputs; the start point's array, to set columns in."""
+        np.copyto(self.inputs["lam_x0"], start.lam_x)
+        np.copyto(self.inputs["lam_g0"], start.lam_g)
+        z0 = self.inputs["x0"]
+        np.copyto(z0, start.z)
+        return z0
+
+    def __call__(self) -> tuple[Iterate, float, dict[str, Any]]:
+        """Solve; the point reached (copied out), the NLP objective and the solver's stats."""
+        self.trigger()
+        code = self.buffer.ret()
+        if code != 0:
+            raise RuntimeError(f"the solver's call failed (CasADi's return code {code})")
+        out = self.outputs
+        iterate = Iterate(out["x"].copy(), out["lam_x"].copy(), out["lam_g"].copy())
+        return iterate, float(out["f"][0]), self.buffer.stats()
+
+
+def _floats(values: np.ndarray) -> np.ndarray:
+    """A contiguous float copy (a buffer the solver reads)."""
+    return np.array(values, dtype=float)
 
 
 def _shifted(blocks: list[RowBlock], size: int, delta: float) -> np.ndarray:
