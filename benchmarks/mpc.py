@@ -3,6 +3,8 @@ CasADi MPC and rockit's, one closed loop each (benchmarks/peers/mpc_scenario.py)
 processes interleaved.
 
     python benchmarks/mpc.py [--repeats 5] [--tools judo casadi rockit judo-rti1 judo-rti2]
+    python benchmarks/mpc.py --in-process [--repeats 10]   # judo and casadi, loop by loop
+    python benchmarks/mpc.py --lockstep [--repeats 10]     # judo and casadi, step by step
 
 Every tool solves the same NLP family: Radau IIA collocation of degree 3 on 20 intervals of
 the 2 s horizon, IPOPT with MUMPS, tol 1e-8, the measured state fixed, the swing-up's
@@ -175,6 +177,60 @@ def in_process(repeats: int) -> None:
           + f"; median {statistics.median(calls):.2f}")  # fmt: skip
 
 
+def lockstep(repeats: int) -> None:
+    """judo and the hand-written peer stepping alternately in one process, each on its own
+    plant (the scenario's), ``repeats`` loops: the two calls of a sample are adjacent (the
+    first of the two alternates), so their ratio cancels the machine's load better than
+    loops or processes apart. Each call is timed by the wall clock and by the thread's CPU
+    time (``time.thread_time``: what the step computed, without the time it waited for a
+    core on a loaded machine). Prints per loop the medians over the warm steps and the
+    median of the per-step ratios, then the median over the loops."""
+    import time
+
+    import numpy as np
+    from peers import mpc_scenario as sc
+
+    clocks = {"wall": time.perf_counter, "cpu": time.thread_time}
+    loops = []
+    for repeat in range(repeats):
+        steps = {tool: controller(tool)[0] for tool in ("judo", "casadi")}
+        states = {tool: np.array(sc.START, dtype=float) for tool in steps}
+        seconds = {(tool, clock): [] for tool in steps for clock in clocks}
+        order = list(steps)
+        for k in range(sc.STEPS):
+            for tool in order if (k + repeat) % 2 == 0 else order[::-1]:
+                wall, cpu = time.perf_counter(), time.thread_time()
+                u, _, _ = steps[tool](states[tool], k * sc.SAMPLE)
+                seconds[tool, "cpu"].append(time.thread_time() - cpu)
+                seconds[tool, "wall"].append(time.perf_counter() - wall)
+                states[tool] = sc.plant(states[tool], float(u))
+                if k + 1 == sc.PUSH_STEP:
+                    states[tool][3] += sc.PUSH
+        row = {}
+        for clock in clocks:
+            judo, casadi = seconds["judo", clock][1:], seconds["casadi", clock][1:]
+            ratios = [j / c for j, c in zip(judo, casadi)]
+            row[clock] = (
+                statistics.median(judo),
+                statistics.median(casadi),
+                statistics.median(ratios),
+            )
+        gap = float(np.max(np.abs(states["judo"] - states["casadi"])))
+        loops.append(row)
+        parts = [
+            f"{clock}: judo {1e3 * j:.2f} ms, casadi {1e3 * c:.2f} ms, ratio {r:.3f};"
+            for clock, (j, c, r) in row.items()
+        ]
+        print("  ".join(parts) + f" final states apart {gap:.1e}")
+    for clock in clocks:
+        ratios = [row[clock][2] for row in loops]
+        listed = ", ".join(f"{r:.3f}" for r in ratios)
+        print(
+            f"judo / casadi, {clock} time, median per-step ratio of each loop: {listed}; "
+            f"median {statistics.median(ratios):.3f}"
+        )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5)
@@ -182,10 +238,11 @@ def main() -> None:
     parser.add_argument("--rockit-python", default=ROCKIT_PYTHON)
     parser.add_argument("--child", choices=TOOLS)
     parser.add_argument("--in-process", action="store_true", help="judo and casadi alternately")
+    parser.add_argument("--lockstep", action="store_true", help="judo and casadi step by step")
     arguments = parser.parse_args()
-    if arguments.in_process:
+    if arguments.in_process or arguments.lockstep:
         sys.path.insert(0, str(BENCHMARKS))
-        in_process(arguments.repeats)
+        (lockstep if arguments.lockstep else in_process)(arguments.repeats)
         return
     if arguments.child:
         child(arguments.child)
