@@ -66,3 +66,13 @@ def test_a_measured_state_outside_its_bounds_is_infeasible_without_a_solve() -> 
     assert "initial(x) == 2.5 is outside x's bounds [-inf, 2]" in refused.message
     dop.set_value(v["p"], 2.0)  # on the bound: a plan starts there
     assert nlp.solve(nlp.cold_start(), warm=False).objective == pytest.approx(4.0, rel=1e-8)
+
+
+def test_the_plant_rates_are_the_model_s_dynamics_call_after_call() -> None:
+    # The double integrator: (p, v)' = (v, u); each call's array is its own.
+    dop, v = lq.build()
+    nlp = FixedMeshNLP(dop.optimizer, dop.problem)
+    rates = nlp.rates(nlp.cold_start().z)
+    first = rates(0.0, np.array([1.0, -2.0]), np.array([0.5]))
+    second = rates(0.3, np.array([4.0, 3.0]), np.array([-7.0]))
+    assert first.tolist() == [-2.0, 0.5] and second.tolist() == [3.0, -7.0]

@@ -339,10 +339,33 @@ class FixedMeshNLP:
             statics[index] = self.problem.variables[index].lower
         p = np.array([statics[i] for i in self.problem.statics()], dtype=float)
         dynamics = functions.function
+        if not all(dynamics.sparsity_in(i).is_dense() for i in range(4)) or not (
+            dynamics.sparsity_out(0).is_dense()
+        ):  # pragma: no cover - the compiled functions are dense
+
+            def converted(t: float, x: np.ndarray, u: np.ndarray) -> np.ndarray:
+                return np.asarray(dynamics(x, u, t, p)[0], dtype=float).ravel()
+
+            return converted
+        # Through CasADi's FunctionBuffer, on arrays made once: a plant is evaluated thousands
+        # of times a closed loop, and the keyword call's conversions cost more than the rates.
+        inputs = [np.zeros(dynamics.nnz_in(i)) for i in range(dynamics.n_in())]
+        outputs = [np.zeros(dynamics.nnz_out(i)) for i in range(dynamics.n_out())]
+        x_in, u_in, t_in, p_in = inputs
+        p_in[:] = p
+        buffer: Any
+        buffer, trigger = dynamics.buffer()
+        for i, array in enumerate(inputs):
+            buffer.set_arg(i, array.data)
+        for i, array in enumerate(outputs):
+            buffer.set_res(i, array.data)
 
         def rates(t: float, x: np.ndarray, u: np.ndarray) -> np.ndarray:
-            return np.asarray(dynamics(x, u, t, p)[0], dtype=float).ravel()
+            x_in[:], u_in[:], t_in[0] = x, u, t
+            trigger()
+            return outputs[0].copy()
 
+        rates.buffer = buffer  # type: ignore[attr-defined]  # kept alive with its arrays
         return rates
 
 
