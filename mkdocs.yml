@@ -89,6 +89,7 @@ nav:
       - The Space Shuttle reentry: tutorials/space_shuttle.ipynb
       - A multi-phase launch: tutorials/launch.ipynb
       - A batch sweep: tutorials/batch_sweep.ipynb
+      - Model-predictive control: tutorials/mpc.ipynb
   - Gallery:
       - gallery/index.md
       - gallery/cart_pole.md
