@@ -19,7 +19,9 @@ iterations; the closed-loop cost (the integral of u^2 applied) and the final sta
   ``judo-sqp``: the same model solved by CasADi's ``sqpmethod`` (exact Hessian, QP solver
   qrqp) to convergence, ``judo-sqp-rti``: one SQP iteration a step (a real-time iteration).
 - casadi: benchmarks/peers/mpc_casadi.py, hand-written nlpsol on one SX graph, warm started
-  primal and dual (lam_x0, lam_g0) with the same IPOPT options as judo's warm solver.
+  primal and dual (lam_x0, lam_g0) with the same IPOPT options as judo's warm solver;
+  ``casadi-buffer``: the same, its warm solver called through CasADi's ``FunctionBuffer`` on
+  arrays made once (no conversion to DM and back), as judo calls its solvers.
 - rockit: benchmarks/peers/mpc_rockit.py, rockit-meco's ``to_function``, primal warm start,
   in its own environment (``python -m venv /work/venv-rockit && /work/venv-rockit/bin/pip
   install rockit-meco``; ``--rockit-python`` to point elsewhere).
@@ -40,7 +42,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 BENCHMARKS = ROOT / "benchmarks"
 ROCKIT_PYTHON = "/work/venv-rockit/bin/python"
-TOOLS = ["judo", "casadi", "rockit", "judo-rti1", "judo-rti2", "judo-sqp", "judo-sqp-rti"]
+TOOLS = ["judo", "casadi", "casadi-buffer", "rockit", "judo-rti1", "judo-rti2", "judo-sqp",
+         "judo-sqp-rti"]  # fmt: skip
 # CasADi's sqpmethod with its own QP solver qrqp, silent (the real-time iterations' solver).
 SQP = {
     "qpsol": "qrqp",
@@ -55,10 +58,10 @@ SQP = {
 def controller(tool: str):  # noqa: ANN201
     """The step function ``(state, time) -> (control, iterations, status)`` of ``tool``, and
     a function giving how many solvers it built (None where it cannot say)."""
-    if tool == "casadi":
+    if tool in ("casadi", "casadi-buffer"):
         from peers.mpc_casadi import CasadiMPC
 
-        peer = CasadiMPC()
+        peer = CasadiMPC(buffered=tool == "casadi-buffer")
         return peer.step, lambda: None
     if tool == "rockit":
         from peers.mpc_rockit import RockitMPC
@@ -177,28 +180,29 @@ def in_process(repeats: int) -> None:
           + f"; median {statistics.median(calls):.2f}")  # fmt: skip
 
 
-def lockstep(repeats: int) -> None:
-    """judo and the hand-written peer stepping alternately in one process, each on its own
-    plant (the scenario's), ``repeats`` loops: the two calls of a sample are adjacent (the
-    first of the two alternates), so their ratio cancels the machine's load better than
-    loops or processes apart. Each call is timed by the wall clock and by the thread's CPU
-    time (``time.thread_time``: what the step computed, without the time it waited for a
-    core on a loaded machine). Prints per loop the medians over the warm steps and the
-    median of the per-step ratios, then the median over the loops."""
+def lockstep(repeats: int, peers: tuple[str, ...] = ("casadi", "casadi-buffer")) -> None:
+    """judo and the hand-written peers stepping in turn in one process, each on its own
+    plant (the scenario's), ``repeats`` loops: the calls of a sample are adjacent (their
+    order rotates from sample to sample), so their ratio cancels the machine's load better
+    than loops or processes apart. Each call is timed by the wall clock and by the thread's
+    CPU time (``time.thread_time``: what the step computed, without the time it waited for
+    a core on a loaded machine). Prints per loop the medians over the warm steps and the
+    median of the per-step ratios judo / peer, then the median over the loops."""
     import time
 
     import numpy as np
     from peers import mpc_scenario as sc
 
+    tools = ("judo", *peers)
     clocks = {"wall": time.perf_counter, "cpu": time.thread_time}
-    loops = []
+    ratios: dict[tuple[str, str], list[float]] = {(p, c): [] for p in peers for c in clocks}
     for repeat in range(repeats):
-        steps = {tool: controller(tool)[0] for tool in ("judo", "casadi")}
-        states = {tool: np.array(sc.START, dtype=float) for tool in steps}
-        seconds = {(tool, clock): [] for tool in steps for clock in clocks}
-        order = list(steps)
+        steps = {tool: controller(tool)[0] for tool in tools}
+        states = {tool: np.array(sc.START, dtype=float) for tool in tools}
+        seconds: dict[tuple[str, str], list[float]] = {(t, c): [] for t in tools for c in clocks}
         for k in range(sc.STEPS):
-            for tool in order if (k + repeat) % 2 == 0 else order[::-1]:
+            shift = (k + repeat) % len(tools)
+            for tool in tools[shift:] + tools[:shift]:
                 wall, cpu = time.perf_counter(), time.thread_time()
                 u, _, _ = steps[tool](states[tool], k * sc.SAMPLE)
                 seconds[tool, "cpu"].append(time.thread_time() - cpu)
@@ -206,28 +210,22 @@ def lockstep(repeats: int) -> None:
                 states[tool] = sc.plant(states[tool], float(u))
                 if k + 1 == sc.PUSH_STEP:
                     states[tool][3] += sc.PUSH
-        row = {}
+        parts = []
         for clock in clocks:
-            judo, casadi = seconds["judo", clock][1:], seconds["casadi", clock][1:]
-            ratios = [j / c for j, c in zip(judo, casadi)]
-            row[clock] = (
-                statistics.median(judo),
-                statistics.median(casadi),
-                statistics.median(ratios),
+            medians = {tool: statistics.median(seconds[tool, clock][1:]) for tool in tools}
+            parts.append(
+                clock + ": " + ", ".join(f"{t} {1e3 * m:.2f} ms" for t, m in medians.items())
             )
-        gap = float(np.max(np.abs(states["judo"] - states["casadi"])))
-        loops.append(row)
-        parts = [
-            f"{clock}: judo {1e3 * j:.2f} ms, casadi {1e3 * c:.2f} ms, ratio {r:.3f};"
-            for clock, (j, c, r) in row.items()
-        ]
-        print("  ".join(parts) + f" final states apart {gap:.1e}")
-    for clock in clocks:
-        ratios = [row[clock][2] for row in loops]
-        listed = ", ".join(f"{r:.3f}" for r in ratios)
+            for peer in peers:
+                pairs = zip(seconds["judo", clock][1:], seconds[peer, clock][1:])
+                ratios[peer, clock].append(statistics.median(j / q for j, q in pairs))
+        gap = max(float(np.max(np.abs(states["judo"] - states[p]))) for p in peers)
+        print("; ".join(parts) + f"; final states apart {gap:.1e}")
+    for (peer, clock), found in ratios.items():
+        listed = ", ".join(f"{r:.3f}" for r in found)
         print(
-            f"judo / casadi, {clock} time, median per-step ratio of each loop: {listed}; "
-            f"median {statistics.median(ratios):.3f}"
+            f"judo / {peer}, {clock} time, median per-step ratio of each loop: {listed}; "
+            f"median {statistics.median(found):.3f}"
         )
 
 

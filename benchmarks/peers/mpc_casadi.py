@@ -52,9 +52,13 @@ def radau3() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 class CasadiMPC:
-    """The controller: ``step(state, time) -> (control, iterations, status)``."""
+    """The controller: ``step(state, time) -> (control, iterations, status)``; ``buffered``
+    calls the warm solver through CasADi's ``FunctionBuffer`` on numpy arrays made once (no
+    conversion to DM and back), as judo's FixedMeshNLP does."""
 
-    def __init__(self, intervals: int = sc.INTERVALS, degree: int = 3) -> None:
+    def __init__(
+        self, intervals: int = sc.INTERVALS, degree: int = 3, buffered: bool = False
+    ) -> None:
         assert degree == 3
         N, nx = intervals, 4
         tau, C, w = radau3()
@@ -92,6 +96,18 @@ class CasadiMPC:
         self.weights = w
         self.columns = self._shift_map()
         self.last = None
+        self.buffered = buffered
+        if buffered:
+            f = self.warm
+            self.inputs = {n: np.zeros(f.nnz_in(i)) for i, n in enumerate(f.name_in())}
+            self.outputs = {n: np.zeros(f.nnz_out(i)) for i, n in enumerate(f.name_out())}
+            self.inputs["lbx"], self.inputs["ubx"] = self.lbx.copy(), self.ubx.copy()
+            self.inputs["lbg"], self.inputs["ubg"] = self.lbg.copy(), self.ubg.copy()
+            self.buffer, self.trigger = f.buffer()
+            for i, n in enumerate(f.name_in()):
+                self.buffer.set_arg(i, self.inputs[n].data)
+            for i, n in enumerate(f.name_out()):
+                self.buffer.set_res(i, self.outputs[n].data)
 
     def _shift_map(self) -> np.ndarray:
         """z index map of a one-interval shift (3 node columns); the tail repeats the last."""
@@ -105,7 +121,26 @@ class CasadiMPC:
         nodes = np.minimum(np.arange(3 * self.N) + 3, 3 * self.N - 1)
         return lam_g.reshape(-1, self.nx)[nodes].ravel()
 
+    def _buffered_step(self, state: np.ndarray) -> tuple[float, int, str]:
+        z, lam_x, lam_g = self.last
+        inputs, out = self.inputs, self.outputs
+        inputs["lbx"][: self.nx] = inputs["ubx"][: self.nx] = state
+        inputs["x0"][:] = z[self.columns]
+        inputs["lam_x0"][:] = lam_x[self.columns]
+        inputs["lam_g0"][:] = self._shift_rows(lam_g)
+        self.trigger()
+        stats = self.buffer.stats()
+        self.last = (out["x"].copy(), out["lam_x"].copy(), out["lam_g"].copy())
+        u = self.last[0][self.nX : self.nX + 3] @ self.weights
+        return (
+            float(np.clip(u, -sc.U_MAX, sc.U_MAX)),
+            int(stats["iter_count"]),
+            stats["return_status"],
+        )
+
     def step(self, state: np.ndarray, time: float) -> tuple[float, int, str]:
+        if self.buffered and self.last is not None:
+            return self._buffered_step(state)
         lbx, ubx = self.lbx.copy(), self.ubx.copy()
         lbx[: self.nx] = ubx[: self.nx] = state
         if self.last is None:

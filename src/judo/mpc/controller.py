@@ -7,7 +7,8 @@ interval, or their value at the step's time: ``hold``). The NLP and its solvers 
 once, by the constructor (:class:`~judo.interesso.solving.receding.FixedMeshNLP`); a step builds
 nothing (``builds`` stays 2).
 
-A step whose solve fails (infeasible, time or iteration limit, a solver error) never raises:
+A step whose solve fails (infeasible, time or iteration limit, a solver error; a measured
+state outside its own bounds is INFEASIBLE without a solve) never raises:
 it applies the **fallback**, the last successful plan's control for the step's time (the
 shifted last control), or, before any success, the guess's control at the horizon's start,
 and its :class:`StepRecord` says so (``fallback`` True, the solver's ``status`` and

@@ -13,7 +13,9 @@ controller) is no row: it is the bounds of ``x``'s first node, set to ``p``'s va
 solve (a :class:`Pin`; the multiplier of those bounds is the row's). And the expanded NLP is
 one scalar graph with its common subexpressions merged (``casadi.cse``: the model's
 ``sin(theta)`` written four times is computed once), from which CasADi takes the Jacobian
-and the Hessian.
+and the Hessian (on the cart-pole of ``benchmarks/mpc.py``, 10535 instructions of the
+Hessian against 14555, the hand-written peer's 10392). The solvers are called through
+CasADi's ``FunctionBuffer`` on arrays made once, so a solve converts no array.
 
 >>> from judo import DynModel, derivative, final, initial, integral, interesso
 >>> from judo.interesso.solving.receding import FixedMeshNLP
