@@ -15,6 +15,8 @@ steps (2 to 40) of a run, then the median and range over the runs; the first (co
 iterations; the closed-loop cost (the integral of u^2 applied) and the final state.
 
 - judo: ``judo.mpc.Controller`` on examples/mpc_cart_pole.py's model (RadauIIA(3));
+  ``judo-unscaled``: the same with ``Optimizer(scaling=False)`` (the NLP in the model's own
+  units, as the hand-written peer's is);
   ``judo-rti1``/``judo-rti2``: the same with ``iterations=1``/``2`` (IPOPT stopped early);
   ``judo-sqp``: the same model solved by CasADi's ``sqpmethod`` (exact Hessian, QP solver
   qrqp) to convergence, ``judo-sqp-rti``: one SQP iteration a step (a real-time iteration).
@@ -42,8 +44,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 BENCHMARKS = ROOT / "benchmarks"
 ROCKIT_PYTHON = "/work/venv-rockit/bin/python"
-TOOLS = ["judo", "casadi", "casadi-buffer", "rockit", "judo-rti1", "judo-rti2", "judo-sqp",
-         "judo-sqp-rti"]  # fmt: skip
+TOOLS = ["judo", "casadi", "casadi-buffer", "rockit", "judo-unscaled", "judo-rti1", "judo-rti2",
+         "judo-sqp", "judo-sqp-rti"]  # fmt: skip
 # CasADi's sqpmethod with its own QP solver qrqp, silent (the real-time iterations' solver).
 SQP = {
     "qpsol": "qrqp",
@@ -76,6 +78,10 @@ def controller(tool: str):  # noqa: ANN201
 
     iterations = {"judo-rti1": 1, "judo-rti2": 2, "judo-sqp-rti": 1}.get(tool)
     dop, v = mpc_cart_pole.build(intervals=20, degree=3)
+    if tool == "judo-unscaled":
+        dop.optimizer = interesso.Optimizer(
+            points=interesso.RadauIIA(3), intervals=20, tolerance=None, scaling=False
+        )
     if tool.startswith("judo-sqp"):
         dop.optimizer = interesso.Optimizer(
             points=interesso.RadauIIA(3), intervals=20, tolerance=None, solver="sqpmethod",
@@ -180,22 +186,30 @@ def in_process(repeats: int) -> None:
           + f"; median {statistics.median(calls):.2f}")  # fmt: skip
 
 
-def lockstep(repeats: int, peers: tuple[str, ...] = ("casadi", "casadi-buffer")) -> None:
-    """judo and the hand-written peers stepping in turn in one process, each on its own
-    plant (the scenario's), ``repeats`` loops: the calls of a sample are adjacent (their
+def lockstep(
+    repeats: int,
+    judos: tuple[str, ...] = ("judo", "judo-unscaled"),
+    peers: tuple[str, ...] = ("casadi", "casadi-buffer"),
+) -> None:
+    """judo (scaled and not) and the hand-written peers stepping in turn in one process, each
+    on its own plant (the scenario's), ``repeats`` loops: the calls of a sample are adjacent (their
     order rotates from sample to sample), so their ratio cancels the machine's load better
     than loops or processes apart. Each call is timed by the wall clock and by the thread's
     CPU time (``time.thread_time``: what the step computed, without the time it waited for
     a core on a loaded machine). Prints per loop the medians over the warm steps and the
-    median of the per-step ratios judo / peer, then the median over the loops."""
+    median of the per-step ratios of each judo variant to each peer, then the median over
+    the loops."""
     import time
 
     import numpy as np
     from peers import mpc_scenario as sc
 
-    tools = ("judo", *peers)
+    tools = (*judos, *peers)
     clocks = {"wall": time.perf_counter, "cpu": time.thread_time}
-    ratios: dict[tuple[str, str], list[float]] = {(p, c): [] for p in peers for c in clocks}
+    pairs = [(j, p) for j in judos for p in peers]
+    ratios: dict[tuple[str, str, str], list[float]] = {
+        (*pair, c): [] for pair in pairs for c in clocks
+    }
     for repeat in range(repeats):
         steps = {tool: controller(tool)[0] for tool in tools}
         states = {tool: np.array(sc.START, dtype=float) for tool in tools}
@@ -216,15 +230,15 @@ def lockstep(repeats: int, peers: tuple[str, ...] = ("casadi", "casadi-buffer"))
             parts.append(
                 clock + ": " + ", ".join(f"{t} {1e3 * m:.2f} ms" for t, m in medians.items())
             )
-            for peer in peers:
-                pairs = zip(seconds["judo", clock][1:], seconds[peer, clock][1:])
-                ratios[peer, clock].append(statistics.median(j / q for j, q in pairs))
-        gap = max(float(np.max(np.abs(states["judo"] - states[p]))) for p in peers)
+            for judo, peer in pairs:
+                steps_of = zip(seconds[judo, clock][1:], seconds[peer, clock][1:])
+                ratios[judo, peer, clock].append(statistics.median(j / q for j, q in steps_of))
+        gap = max(float(np.max(np.abs(states[j] - states[p]))) for j, p in pairs)
         print("; ".join(parts) + f"; final states apart {gap:.1e}")
-    for (peer, clock), found in ratios.items():
+    for (judo, peer, clock), found in ratios.items():
         listed = ", ".join(f"{r:.3f}" for r in found)
         print(
-            f"judo / {peer}, {clock} time, median per-step ratio of each loop: {listed}; "
+            f"{judo} / {peer}, {clock} time, median per-step ratio of each loop: {listed}; "
             f"median {statistics.median(found):.3f}"
         )
 

@@ -223,13 +223,16 @@ class Controller:
             )
         if not np.all(np.isfinite(values)):
             return self._fall_back(values, time, None, "the measured state is not finite")
+        # The parameters were checked when the controller was made, and the values are
+        # finite floats: set them as set_value does, the model marked changed once.
+        problem = self.model.problem
         for parameter, value in zip(self.parameters, values):
-            self.model.set_value(parameter, value)
+            problem.set_parameter(parameter.index, float(value))
+        self.model._changed()
         self._checked = self.model._version
         solved = self._solve(time)
         rti = self.iterations is not None and solved.status is TerminationStatus.ITERATION_LIMIT
-        finite = bool(np.all(np.isfinite(solved.iterate.z)))
-        if not (solved.usable or (rti and finite)):
+        if not (solved.usable or (rti and bool(np.all(np.isfinite(solved.iterate.z))))):
             return self._fall_back(values, time, solved, solved.message)
         self._start = (solved.iterate, time)
         if solved.usable:

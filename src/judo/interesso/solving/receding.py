@@ -192,11 +192,14 @@ class FixedMeshNLP:
         self._cold_call = _Call(self._cold, self._bounds, self._row_bounds)
         self._warm_call = _Call(self._warm, self._bounds, self._row_bounds)
         grid = self.phase.grid
-        self._first_control = grid.control_end_rows()[0]
         # The mean over the first interval: its quadrature weights on [-1, 1], halved.
-        self._mean_control = np.zeros(grid.collocation_count)
+        mean = np.zeros(grid.collocation_count)
         first = slice(*grid.collocation_slices[0])
-        self._mean_control[first] = grid.intervals[0].quadrature_weights() / 2.0
+        mean[first] = grid.intervals[0].quadrature_weights() / 2.0
+        self._control_reads = {
+            False: self._control_read(grid.control_end_rows()[0]),
+            True: self._control_read(mean),
+        }
         controls = [problem.variables[i] for i in self.phase.controls]
         self._control_lower = np.array([c.lower for c in controls], dtype=float)
         self._control_upper = np.array([c.upper for c in controls], dtype=float)
@@ -262,7 +265,10 @@ class FixedMeshNLP:
             lower[pin.column] = upper[pin.column] = z0[pin.column] = value
         started = time.perf_counter()
         try:
-            with quiet(self.solver.captures_output and not self.verbose):
+            if self.solver.captures_output and not self.verbose:
+                with quiet(True):
+                    iterate, f, stats = call()
+            else:
                 iterate, f, stats = call()
         except RuntimeError as error:  # the plugin raised inside its solve
             seconds = time.perf_counter() - started
@@ -292,9 +298,18 @@ class FixedMeshNLP:
         (RadauIIA's), or with ``mean`` its mean over the first interval (exact: the
         interval's quadrature); clipped to the control's bounds (which hold at the nodes
         only)."""
-        row = self._mean_control if mean else self._first_control
-        values = self.phase.control_values(z) @ row
+        columns, weights = self._control_reads[mean]
+        values = (weights @ z[columns]) * self.phase.u_scale
         return np.clip(values, self._control_lower, self._control_upper)
+
+    def _control_read(self, row: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The NLP columns (nodes x controls) and the weights of the nodes where ``row``, a
+        row over the collocation nodes, is not zero: the controls' values it gives are
+        ``weights @ z[columns]`` times their scales."""
+        nodes = np.flatnonzero(row)
+        count = len(self.phase.controls)
+        columns = self.phase.u_slice.start + nodes[:, None] * count + np.arange(count)[None, :]
+        return columns, row[nodes]
 
     def shift(self, iterate: Iterate, seconds: float) -> Iterate:
         """``iterate`` moved ``seconds`` earlier in time: each node's values (and their
