@@ -193,13 +193,10 @@ class FixedMeshNLP:
         self._warm_call = _Call(self._warm, self._bounds, self._row_bounds)
         grid = self.phase.grid
         # The mean over the first interval: its quadrature weights on [-1, 1], halved.
-        mean = np.zeros(grid.collocation_count)
+        self._first_control = grid.control_end_rows()[0]
+        self._mean_control = np.zeros(grid.collocation_count)
         first = slice(*grid.collocation_slices[0])
-        mean[first] = grid.intervals[0].quadrature_weights() / 2.0
-        self._control_reads = {
-            False: self._control_read(grid.control_end_rows()[0]),
-            True: self._control_read(mean),
-        }
+        self._mean_control[first] = grid.intervals[0].quadrature_weights() / 2.0
         controls = [problem.variables[i] for i in self.phase.controls]
         self._control_lower = np.array([c.lower for c in controls], dtype=float)
         self._control_upper = np.array([c.upper for c in controls], dtype=float)
@@ -298,18 +295,13 @@ class FixedMeshNLP:
         (RadauIIA's), or with ``mean`` its mean over the first interval (exact: the
         interval's quadrature); clipped to the control's bounds (which hold at the nodes
         only)."""
-        columns, weights = self._control_reads[mean]
-        values = (weights @ z[columns]) * self.phase.u_scale
+        # (A sum over the first interval's nodes alone, in another order, saved 5 us a step
+        # but moved the control by 1e-13, which flipped the cart-pole's one-SQP-iteration
+        # loop of benchmarks/mpc.py at the push from -9.67 N to -0.06 N and lost it: that
+        # mode is that fragile there; this arithmetic is the one it was measured with.)
+        row = self._mean_control if mean else self._first_control
+        values = self.phase.control_values(z) @ row
         return np.clip(values, self._control_lower, self._control_upper)
-
-    def _control_read(self, row: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The NLP columns (nodes x controls) and the weights of the nodes where ``row``, a
-        row over the collocation nodes, is not zero: the controls' values it gives are
-        ``weights @ z[columns]`` times their scales."""
-        nodes = np.flatnonzero(row)
-        count = len(self.phase.controls)
-        columns = self.phase.u_slice.start + nodes[:, None] * count + np.arange(count)[None, :]
-        return columns, row[nodes]
 
     def shift(self, iterate: Iterate, seconds: float) -> Iterate:
         """``iterate`` moved ``seconds`` earlier in time: each node's values (and their
