@@ -191,12 +191,7 @@ class FixedMeshNLP:
         self._warm = self._create(warm, expand)
         self._cold_call = _Call(self._cold, self._bounds, self._row_bounds)
         self._warm_call = _Call(self._warm, self._bounds, self._row_bounds)
-        grid = self.phase.grid
-        # The mean over the first interval: its quadrature weights on [-1, 1], halved.
-        self._first_control = grid.control_end_rows()[0]
-        self._mean_control = np.zeros(grid.collocation_count)
-        first = slice(*grid.collocation_slices[0])
-        self._mean_control[first] = grid.intervals[0].quadrature_weights() / 2.0
+        self._first_control, self._mean_control = _first_interval_rows(self.phase.grid)
         controls = [problem.variables[i] for i in self.phase.controls]
         self._control_lower = np.array([c.lower for c in controls], dtype=float)
         self._control_upper = np.array([c.upper for c in controls], dtype=float)
@@ -431,6 +426,16 @@ class _Call:
         out = self.outputs
         iterate = Iterate(out["x"].copy(), out["lam_x"].copy(), out["lam_g"].copy())
         return iterate, float(out["f"][0]), self.buffer.stats()
+
+
+def _first_interval_rows(grid: Any) -> tuple[np.ndarray, np.ndarray]:
+    """Rows over the collocation nodes that give a control's value at the phase's start and
+    its mean over the first interval (that interval's quadrature weights on [-1, 1],
+    halved)."""
+    mean = np.zeros(grid.collocation_count)
+    first = slice(*grid.collocation_slices[0])
+    mean[first] = grid.intervals[0].quadrature_weights() / 2.0
+    return grid.control_end_rows()[0], mean
 
 
 def _floats(values: np.ndarray) -> np.ndarray:
