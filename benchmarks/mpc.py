@@ -3,6 +3,8 @@ CasADi MPC and rockit's, one closed loop each (benchmarks/peers/mpc_scenario.py)
 processes interleaved.
 
     python benchmarks/mpc.py [--repeats 5] [--tools judo casadi rockit judo-rti1 judo-rti2]
+    python benchmarks/mpc.py --in-process [--repeats 10]   # judo and casadi, loop by loop
+    python benchmarks/mpc.py --lockstep [--repeats 10]     # judo and casadi, step by step
 
 Every tool solves the same NLP family: Radau IIA collocation of degree 3 on 20 intervals of
 the 2 s horizon, IPOPT with MUMPS, tol 1e-8, the measured state fixed, the swing-up's
@@ -13,11 +15,15 @@ steps (2 to 40) of a run, then the median and range over the runs; the first (co
 iterations; the closed-loop cost (the integral of u^2 applied) and the final state.
 
 - judo: ``judo.mpc.Controller`` on examples/mpc_cart_pole.py's model (RadauIIA(3));
+  ``judo-unscaled``: the same with ``Optimizer(scaling=False)`` (the NLP in the model's own
+  units, as the hand-written peer's is);
   ``judo-rti1``/``judo-rti2``: the same with ``iterations=1``/``2`` (IPOPT stopped early);
   ``judo-sqp``: the same model solved by CasADi's ``sqpmethod`` (exact Hessian, QP solver
   qrqp) to convergence, ``judo-sqp-rti``: one SQP iteration a step (a real-time iteration).
 - casadi: benchmarks/peers/mpc_casadi.py, hand-written nlpsol on one SX graph, warm started
-  primal and dual (lam_x0, lam_g0) with the same IPOPT options as judo's warm solver.
+  primal and dual (lam_x0, lam_g0) with the same IPOPT options as judo's warm solver;
+  ``casadi-buffer``: the same, its warm solver called through CasADi's ``FunctionBuffer`` on
+  arrays made once (no conversion to DM and back), as judo calls its solvers.
 - rockit: benchmarks/peers/mpc_rockit.py, rockit-meco's ``to_function``, primal warm start,
   in its own environment (``python -m venv /work/venv-rockit && /work/venv-rockit/bin/pip
   install rockit-meco``; ``--rockit-python`` to point elsewhere).
@@ -38,7 +44,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 BENCHMARKS = ROOT / "benchmarks"
 ROCKIT_PYTHON = "/work/venv-rockit/bin/python"
-TOOLS = ["judo", "casadi", "rockit", "judo-rti1", "judo-rti2", "judo-sqp", "judo-sqp-rti"]
+TOOLS = ["judo", "casadi", "casadi-buffer", "rockit", "judo-unscaled", "judo-rti1", "judo-rti2",
+         "judo-sqp", "judo-sqp-rti"]  # fmt: skip
 # CasADi's sqpmethod with its own QP solver qrqp, silent (the real-time iterations' solver).
 SQP = {
     "qpsol": "qrqp",
@@ -53,10 +60,10 @@ SQP = {
 def controller(tool: str):  # noqa: ANN201
     """The step function ``(state, time) -> (control, iterations, status)`` of ``tool``, and
     a function giving how many solvers it built (None where it cannot say)."""
-    if tool == "casadi":
+    if tool in ("casadi", "casadi-buffer"):
         from peers.mpc_casadi import CasadiMPC
 
-        peer = CasadiMPC()
+        peer = CasadiMPC(buffered=tool == "casadi-buffer")
         return peer.step, lambda: None
     if tool == "rockit":
         from peers.mpc_rockit import RockitMPC
@@ -71,6 +78,10 @@ def controller(tool: str):  # noqa: ANN201
 
     iterations = {"judo-rti1": 1, "judo-rti2": 2, "judo-sqp-rti": 1}.get(tool)
     dop, v = mpc_cart_pole.build(intervals=20, degree=3)
+    if tool == "judo-unscaled":
+        dop.optimizer = interesso.Optimizer(
+            points=interesso.RadauIIA(3), intervals=20, tolerance=None, scaling=False
+        )
     if tool.startswith("judo-sqp"):
         dop.optimizer = interesso.Optimizer(
             points=interesso.RadauIIA(3), intervals=20, tolerance=None, solver="sqpmethod",
@@ -175,6 +186,63 @@ def in_process(repeats: int) -> None:
           + f"; median {statistics.median(calls):.2f}")  # fmt: skip
 
 
+def lockstep(
+    repeats: int,
+    judos: tuple[str, ...] = ("judo", "judo-unscaled"),
+    peers: tuple[str, ...] = ("casadi", "casadi-buffer"),
+) -> None:
+    """judo (scaled and not) and the hand-written peers stepping in turn in one process, each
+    on its own plant (the scenario's), ``repeats`` loops: the calls of a sample are adjacent (their
+    order rotates from sample to sample), so their ratio cancels the machine's load better
+    than loops or processes apart. Each call is timed by the wall clock and by the thread's
+    CPU time (``time.thread_time``: what the step computed, without the time it waited for
+    a core on a loaded machine). Prints per loop the medians over the warm steps and the
+    median of the per-step ratios of each judo variant to each peer, then the median over
+    the loops."""
+    import time
+
+    import numpy as np
+    from peers import mpc_scenario as sc
+
+    tools = (*judos, *peers)
+    clocks = {"wall": time.perf_counter, "cpu": time.thread_time}
+    pairs = [(j, p) for j in judos for p in peers]
+    ratios: dict[tuple[str, str, str], list[float]] = {
+        (*pair, c): [] for pair in pairs for c in clocks
+    }
+    for repeat in range(repeats):
+        steps = {tool: controller(tool)[0] for tool in tools}
+        states = {tool: np.array(sc.START, dtype=float) for tool in tools}
+        seconds: dict[tuple[str, str], list[float]] = {(t, c): [] for t in tools for c in clocks}
+        for k in range(sc.STEPS):
+            shift = (k + repeat) % len(tools)
+            for tool in tools[shift:] + tools[:shift]:
+                wall, cpu = time.perf_counter(), time.thread_time()
+                u, _, _ = steps[tool](states[tool], k * sc.SAMPLE)
+                seconds[tool, "cpu"].append(time.thread_time() - cpu)
+                seconds[tool, "wall"].append(time.perf_counter() - wall)
+                states[tool] = sc.plant(states[tool], float(u))
+                if k + 1 == sc.PUSH_STEP:
+                    states[tool][3] += sc.PUSH
+        parts = []
+        for clock in clocks:
+            medians = {tool: statistics.median(seconds[tool, clock][1:]) for tool in tools}
+            parts.append(
+                clock + ": " + ", ".join(f"{t} {1e3 * m:.2f} ms" for t, m in medians.items())
+            )
+            for judo, peer in pairs:
+                steps_of = zip(seconds[judo, clock][1:], seconds[peer, clock][1:])
+                ratios[judo, peer, clock].append(statistics.median(j / q for j, q in steps_of))
+        gap = max(float(np.max(np.abs(states[j] - states[p]))) for j, p in pairs)
+        print("; ".join(parts) + f"; final states apart {gap:.1e}")
+    for (judo, peer, clock), found in ratios.items():
+        listed = ", ".join(f"{r:.3f}" for r in found)
+        print(
+            f"{judo} / {peer}, {clock} time, median per-step ratio of each loop: {listed}; "
+            f"median {statistics.median(found):.3f}"
+        )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5)
@@ -182,10 +250,11 @@ def main() -> None:
     parser.add_argument("--rockit-python", default=ROCKIT_PYTHON)
     parser.add_argument("--child", choices=TOOLS)
     parser.add_argument("--in-process", action="store_true", help="judo and casadi alternately")
+    parser.add_argument("--lockstep", action="store_true", help="judo and casadi step by step")
     arguments = parser.parse_args()
-    if arguments.in_process:
+    if arguments.in_process or arguments.lockstep:
         sys.path.insert(0, str(BENCHMARKS))
-        in_process(arguments.repeats)
+        (lockstep if arguments.lockstep else in_process)(arguments.repeats)
         return
     if arguments.child:
         child(arguments.child)

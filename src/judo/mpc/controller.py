@@ -7,7 +7,8 @@ interval, or their value at the step's time: ``hold``). The NLP and its solvers 
 once, by the constructor (:class:`~judo.interesso.solving.receding.FixedMeshNLP`); a step builds
 nothing (``builds`` stays 2).
 
-A step whose solve fails (infeasible, time or iteration limit, a solver error) never raises:
+A step whose solve fails (infeasible, time or iteration limit, a solver error; a measured
+state outside its own bounds is INFEASIBLE without a solve) never raises:
 it applies the **fallback**, the last successful plan's control for the step's time (the
 shifted last control), or, before any success, the guess's control at the horizon's start,
 and its :class:`StepRecord` says so (``fallback`` True, the solver's ``status`` and
@@ -173,6 +174,7 @@ class Controller:
                 "time a state with derivative(...) == 1 and its initial value a measured parameter"
             )
         self._made_for = _fingerprint(model.problem)
+        self._checked = -1  # the model's version at the last step's fingerprint (none yet)
         control_indices = model.problem.controls(0)
         by_index = {v.index: v for v in model.variables()}
         self.controls: list[Variable] = [by_index[i] for i in control_indices]
@@ -208,7 +210,12 @@ class Controller:
         """
         values = self._state_values(state)
         time = float(time)
-        if _fingerprint(self.model.problem) != self._made_for:
+        # The model's version counts its changes: unchanged since the last step's own
+        # set_value calls, it needs no fingerprint (8 us a step on the cart-pole).
+        if (
+            self.model._version != self._checked
+            and _fingerprint(self.model.problem) != self._made_for
+        ):
             raise ModelError(
                 "Controller.step: the model changed since the controller was made (a variable, "
                 "bound, constraint, equation or the objective), and its NLP is the old model's; "
@@ -216,12 +223,16 @@ class Controller:
             )
         if not np.all(np.isfinite(values)):
             return self._fall_back(values, time, None, "the measured state is not finite")
+        # The parameters were checked when the controller was made, and the values are
+        # finite floats: set them as set_value does, the model marked changed once.
+        problem = self.model.problem
         for parameter, value in zip(self.parameters, values):
-            self.model.set_value(parameter, value)
+            problem.set_parameter(parameter.index, float(value))
+        self.model._changed()
+        self._checked = self.model._version
         solved = self._solve(time)
         rti = self.iterations is not None and solved.status is TerminationStatus.ITERATION_LIMIT
-        finite = bool(np.all(np.isfinite(solved.iterate.z)))
-        if not (solved.usable or (rti and finite)):
+        if not (solved.usable or (rti and bool(np.all(np.isfinite(solved.iterate.z))))):
             return self._fall_back(values, time, solved, solved.message)
         self._start = (solved.iterate, time)
         if solved.usable:
