@@ -26,7 +26,10 @@ import math
 from collections.abc import Sequence
 from typing import Protocol, runtime_checkable
 
+import numpy as np
+
 from judo.interesso.assessment.accuracy import with_error, with_objective_change
+from judo.interesso.mesh import Mesh
 from judo.interesso.refinement.check import Check, Hamiltonian
 from judo.interesso.refinement.context import Loop
 from judo.interesso.refinement.meshes import next_meshes
@@ -37,7 +40,7 @@ from judo.interesso.switching.pins import pins_hold
 from judo.interesso.switching.smoothing import Smoothed, remedied
 from judo.interesso.transcription.starts import warm_started
 
-__all__ = ["NEXT", "SETTLE", "Met", "Policy", "Refine", "Stall", "Unpin", "stalled"]
+__all__ = ["NEXT", "SETTLE", "Met", "Policy", "Refine", "Stall", "Unpin", "floored", "stalled"]
 
 
 @runtime_checkable
@@ -208,6 +211,13 @@ class Stall:
     the error is the mesh's, and the mesh is refined again where it is (once; a stall on the
     refined mesh stops), rather than the loop settling for an earlier mesh's answer.
 
+    The same floor shows one refinement earlier, interval by interval (:func:`floored`): most
+    of the intervals over the tolerance were refined by the last refinement and their error
+    did not fall. Then too the tol is tightened (if it can be) and the mesh solved again,
+    rather than refined where a finer mesh does not lower the error. On a stiff problem whose
+    layers are still being refined the largest error keeps falling, so that the stall above
+    never shows while the smooth middle's intervals are refined again and again.
+
     >>> from judo.interesso.refinement.policies import Stall
     >>> Stall().after(None, None, None, []) is None
     True
@@ -217,7 +227,7 @@ class Stall:
         self, solved: MeshSolve, state: LoopState, loop: Loop, record: Sequence[Entry] = ()
     ) -> Decision | None:
         if not stalled(record):
-            return None
+            return self._at_floor(solved, state, loop, record)
         tighter = loop.solver.tightened(state.tolerance)
         if tighter is None and _tightening_failed(record):
             note = (
@@ -237,6 +247,71 @@ class Stall:
             tolerance=tighter, start=warm_started(loop.problem, solved.solution), warm=True
         )
         return Decision(next_state, notes=(note,))
+
+    def _at_floor(
+        self, solved: MeshSolve, state: LoopState, loop: Loop, record: Sequence[Entry]
+    ) -> Decision | None:
+        """The tighter tol where the last refinement met a floor (see the class)."""
+        if len(record) < 2 or record[-1].step.nodes == record[-2].step.nodes:
+            return None  # the floor is measured after a refinement only
+        value = float(state.tolerance.value)  # type: ignore[arg-type]
+        counts = [
+            floored(mesh, phase.interval_errors, before, errors, value)
+            for mesh, phase, (before, errors) in zip(state.meshes, solved.accuracy, state.previous)
+        ]
+        level, over = sum(count[0] for count in counts), sum(count[1] for count in counts)
+        if not (level >= FLOOR_INTERVALS and 2 * level >= over):
+            return None
+        tighter = loop.solver.tightened(state.tolerance)
+        if tighter is None:
+            return None
+        note = (
+            f"{level} of the {over} intervals over the tolerance were refined and their error "
+            f"did not fall: the error is taken as the NLP solver's, "
+            f"{loop.solver.tolerance_name} tightened to {tighter.nlp_tol():.0e} on the same mesh"
+        )
+        next_state = state.replace(
+            tolerance=tighter, start=warm_started(loop.problem, solved.solution), warm=True
+        )
+        return Decision(next_state, notes=(note,))
+
+
+# A floor is taken as the NLP solver's from this many refined intervals whose error did not
+# fall (a switch, a kink or an arc junction leaves a few such intervals, on each side; a floor
+# in the dynamics many).
+FLOOR_INTERVALS = 8
+
+
+def floored(
+    mesh: Mesh,
+    errors: np.ndarray,
+    before: Mesh | None,
+    errors_before: np.ndarray | None,
+    tolerance: float,
+) -> tuple[int, int]:
+    """How many of a phase's intervals over ``tolerance`` were refined since ``before`` (split
+    or raised in degree) with an error above half their parent's, and how many are over it.
+    An interval's parent is the interval of ``before`` that holds its midpoint.
+
+    >>> import numpy as np
+    >>> from judo.interesso.mesh import Mesh
+    >>> from judo.interesso.refinement.policies import floored
+    >>> before, mesh = Mesh.uniform(2, 3), Mesh((0.0, 0.25, 0.5, 1.0), (3, 3, 4))
+    >>> floored(mesh, np.array([3e-6, 1e-7, 2e-6]), before, np.array([4e-6, 3e-6]), 1e-6)
+    (2, 2)
+    """
+    over = np.flatnonzero(np.asarray(errors) > tolerance)
+    if before is None or errors_before is None:
+        return 0, int(over.size)
+    edges, old_edges = np.asarray(mesh.boundaries), np.asarray(before.boundaries)
+    level = 0
+    for k in over:
+        middle = 0.5 * (edges[k] + edges[k + 1])
+        parent = min(int(np.searchsorted(old_edges, middle)) - 1, before.intervals - 1)
+        narrower = edges[k + 1] - edges[k] < 0.99 * (old_edges[parent + 1] - old_edges[parent])
+        refined = narrower or mesh.degrees[k] > before.degrees[parent]
+        level += bool(refined and errors[k] > 0.5 * errors_before[parent])
+    return level, int(over.size)
 
 
 def _tightening_failed(record: Sequence[Entry]) -> bool:

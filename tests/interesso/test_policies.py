@@ -1,0 +1,45 @@
+"""The refinement loop's policies: the floor of the NLP solver's error, found interval by
+interval, tightens IPOPT's tol before the error stalls."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from judo import TerminationStatus
+from judo.interesso import Optimizer
+from judo.interesso.mesh import Mesh
+from judo.interesso.refinement.policies import floored
+from judo.problems.stiff import heat_bounded_boundary
+
+# The 10-state optimum of hand-written Hermite-Simpson collocation converged on graded meshes
+# (benchmarks/references/_heat_expert.py, 200 and 400 intervals 1.4e-9 apart, IPOPT tol
+# 1e-10; benchmarks/README.md, heat_growth.py).
+HEAT_10_STATES = 0.121126533308
+
+
+def test_refined_intervals_whose_error_did_not_fall_are_counted() -> None:
+    before = Mesh.uniform(4, 3)
+    mesh = Mesh((0.0, 0.125, 0.25, 0.5, 0.75, 1.0), (3, 3, 4, 3, 3))
+    errors_before = np.array([1e-3, 4e-6, 3e-6, 2e-6])
+    # Halves of the first interval: one fell 100-fold, one did not (the halves count as
+    # refined); the second raised 3 -> 4 and did not fall; the last two untouched.
+    errors = np.array([1e-5, 8e-4, 3.5e-6, 2.5e-6, 1e-7])
+    assert floored(mesh, errors, before, errors_before, 1e-6) == (2, 4)
+
+
+def test_nothing_is_floored_before_a_first_refinement() -> None:
+    mesh = Mesh.uniform(3, 3)
+    assert floored(mesh, np.array([1e-3, 1e-3, 1e-9]), None, None, 1e-6) == (0, 2)
+
+
+def test_a_stiff_problem_tightens_the_tol_at_its_floor_and_meets_the_tolerance() -> None:
+    # Observed: 23 of 32 intervals over the tolerance floored on the fourth mesh (79
+    # intervals), tol 1e-10 from the fifth solve, 9.3e-7 met after 8 solves, J 2.1e-8 off.
+    # Before, the error stalled at 3e-6 to 6e-6 for two more refinements first.
+    dop = heat_bounded_boundary(Optimizer(), states=10)
+    dop.optimize()
+    summary = dop.summary()
+    assert dop.termination_status() is TerminationStatus.LOCALLY_SOLVED, str(summary)
+    assert summary.accuracy is not None and summary.accuracy.met
+    assert any("did not fall" in note for note in summary.notes), str(summary)
+    assert abs(dop.objective_value() - HEAT_10_STATES) < 1e-6 * HEAT_10_STATES
