@@ -18,12 +18,16 @@ row runs in a fresh process, IPOPT and MUMPS loaded before the clock:
   against a uniform RadauIIA(4) mesh with the same number of nodes (so the same variables),
   ``--iterations`` IPOPT iterations each.
 
+``--ipopt '{"mumps_scaling": 8}'`` adds IPOPT options to judo's rows (the default: none), to
+measure an option's effect against the defaults.
+
 Times: ``t`` the wall time of the whole solve (model statements to solution), ``cpu`` the
 process's CPU time over the same span (the machine is shared, so the CPU time is the steadier
 figure), per iteration both divided by IPOPT's iterations.
 
     python benchmarks/heat_growth.py                      # 10, 30, 100 states: the table
     python benchmarks/heat_growth.py --states 30 --wall 60
+    python benchmarks/heat_growth.py --states 30 --ipopt '{"mumps_scaling": 8}'
 """
 
 from __future__ import annotations
@@ -92,8 +96,9 @@ def cheapest(states: int, value: float, candidates: list[int], timeout: float) -
     return min(found, key=lambda row: row["cpu"]) if found else None
 
 
-def judo_row(states: int, wall: float) -> dict:
-    """judo's default solve, each NLP solve capped at ``wall`` seconds."""
+def judo_row(states: int, wall: float, ipopt: dict | None = None) -> dict:
+    """judo's default solve, each NLP solve capped at ``wall`` seconds (``ipopt``: more IPOPT
+    options)."""
     import _heat_expert as expert
 
     from judo import interesso
@@ -101,7 +106,7 @@ def judo_row(states: int, wall: float) -> dict:
 
     expert.warmup()
     start, cpu = time.perf_counter(), time.process_time()
-    optimizer = interesso.Optimizer(solver_options={"max_wall_time": wall})
+    optimizer = interesso.Optimizer(solver_options={"max_wall_time": wall, **(ipopt or {})})
     dop = heat_bounded_boundary(optimizer, states=states)
     dop.optimize()
     elapsed, cpu = time.perf_counter() - start, time.process_time() - cpu
@@ -127,8 +132,15 @@ def judo_row(states: int, wall: float) -> dict:
     }
 
 
-def fixed_row(states: int, boundaries: list[float], degrees: list[int], iterations: int) -> dict:
-    """The time per IPOPT iteration on one fixed mesh (``degrees`` on ``boundaries`` in time)."""
+def fixed_row(
+    states: int,
+    boundaries: list[float],
+    degrees: list[int],
+    iterations: int,
+    ipopt: dict | None = None,
+) -> dict:
+    """The time per IPOPT iteration on one fixed mesh (``degrees`` on ``boundaries`` in time;
+    ``ipopt``: more IPOPT options)."""
     import _heat_expert as expert
     import numpy as np
 
@@ -140,7 +152,7 @@ def fixed_row(states: int, boundaries: list[float], degrees: list[int], iteratio
     edges = np.asarray(boundaries) / boundaries[-1]
     edges[0], edges[-1] = 0.0, 1.0
     mesh = Mesh(tuple(edges), tuple(degrees))
-    options = {"max_iter": iterations}
+    options = {"max_iter": iterations, **(ipopt or {})}
     optimizer = interesso.Optimizer(mesh=mesh, tolerance=None, solver_options=options)
     dop = heat_bounded_boundary(optimizer, states=states)
     cpu = time.process_time()
@@ -186,7 +198,7 @@ def growth(arguments: argparse.Namespace) -> None:
     for states in arguments.states:
         value, gap, family = converged(states, arguments.converged, arguments.timeout)
         chosen = cheapest(states, value, arguments.intervals, arguments.timeout)
-        judo = in_process("judo", [states, arguments.wall], arguments.timeout)
+        judo = in_process("judo", [states, arguments.wall, arguments.ipopt], arguments.timeout)
         print(f"judo {states} states: {judo}", flush=True)
         if judo is None:
             judo_text, ratio, fixed_text = f"not finished in {arguments.timeout:.0f} s", "-", "-"
@@ -202,7 +214,13 @@ def growth(arguments: argparse.Namespace) -> None:
             largest = judo["largest"]
             refined = in_process(
                 "fixed",
-                [states, largest["boundaries"], largest["degrees"], arguments.iterations],
+                [
+                    states,
+                    largest["boundaries"],
+                    largest["degrees"],
+                    arguments.iterations,
+                    arguments.ipopt,
+                ],
                 arguments.timeout,
             )
             nodes = sum(largest["degrees"])
@@ -212,7 +230,13 @@ def growth(arguments: argparse.Namespace) -> None:
             ]
             uniform = in_process(
                 "fixed",
-                [states, uniform_edges, [4] * round(nodes / 4), arguments.iterations],
+                [
+                    states,
+                    uniform_edges,
+                    [4] * round(nodes / 4),
+                    arguments.iterations,
+                    arguments.ipopt,
+                ],
                 arguments.timeout,
             )
             print(f"fixed {states} states: refined {refined}, uniform {uniform}", flush=True)
@@ -248,6 +272,9 @@ def main() -> None:
     parser.add_argument("--wall", type=float, default=120.0, help="judo's IPOPT wall limit")
     parser.add_argument("--timeout", type=float, default=900.0, help="per row, seconds")
     parser.add_argument("--iterations", type=int, default=8, help="of the fixed-mesh rows")
+    parser.add_argument(
+        "--ipopt", type=json.loads, default={}, help="more IPOPT options for judo (JSON)"
+    )
     parser.add_argument("--one", nargs=2, metavar=("KIND", "ARGUMENTS"), help=argparse.SUPPRESS)
     arguments = parser.parse_args()
     if arguments.one:

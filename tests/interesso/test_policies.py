@@ -34,8 +34,9 @@ def test_nothing_is_floored_before_a_first_refinement() -> None:
 
 def test_a_stiff_problem_tightens_the_tol_at_its_floor_and_meets_the_tolerance() -> None:
     # Observed: 23 of 32 intervals over the tolerance floored on the fourth mesh (79
-    # intervals), tol 1e-10 from the fifth solve, 9.3e-7 met after 8 solves, J 2.1e-8 off.
-    # Before, the error stalled at 3e-6 to 6e-6 for two more refinements first.
+    # intervals), tol 1e-10 from the fifth solve on, 9.3e-7 met after 6 solves and 60
+    # iterations, J 1.8e-8 off. Before, the error stalled at 3e-6 to 6e-6 for three more
+    # meshes, then Stall tightened the tol: 9 solves, 101 iterations.
     dop = heat_bounded_boundary(Optimizer(), states=10)
     dop.optimize()
     summary = dop.summary()

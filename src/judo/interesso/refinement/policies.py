@@ -211,12 +211,12 @@ class Stall:
     the error is the mesh's, and the mesh is refined again where it is (once; a stall on the
     refined mesh stops), rather than the loop settling for an earlier mesh's answer.
 
-    The same floor shows one refinement earlier, interval by interval (:func:`floored`): most
-    of the intervals over the tolerance were refined by the last refinement and their error
-    did not fall. Then too the tol is tightened (if it can be) and the mesh solved again,
-    rather than refined where a finer mesh does not lower the error. On a stiff problem whose
-    layers are still being refined the largest error keeps falling, so that the stall above
-    never shows while the smooth middle's intervals are refined again and again.
+    The same floor shows earlier, interval by interval (:func:`floored`): most of the
+    intervals over the tolerance were refined by the last refinement and their error did not
+    fall. Then the tol is tightened too (if it can be), for the next mesh, refined as it would
+    be. On a stiff problem whose layers are still being refined the largest error keeps
+    falling, so that the stall above never shows while the smooth middle's intervals are
+    refined again and again.
 
     >>> from judo.interesso.refinement.policies import Stall
     >>> Stall().after(None, None, None, []) is None
@@ -268,12 +268,11 @@ class Stall:
         note = (
             f"{level} of the {over} intervals over the tolerance were refined and their error "
             f"did not fall: the error is taken as the NLP solver's, "
-            f"{loop.solver.tolerance_name} tightened to {tighter.nlp_tol():.0e} on the same mesh"
+            f"{loop.solver.tolerance_name} tightened to {tighter.nlp_tol():.0e} for the next mesh"
         )
-        next_state = state.replace(
-            tolerance=tighter, start=warm_started(loop.problem, solved.solution), warm=True
-        )
-        return Decision(next_state, notes=(note,))
+        # The mesh is refined too: the largest errors (a stiff problem's layers, say) are
+        # often the mesh's while the floor is elsewhere.
+        return Decision(state.replace(tolerance=tighter), notes=(note,), proceed=True)
 
 
 # A floor is taken as the NLP solver's from this many refined intervals whose error did not
