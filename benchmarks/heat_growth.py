@@ -28,6 +28,12 @@ figure), per iteration both divided by IPOPT's iterations.
     python benchmarks/heat_growth.py                      # 10, 30, 100 states: the table
     python benchmarks/heat_growth.py --states 30 --wall 60
     python benchmarks/heat_growth.py --states 30 --ipopt '{"mumps_scaling": 8}'
+    python benchmarks/heat_growth.py --kkt 30 100 4 --ipopt '{"mumps_scaling": 8}'
+
+``--kkt STATES INTERVALS DEGREE`` solves fixed meshes only, cold, at IPOPT's default tol:
+uniform and the expert's ``ends`` grading with the same variables (and both again with
+``--ipopt``), each with its iterations, how many of them regularised the Hessian (IPOPT's
+inertia correction) and the CPU time per iteration.
 """
 
 from __future__ import annotations
@@ -170,6 +176,52 @@ def fixed_row(
     }
 
 
+def kkt_row(
+    states: int, intervals: int, degree: int, family: str, ipopt: dict | None = None
+) -> dict:
+    """One cold solve on a fixed mesh of ``intervals`` RadauIIA(``degree``) intervals, equal
+    (``family`` "uniform") or the expert's graded ``family`` ("ends", "halved"): IPOPT's
+    iterations, how many regularised the Hessian (a wrong inertia: ``lg(rg)`` in IPOPT's
+    output, each correction one more factorisation), and the CPU time per iteration."""
+    import tempfile
+
+    import _heat_expert as expert
+
+    from judo import interesso
+    from judo.interesso.mesh import Mesh
+    from judo.problems.stiff import heat_bounded_boundary
+
+    expert.warmup()
+    if family == "uniform":
+        mesh = Mesh.uniform(intervals, degree)
+    else:
+        edges = expert.MESHES[family](intervals) / expert.HORIZON
+        edges[0], edges[-1] = 0.0, 1.0
+        mesh = Mesh(tuple(edges), (degree,) * (len(edges) - 1))
+    with tempfile.TemporaryDirectory() as folder:
+        log = Path(folder) / "ipopt.txt"
+        options = {"output_file": str(log), "file_print_level": 5, **(ipopt or {})}
+        optimizer = interesso.Optimizer(mesh=mesh, tolerance=None, solver_options=options)
+        dop = heat_bounded_boundary(optimizer, states=states)
+        cpu = time.process_time()
+        dop.optimize()
+        cpu = time.process_time() - cpu
+        rows = [line.split() for line in log.read_text().splitlines()]
+    iterations = [row for row in rows if len(row) >= 10 and row[0].rstrip("r").isdigit()]
+    summary = dop.summary()
+    return {
+        "family": family,
+        "intervals": mesh.intervals,
+        "variables": int(summary.variables),
+        "ipopt": ipopt or {},
+        "iterations": int(summary.iterations),
+        "regularised": sum(row[6] != "-" for row in iterations),
+        "cpu": cpu,
+        "cpu_per_iteration": cpu / max(int(summary.iterations), 1),
+        "objective": float(summary.objective),
+    }
+
+
 def in_process(kind: str, arguments: list, timeout: float) -> dict | None:
     """Run one row in a fresh process; None if it did not finish within ``timeout``."""
     command = [sys.executable, __file__, "--one", kind, json.dumps(arguments)]
@@ -275,12 +327,28 @@ def main() -> None:
     parser.add_argument(
         "--ipopt", type=json.loads, default={}, help="more IPOPT options for judo (JSON)"
     )
+    parser.add_argument(
+        "--kkt",
+        type=int,
+        nargs=3,
+        metavar=("STATES", "INTERVALS", "DEGREE"),
+        help="fixed meshes only: uniform against graded, IPOPT's regularised iterations",
+    )
     parser.add_argument("--one", nargs=2, metavar=("KIND", "ARGUMENTS"), help=argparse.SUPPRESS)
     arguments = parser.parse_args()
     if arguments.one:
         kind, values = arguments.one[0], json.loads(arguments.one[1])
-        row = {"expert": expert_row, "judo": judo_row, "fixed": fixed_row}[kind](*values)
+        kinds = {"expert": expert_row, "judo": judo_row, "fixed": fixed_row, "kkt": kkt_row}
+        row = kinds[kind](*values)
         print("ROW " + json.dumps(row), flush=True)
+        return
+    if arguments.kkt:
+        states, intervals, degree = arguments.kkt
+        cases = [("uniform", {}), ("ends", {}), ("uniform", arguments.ipopt)]
+        cases += [("ends", arguments.ipopt)]
+        for family, ipopt in cases[: 4 if arguments.ipopt else 2]:
+            row = in_process("kkt", [states, intervals, degree, family, ipopt], arguments.timeout)
+            print(f"kkt: {row}", flush=True)
         return
     growth(arguments)
 
