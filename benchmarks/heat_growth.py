@@ -18,12 +18,22 @@ row runs in a fresh process, IPOPT and MUMPS loaded before the clock:
   against a uniform RadauIIA(4) mesh with the same number of nodes (so the same variables),
   ``--iterations`` IPOPT iterations each.
 
+``--ipopt '{"mumps_scaling": 8}'`` adds IPOPT options to judo's rows (the default: none), to
+measure an option's effect against the defaults.
+
 Times: ``t`` the wall time of the whole solve (model statements to solution), ``cpu`` the
 process's CPU time over the same span (the machine is shared, so the CPU time is the steadier
 figure), per iteration both divided by IPOPT's iterations.
 
     python benchmarks/heat_growth.py                      # 10, 30, 100 states: the table
     python benchmarks/heat_growth.py --states 30 --wall 60
+    python benchmarks/heat_growth.py --states 30 --ipopt '{"mumps_scaling": 8}'
+    python benchmarks/heat_growth.py --kkt 30 100 4 --ipopt '{"mumps_scaling": 8}'
+
+``--kkt STATES INTERVALS DEGREE`` solves fixed meshes only, cold, at IPOPT's default tol:
+uniform and the expert's ``ends`` grading with the same variables (and both again with
+``--ipopt``), each with its iterations, how many of them regularised the Hessian (IPOPT's
+inertia correction) and the CPU time per iteration.
 """
 
 from __future__ import annotations
@@ -92,8 +102,9 @@ def cheapest(states: int, value: float, candidates: list[int], timeout: float) -
     return min(found, key=lambda row: row["cpu"]) if found else None
 
 
-def judo_row(states: int, wall: float) -> dict:
-    """judo's default solve, each NLP solve capped at ``wall`` seconds."""
+def judo_row(states: int, wall: float, ipopt: dict | None = None) -> dict:
+    """judo's default solve, each NLP solve capped at ``wall`` seconds (``ipopt``: more IPOPT
+    options)."""
     import _heat_expert as expert
 
     from judo import interesso
@@ -101,7 +112,7 @@ def judo_row(states: int, wall: float) -> dict:
 
     expert.warmup()
     start, cpu = time.perf_counter(), time.process_time()
-    optimizer = interesso.Optimizer(solver_options={"max_wall_time": wall})
+    optimizer = interesso.Optimizer(solver_options={"max_wall_time": wall, **(ipopt or {})})
     dop = heat_bounded_boundary(optimizer, states=states)
     dop.optimize()
     elapsed, cpu = time.perf_counter() - start, time.process_time() - cpu
@@ -127,8 +138,15 @@ def judo_row(states: int, wall: float) -> dict:
     }
 
 
-def fixed_row(states: int, boundaries: list[float], degrees: list[int], iterations: int) -> dict:
-    """The time per IPOPT iteration on one fixed mesh (``degrees`` on ``boundaries`` in time)."""
+def fixed_row(
+    states: int,
+    boundaries: list[float],
+    degrees: list[int],
+    iterations: int,
+    ipopt: dict | None = None,
+) -> dict:
+    """The time per IPOPT iteration on one fixed mesh (``degrees`` on ``boundaries`` in time;
+    ``ipopt``: more IPOPT options)."""
     import _heat_expert as expert
     import numpy as np
 
@@ -140,7 +158,7 @@ def fixed_row(states: int, boundaries: list[float], degrees: list[int], iteratio
     edges = np.asarray(boundaries) / boundaries[-1]
     edges[0], edges[-1] = 0.0, 1.0
     mesh = Mesh(tuple(edges), tuple(degrees))
-    options = {"max_iter": iterations}
+    options = {"max_iter": iterations, **(ipopt or {})}
     optimizer = interesso.Optimizer(mesh=mesh, tolerance=None, solver_options=options)
     dop = heat_bounded_boundary(optimizer, states=states)
     cpu = time.process_time()
@@ -155,6 +173,52 @@ def fixed_row(states: int, boundaries: list[float], degrees: list[int], iteratio
         "iterations": int(summary.iterations),
         "solve": float(summary.solve_time),
         "cpu": cpu,
+    }
+
+
+def kkt_row(
+    states: int, intervals: int, degree: int, family: str, ipopt: dict | None = None
+) -> dict:
+    """One cold solve on a fixed mesh of ``intervals`` RadauIIA(``degree``) intervals, equal
+    (``family`` "uniform") or the expert's graded ``family`` ("ends", "halved"): IPOPT's
+    iterations, how many regularised the Hessian (a wrong inertia: ``lg(rg)`` in IPOPT's
+    output, each correction one more factorisation), and the CPU time per iteration."""
+    import tempfile
+
+    import _heat_expert as expert
+
+    from judo import interesso
+    from judo.interesso.mesh import Mesh
+    from judo.problems.stiff import heat_bounded_boundary
+
+    expert.warmup()
+    if family == "uniform":
+        mesh = Mesh.uniform(intervals, degree)
+    else:
+        edges = expert.MESHES[family](intervals) / expert.HORIZON
+        edges[0], edges[-1] = 0.0, 1.0
+        mesh = Mesh(tuple(edges), (degree,) * (len(edges) - 1))
+    with tempfile.TemporaryDirectory() as folder:
+        log = Path(folder) / "ipopt.txt"
+        options = {"output_file": str(log), "file_print_level": 5, **(ipopt or {})}
+        optimizer = interesso.Optimizer(mesh=mesh, tolerance=None, solver_options=options)
+        dop = heat_bounded_boundary(optimizer, states=states)
+        cpu = time.process_time()
+        dop.optimize()
+        cpu = time.process_time() - cpu
+        rows = [line.split() for line in log.read_text().splitlines()]
+    iterations = [row for row in rows if len(row) >= 10 and row[0].rstrip("r").isdigit()]
+    summary = dop.summary()
+    return {
+        "family": family,
+        "intervals": mesh.intervals,
+        "variables": int(summary.variables),
+        "ipopt": ipopt or {},
+        "iterations": int(summary.iterations),
+        "regularised": sum(row[6] != "-" for row in iterations),
+        "cpu": cpu,
+        "cpu_per_iteration": cpu / max(int(summary.iterations), 1),
+        "objective": float(summary.objective),
     }
 
 
@@ -186,7 +250,7 @@ def growth(arguments: argparse.Namespace) -> None:
     for states in arguments.states:
         value, gap, family = converged(states, arguments.converged, arguments.timeout)
         chosen = cheapest(states, value, arguments.intervals, arguments.timeout)
-        judo = in_process("judo", [states, arguments.wall], arguments.timeout)
+        judo = in_process("judo", [states, arguments.wall, arguments.ipopt], arguments.timeout)
         print(f"judo {states} states: {judo}", flush=True)
         if judo is None:
             judo_text, ratio, fixed_text = f"not finished in {arguments.timeout:.0f} s", "-", "-"
@@ -202,7 +266,13 @@ def growth(arguments: argparse.Namespace) -> None:
             largest = judo["largest"]
             refined = in_process(
                 "fixed",
-                [states, largest["boundaries"], largest["degrees"], arguments.iterations],
+                [
+                    states,
+                    largest["boundaries"],
+                    largest["degrees"],
+                    arguments.iterations,
+                    arguments.ipopt,
+                ],
                 arguments.timeout,
             )
             nodes = sum(largest["degrees"])
@@ -212,7 +282,13 @@ def growth(arguments: argparse.Namespace) -> None:
             ]
             uniform = in_process(
                 "fixed",
-                [states, uniform_edges, [4] * round(nodes / 4), arguments.iterations],
+                [
+                    states,
+                    uniform_edges,
+                    [4] * round(nodes / 4),
+                    arguments.iterations,
+                    arguments.ipopt,
+                ],
                 arguments.timeout,
             )
             print(f"fixed {states} states: refined {refined}, uniform {uniform}", flush=True)
@@ -248,12 +324,31 @@ def main() -> None:
     parser.add_argument("--wall", type=float, default=120.0, help="judo's IPOPT wall limit")
     parser.add_argument("--timeout", type=float, default=900.0, help="per row, seconds")
     parser.add_argument("--iterations", type=int, default=8, help="of the fixed-mesh rows")
+    parser.add_argument(
+        "--ipopt", type=json.loads, default={}, help="more IPOPT options for judo (JSON)"
+    )
+    parser.add_argument(
+        "--kkt",
+        type=int,
+        nargs=3,
+        metavar=("STATES", "INTERVALS", "DEGREE"),
+        help="fixed meshes only: uniform against graded, IPOPT's regularised iterations",
+    )
     parser.add_argument("--one", nargs=2, metavar=("KIND", "ARGUMENTS"), help=argparse.SUPPRESS)
     arguments = parser.parse_args()
     if arguments.one:
         kind, values = arguments.one[0], json.loads(arguments.one[1])
-        row = {"expert": expert_row, "judo": judo_row, "fixed": fixed_row}[kind](*values)
+        kinds = {"expert": expert_row, "judo": judo_row, "fixed": fixed_row, "kkt": kkt_row}
+        row = kinds[kind](*values)
         print("ROW " + json.dumps(row), flush=True)
+        return
+    if arguments.kkt:
+        states, intervals, degree = arguments.kkt
+        cases = [("uniform", {}), ("ends", {}), ("uniform", arguments.ipopt)]
+        cases += [("ends", arguments.ipopt)]
+        for family, ipopt in cases[: 4 if arguments.ipopt else 2]:
+            row = in_process("kkt", [states, intervals, degree, family, ipopt], arguments.timeout)
+            print(f"kkt: {row}", flush=True)
         return
     growth(arguments)
 
