@@ -1,7 +1,8 @@
 # The documentation site: `pip install -e ".[docs]" && mkdocs build --strict` (CI: .ci/run).
-# The build runs every example of examples/ for the gallery (docs/_gallery.py; a rebuild on
-# unchanged sources shows the runs kept in .cache/gallery, keyed by a hash of examples/,
-# src/judo/ and the package versions) and executes the notebooks of docs/tutorials
+# The build runs every example of examples/ for the gallery (docs/_gallery.py), unless a run
+# on the same sources is kept in .cache/gallery (keyed by a hash of examples/, src/judo/, the
+# gallery's code and the package versions: docs/_gallery_cache.py), as the tests that run an
+# example leave it, CI running them first; and it executes the notebooks of docs/tutorials
 # (mkdocs-jupyter), so neither can rot; it needs no network.
 # MkDocs rather than Sphinx: the docstrings and README are Markdown-flavoured (backticks, not
 # reST roles), mkdocstrings renders them without a reST rewrite, README's own sections are

@@ -11,37 +11,34 @@ run when it is read (``on_page_read_source``), and registers its figures then, b
 links are checked and the site's files copied.
 
 A run's output and figures are kept in ``.cache/gallery/`` (git ignores it), keyed by a hash
-of everything that can change them: every file of ``examples/`` and ``src/judo/``, this hook,
-``pyproject.toml``, and the versions of Python, numpy, scipy, casadi and matplotlib. A later
-build with the same key shows the kept run (its page says so, with the run's date) instead of
-solving again; any change to an example or to judo makes a new key, so no page shows a stale
-figure. A fresh clone has no cache and runs every example, as CI does (``.ci/run``).
-``JUDO_GALLERY_CACHE=0 mkdocs build`` runs them all regardless.
+of everything that can change them (docs/_gallery_cache.py): every file of ``examples/`` and
+``src/judo/``, the gallery's code, ``pyproject.toml``, and the versions of Python, numpy,
+scipy, casadi and matplotlib. A build with the same key shows the kept run (its page says who
+ran it and when) instead of solving again; any change to an example or to judo makes a new
+key, so no page shows a stale figure. The tests that run an example's ``main()`` keep their
+runs there too (tests/examples/gallery.py), so in CI (``.ci/run``: the tests, then this build,
+on one fresh clone) the build runs only the examples no test ran as the script does; a build
+without the tests runs them all. ``JUDO_GALLERY_CACHE=0 mkdocs build`` runs them all
+regardless.
 """
 
 from __future__ import annotations
 
 import ast
-import datetime
-import hashlib
-import importlib.metadata
-import json
 import os
-import shutil
 import subprocess
 import sys
 import tempfile
 import time
 from concurrent.futures import Future, ThreadPoolExecutor
-from dataclasses import dataclass
 from pathlib import Path
 
 from mkdocs.structure.files import File, Files
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _gallery_cache import ROOT, Run, cached, example_key, keep, sources_key  # noqa: E402
 from _problems import STATEMENTS  # noqa: E402  (docs/ is not a package)
 
-ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = [
     "cart_pole",
     "space_shuttle",
@@ -55,21 +52,6 @@ EXAMPLES = [
     "shuttle_sensitivity",
 ]
 _TEMP = tempfile.TemporaryDirectory(prefix="judo-gallery-")
-CACHE = ROOT / ".cache" / "gallery"
-# The packages whose versions can change what an example prints or draws.
-PACKAGES = ("numpy", "scipy", "casadi", "matplotlib")
-
-
-@dataclass(frozen=True)
-class Run:
-    """What one example printed and drew, how long it ran, and when (None: in this build)."""
-
-    output: str
-    figures: list[Path]
-    seconds: float
-    cached_on: str | None = None
-
-
 # The examples run in the background from the start of the build (two at a time), while
 # MkDocs reads the other pages; a gallery page waits for its own run only when it is read.
 _POOL = ThreadPoolExecutor(2)
@@ -78,62 +60,8 @@ _KEYS: dict[str, str] = {}  # the sources' key each run was submitted with
 _FILES: list[Files] = []
 
 
-def sources_key() -> str:
-    """A hash of every input an example's run depends on, other than the example's name."""
-    digest = hashlib.sha256()
-    files = [ROOT / "docs" / "_gallery.py", ROOT / "pyproject.toml"]
-    for folder in (ROOT / "examples", ROOT / "src" / "judo"):
-        files += sorted(
-            path
-            for path in folder.rglob("*")
-            if path.is_file() and "__pycache__" not in path.parts and path.suffix != ".pyc"
-        )
-    for path in files:
-        digest.update(str(path.relative_to(ROOT)).encode() + b"\0" + path.read_bytes() + b"\0")
-    digest.update(sys.version.encode())
-    for package in PACKAGES:
-        digest.update(f"{package}={importlib.metadata.version(package)}".encode())
-    return digest.hexdigest()
-
-
-def _cached(name: str, key: str) -> Run | None:
-    folder = CACHE / name
-    try:
-        meta = json.loads((folder / "run.json").read_text())
-    except (OSError, ValueError):
-        return None
-    if meta.get("key") != key or os.environ.get("JUDO_GALLERY_CACHE") == "0":
-        return None
-    figures = [folder / figure for figure in meta["figures"]]
-    if not all(figure.is_file() for figure in figures):
-        return None
-    output = (folder / "output.txt").read_text()
-    return Run(output, figures, float(meta["seconds"]), meta["date"])
-
-
-def _keep(name: str, key: str, run: Run) -> Run:
-    """Store the run under ``.cache/gallery/name`` (replacing the earlier one), and return it
-    with its figures read from there."""
-    CACHE.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{name}-", dir=CACHE))
-    for figure in run.figures:
-        shutil.copy2(figure, staging / figure.name)
-    (staging / "output.txt").write_text(run.output)
-    meta = {
-        "key": key,
-        "seconds": run.seconds,
-        "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
-        "figures": [figure.name for figure in run.figures],
-    }
-    (staging / "run.json").write_text(json.dumps(meta, indent=1))
-    folder = CACHE / name
-    shutil.rmtree(folder, ignore_errors=True)
-    staging.rename(folder)
-    return Run(run.output, [folder / figure.name for figure in run.figures], run.seconds)
-
-
 def _run(name: str, key: str) -> Run:
-    kept = _cached(name, key)
+    kept = cached(name, key)
     if kept is not None:
         return kept
     folder = Path(_TEMP.name) / name
@@ -151,7 +79,7 @@ def _run(name: str, key: str) -> Run:
     if done.returncode != 0:
         raise RuntimeError(f"examples/{name}.py failed in the docs build:\n{done.stderr}")
     run = Run(done.stdout, sorted(folder.glob("*.png")), time.perf_counter() - start)
-    return _keep(name, key, run)
+    return keep(name, key, run)
 
 
 def _page(name: str, run: Run) -> str:
@@ -176,13 +104,23 @@ def _page(name: str, run: Run) -> str:
 
 
 def _page_when(run: Run) -> str:
-    """Where the page's output comes from: this build, or an earlier one on the same sources."""
+    """Where the page's output comes from: this build, an earlier one on the same sources, or
+    a test that ran the example's ``main()`` on the same sources and checked its results."""
     if run.cached_on is None:
         return f"In this site's build it ran in {run.seconds:.1f} s and printed:"
+    same = (
+        "from the same sources (judo, the examples and the numerical packages unchanged "
+        "since: see docs/_gallery_cache.py)"
+    )
+    if run.by is not None:
+        return (
+            f"Run on {run.cached_on} by the test `{run.by}`, which runs its `main()` as the "
+            f"script does and checks the results, {same}, it took {run.seconds:.1f} s and "
+            "printed:"
+        )
     return (
-        f"Run by the docs build of {run.cached_on} from the same sources (judo, the examples "
-        f"and the numerical packages unchanged since: see docs/_gallery.py), it ran in "
-        f"{run.seconds:.1f} s and printed:"
+        f"Run by the docs build of {run.cached_on} {same}, it ran in {run.seconds:.1f} s "
+        "and printed:"
     )
 
 
@@ -190,8 +128,9 @@ def _index() -> str:
     lines = [
         "# Gallery",
         "",
-        "Every script of `examples/`, run by the docs build itself: what each prints and the "
-        "figures it writes are those of the code in this repository.",
+        "Every script of `examples/`, run by the docs build itself or, on the same sources, "
+        "by the test that checks its results (each page says which): what each prints and "
+        "the figures it writes are those of the code in this repository.",
         "",
     ]
     for name in EXAMPLES:
@@ -208,8 +147,7 @@ def on_config(config):  # noqa: ANN001, ANN201  (the MkDocs hook signature)
         # changes.
         if name not in _RUNS or _KEYS.get(name) != key:
             _KEYS[name] = key
-            example_key = hashlib.sha256(f"{key} {name}".encode()).hexdigest()
-            _RUNS[name] = _POOL.submit(_run, name, example_key)
+            _RUNS[name] = _POOL.submit(_run, name, example_key(name, key))
     return config
 
 

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from judo import TerminationStatus, dyn_value, phase_final
+from tests.examples.gallery import run_example
 from tests.examples.test_seed_examples import load
 
 
@@ -29,8 +30,9 @@ def test_the_attitude_slew_reaches_the_reference_with_a_unit_quaternion(tmp_path
     assert 2 * math.degrees(math.acos(q(example.TF)[0])) == pytest.approx(90.0, abs=1e-6)
     np.testing.assert_allclose(dyn_value(dop, v["w"])(example.TF), 0.0, atol=1e-9)
     assert dop.verify().max_relative_deviation < 1e-5
-    example.main(tmp_path)
+    run = run_example(example, tmp_path)
     assert (tmp_path / "attitude_slew.png").exists()
+    run.keep()  # for the docs gallery (tests/examples/gallery.py)
 
 
 def test_the_river_crossing_through_a_table_reaches_the_reference(tmp_path: Path) -> None:
@@ -40,8 +42,9 @@ def test_the_river_crossing_through_a_table_reaches_the_reference(tmp_path: Path
     assert dop.termination_status() is TerminationStatus.LOCALLY_SOLVED
     assert phase_final(v["t"]) == pytest.approx(example.REFERENCE_TF, rel=1e-7)
     assert dop.verify().max_relative_deviation < 1e-6
-    example.main(tmp_path)
+    run = run_example(example, tmp_path)
     assert (tmp_path / "river_crossing.png").exists()
+    run.keep()  # for the docs gallery (tests/examples/gallery.py)
 
 
 def test_the_river_crossing_on_a_linear_table_is_close_but_not_the_spline() -> None:

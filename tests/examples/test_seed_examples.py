@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from judo import TerminationStatus, final, phase_final
+from tests.examples.gallery import run_example
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
@@ -38,10 +39,12 @@ def space_shuttle():
 
 
 def test_cart_pole_reaches_the_reference_objective(cart_pole, tmp_path: Path) -> None:
-    dop, _ = cart_pole.main(tmp_path)
+    run = run_example(cart_pole, tmp_path)
+    dop, _ = run.result
     assert dop.termination_status() is TerminationStatus.LOCALLY_SOLVED
     assert math.isclose(dop.objective_value(), 58.80767, rel_tol=1e-5)
     assert (tmp_path / "cart_pole.png").stat().st_size > 10_000
+    run.keep()  # for the docs gallery (tests/examples/gallery.py)
 
 
 def test_cart_pole_meets_its_boundary_conditions(cart_pole) -> None:
@@ -56,10 +59,12 @@ def test_cart_pole_meets_its_boundary_conditions(cart_pole) -> None:
 def test_space_shuttle_reaches_betts_crossrange_and_final_time(
     space_shuttle, tmp_path: Path
 ) -> None:
-    dop, v = space_shuttle.main(tmp_path)
+    run = run_example(space_shuttle, tmp_path)
+    dop, v = run.result
     assert dop.termination_status() is TerminationStatus.LOCALLY_SOLVED
     crossrange = np.rad2deg(dop.value(final(v["theta"])))
     assert abs(crossrange - 34.14118) < 1e-4
     assert abs(phase_final(v["t"]) - 2008.590) < 0.05
     for name in ("space_shuttle_trajectory.png", "space_shuttle_states.png"):
         assert (tmp_path / name).stat().st_size > 10_000
+    run.keep()  # for the docs gallery (tests/examples/gallery.py)

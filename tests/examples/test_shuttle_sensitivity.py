@@ -6,6 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from tests.examples.gallery import run_example
 from tests.examples.test_seed_examples import EXAMPLES, load
 
 
@@ -13,7 +14,8 @@ from tests.examples.test_seed_examples import EXAMPLES, load
 def test_the_tangent_touches_the_re_solved_crossrange(tmp_path: Path, capsys) -> None:
     sys.path.insert(0, str(EXAMPLES))  # the study imports space_shuttle, as a script would
     try:
-        results = load("shuttle_sensitivity").main(tmp_path)
+        run = run_example(load("shuttle_sensitivity"), tmp_path)
+        results = run.result
     finally:
         sys.path.remove(str(EXAMPLES))
     altitudes = load("shuttle_sensitivity").ALTITUDES
@@ -31,3 +33,4 @@ def test_the_tangent_touches_the_re_solved_crossrange(tmp_path: Path, capsys) ->
         )
     assert "dop.dual(h0)" in capsys.readouterr().out
     assert (tmp_path / "shuttle_sensitivity.png").stat().st_size > 10_000
+    run.keep()  # for the docs gallery (tests/examples/gallery.py)

@@ -7,6 +7,7 @@ import pytest
 
 from judo import DynModel, TerminationStatus, derivative, final, initial, integral
 from judo.interesso import Mesh, Optimizer
+from tests.examples.gallery import run_example
 from tests.examples.test_seed_examples import load
 
 
@@ -75,7 +76,8 @@ def goddard():
 
 
 def test_the_three_phase_goddard_rocket_reaches_betts_altitude(goddard, tmp_path) -> None:
-    dop, v = goddard.main(tmp_path)
+    run = run_example(goddard, tmp_path)
+    dop, v = run.result
     assert dop.termination_status() is TerminationStatus.LOCALLY_SOLVED
     assert dop.summary().accuracy.met
     # Betts (2010), section 4.14: h(tf) = 18550.872 ft, boost and singular arcs ending at
@@ -92,11 +94,13 @@ def test_the_three_phase_goddard_rocket_reaches_betts_altitude(goddard, tmp_path
     times = np.linspace(dop.value(initial(v["singular"])), dop.value(final(v["singular"])), 50)
     assert np.all((thrust(times) > 0.01 * goddard.T_MAX) & (thrust(times) < 0.99 * goddard.T_MAX))
     assert (tmp_path / "goddard.png").stat().st_size > 10_000
+    run.keep()  # for the docs gallery (tests/examples/gallery.py)
 
 
 def test_the_four_phase_delta_iii_launch_reaches_betts_delivered_mass(tmp_path) -> None:
     launch = load("launch")
-    dop, v = launch.main(tmp_path)
+    run = run_example(launch, tmp_path)
+    dop, v = run.result
     assert dop.termination_status() is TerminationStatus.LOCALLY_SOLVED
     assert dop.summary().accuracy.met
     # Betts (2010), the Delta III launch: m(tf) = 7529.712412 kg after 924.139 s of burn (observed
@@ -111,3 +115,4 @@ def test_the_four_phase_delta_iii_launch_reaches_betts_delivered_mass(tmp_path) 
     size = np.linalg.norm([dop.dyn_value(u)(times) for u in v["u_second"]], axis=0)
     assert np.abs(size - 1).max() < 1e-6
     assert (tmp_path / "launch.png").stat().st_size > 10_000
+    run.keep()  # for the docs gallery (tests/examples/gallery.py)
