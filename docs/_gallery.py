@@ -109,18 +109,17 @@ def _page_when(run: Run) -> str:
     if run.cached_on is None:
         return f"In this site's build it ran in {run.seconds:.1f} s and printed:"
     same = (
-        "from the same sources (judo, the examples and the numerical packages unchanged "
-        "since: see docs/_gallery_cache.py)"
+        "on the same sources as this site (judo, the examples and the numerical packages "
+        "unchanged: see docs/_gallery_cache.py)"
     )
     if run.by is not None:
         return (
             f"Run on {run.cached_on} by the test `{run.by}`, which runs its `main()` as the "
-            f"script does and checks the results, {same}, it took {run.seconds:.1f} s and "
-            "printed:"
+            f"script does and checks the results, {same}: `main()` took {run.seconds:.1f} s "
+            "and printed:"
         )
     return (
-        f"Run by the docs build of {run.cached_on} {same}, it ran in {run.seconds:.1f} s "
-        "and printed:"
+        f"Run by the docs build of {run.cached_on} {same}: it took {run.seconds:.1f} s and printed:"
     )
 
 
