@@ -3,7 +3,8 @@
 # on the same sources is kept in .cache/gallery (keyed by a hash of examples/, src/judo/, the
 # gallery's code and the package versions: docs/_gallery_cache.py), as the tests that run an
 # example leave it, CI running them first; and it executes the notebooks of docs/tutorials
-# (mkdocs-jupyter), so neither can rot; it needs no network.
+# (mkdocs-jupyter) unless a page executed on the same sources is kept (docs/_notebooks.py),
+# so neither can rot; it needs no network.
 # MkDocs rather than Sphinx: the docstrings and README are Markdown-flavoured (backticks, not
 # reST roles), mkdocstrings renders them without a reST rewrite, README's own sections are
 # included unchanged (pymdownx.snippets), and --strict turns every broken link, failed
@@ -34,6 +35,7 @@ extra_css:
   - assets/katex/katex.min.css
 hooks:
   - docs/_gallery.py
+  - docs/_notebooks.py
 plugins:
   - search
   - mkdocs-jupyter:
@@ -41,7 +43,10 @@ plugins:
       allow_errors: false
       include: ["tutorials/*.ipynb"]
       include_source: true
-      cache: false          # execute every build: a cached page would hide a broken notebook
+      # mkdocs-jupyter's own cache would key a page by the notebook's text alone and show it
+      # after judo changed; docs/_notebooks.py turns it on in a folder per hash of judo's and
+      # the examples' sources, so a page is executed again whenever anything it runs changed.
+      cache: false
   - mkdocstrings:
       handlers:
         python:

@@ -1,5 +1,6 @@
 """The docs gallery's cache (docs/_gallery_cache.py): a kept run is shown only for the same
-sources, and the tests that run an example keep their runs in it (tests/examples/gallery.py)."""
+sources, and the tests that run an example keep their runs in it (tests/examples/gallery.py);
+the executed notebooks are kept per hash of the same sources (docs/_notebooks.py)."""
 
 import dataclasses
 import importlib.util
@@ -148,3 +149,37 @@ def test_a_page_says_which_test_ran_its_example(cache, tmp_path: Path) -> None: 
     assert "by the test `tests/examples/test_demo.py::test_demo`" in _gallery._page_when(run)
     assert "Run by the docs build of" in _gallery._page_when(dataclasses.replace(run, by=None))
     assert "In this site's build" in _gallery._page_when(dataclasses.replace(run, cached_on=None))
+
+
+@pytest.fixture
+def notebooks(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> ModuleType:
+    """docs/_notebooks.py, keeping its pages under ``tmp_path``, on sources of key "k1"."""
+    spec = importlib.util.spec_from_file_location("_notebooks", ROOT / "docs" / "_notebooks.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    monkeypatch.setattr(module, "NOTEBOOKS", tmp_path / "notebooks")
+    monkeypatch.setattr(module, "sources_key", lambda: "k1")
+    monkeypatch.delenv("JUDO_GALLERY_CACHE", raising=False)
+    return module
+
+
+class _Plugin:
+    def __init__(self) -> None:
+        self.config = {"cache": False, "cache_dir": ".cache/mkdocs-jupyter"}
+
+
+class _Config:
+    def __init__(self) -> None:
+        self.plugins = {"mkdocs-jupyter": _Plugin()}
+
+
+def test_executed_notebooks_are_kept_per_hash_of_the_sources(notebooks, tmp_path) -> None:  # noqa: ANN001
+    (tmp_path / "notebooks" / "k0").mkdir(parents=True)  # pages of older sources
+    options = notebooks.on_config(_Config()).plugins["mkdocs-jupyter"].config
+    assert options["cache"] and options["cache_dir"] == str(tmp_path / "notebooks" / "k1")
+    assert not (tmp_path / "notebooks" / "k0").exists()
+
+
+def test_executing_every_notebook_can_be_forced(notebooks, monkeypatch) -> None:  # noqa: ANN001
+    monkeypatch.setenv("JUDO_GALLERY_CACHE", "0")
+    assert notebooks.on_config(_Config()).plugins["mkdocs-jupyter"].config["cache"] is False
