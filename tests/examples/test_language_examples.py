@@ -7,6 +7,7 @@
 """
 
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -32,6 +33,8 @@ def test_the_attitude_slew_reaches_the_reference_with_a_unit_quaternion(tmp_path
     assert dop.verify().max_relative_deviation < 1e-5
     run = run_example(example, tmp_path)
     assert (tmp_path / "attitude_slew.png").exists()
+    (printed,) = re.findall(r"^J = (\S+) ", run.output, re.M)  # what the gallery shows
+    assert float(printed) == pytest.approx(example.REFERENCE, rel=1e-7)
     run.keep()  # for the docs gallery (tests/examples/gallery.py)
 
 
@@ -44,6 +47,8 @@ def test_the_river_crossing_through_a_table_reaches_the_reference(tmp_path: Path
     assert dop.verify().max_relative_deviation < 1e-6
     run = run_example(example, tmp_path)
     assert (tmp_path / "river_crossing.png").exists()
+    (printed,) = re.findall(r"^tf = (\S+) ", run.output, re.M)  # what the gallery shows
+    assert float(printed) == pytest.approx(example.REFERENCE_TF, rel=1e-7)
     run.keep()  # for the docs gallery (tests/examples/gallery.py)
 
 
