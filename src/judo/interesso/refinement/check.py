@@ -6,7 +6,8 @@ blind to what the mesh itself decides. A junction of a state constraint that the
 free boundary where the control was pinned, or a coarse first mesh whose states are small in
 the problem's units, gives a feasible trajectory, accurate on its own mesh and yet off the
 optimum by many tolerances (issue 32: a speed limit certified 3e-5 off, Bryson-Denham 2e-5).
-So before a solve is reported met, :class:`Check` solves it again, warm-started, on its meshes
+So before a solve is reported met, :class:`Check` solves it again, warm-started (primal and
+dual: :mod:`judo.interesso.transcription.duals`), on its meshes
 with every interval halved, no control pinned and every free boundary fixed where the NLP put
 it (but those at a kink's crossing, see :func:`halved`). The solve is met where the two
 objectives agree within the tolerance (relative to ``max(1, |J|)``, as the objective's
@@ -110,7 +111,7 @@ class Check:
         intervals = sum(mesh.intervals for mesh in checked.meshes)
         progress.step(f"refinement {state.iteration} check: {intervals} intervals")
         budget = _budget(loop, solved)
-        again, cost = _check_solve(checked, loop, budget)
+        again, cost = _check_solve(checked, loop, budget, solved)
         kinks = any(mesh.kink_pins for mesh in checked.meshes)
         fixed = "fixed but at kinks" if kinks else "fixed"
         note = (
@@ -162,11 +163,19 @@ class Check:
 
 
 def _check_solve(
-    checked: LoopState, loop: Loop, budget: dict[str, float]
+    checked: LoopState, loop: Loop, budget: dict[str, float], duals: MeshSolve | None = None
 ) -> tuple[MeshSolve, Cost]:
-    """The check's solve on the halved meshes, from the solution; again from other starts
-    if that one fails within its budget; and what they cost."""
-    again, cost = loop.solve(checked, reuse=loop.check_reuse, options=budget)
+    """The check's solve on the halved meshes, from the solution (and the multipliers of the
+    solve ``duals``, carried, with the NLP solver's ``near_options``: the start is a solution
+    on a nearby discretisation); again from other starts, with the solver's own options, if
+    that one fails within its budget; and what they cost."""
+    # Primal alone, the near start's options took more iterations on bang-bang problems
+    # (moon_lander's check 13 to 28): the bounds' multipliers matter as much as the point.
+    settings = loop.solver.settings
+    near = settings.nlp_solver.near_options(settings.options) if duals is not None else {}
+    again, cost = loop.solve(
+        checked, reuse=loop.check_reuse, options={**near, **budget}, duals=duals
+    )
     # A warm start at a point that is already optimal can stall IPOPT (SLOW_PROGRESS on a
     # Zermelo problem in a time unit of 4e-3, from the solution's guesses with a small
     # barrier or its own): then from the user's guesses, as the first solve was. Not

@@ -61,6 +61,7 @@ class Loop:
         warm: bool | None = None,
         options: Mapping[str, Any] | None = None,
         reuse: Built | None = None,
+        duals: MeshSolve | None = None,
     ) -> tuple[MeshSolve, Cost]:
         """The method's solve(s) on the state's meshes (or those given), with what they cost."""
         on = self.solver.on(
@@ -69,6 +70,7 @@ class Loop:
             state.family if family is None else family,
             reuse,
             options,
+            duals,
         )
         solved = state.method.solve_on_mesh(
             state.start if start is None else start, on, state.warm if warm is None else warm

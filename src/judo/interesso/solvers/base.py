@@ -126,6 +126,27 @@ class NLPSolver(ABC):
         """
         return False
 
+    def near_options(self, user: Mapping[str, Any]) -> dict[str, Any]:
+        """Options for a solve whose start is a solution of the same problem on a nearby
+        discretisation (the certificate's check), beyond those of any warm start, leaving out
+        what the ``user`` sets; none by default.
+
+        >>> from judo.interesso.solvers import solver
+        >>> solver("sqpmethod").near_options({})
+        {}
+        """
+        return {}
+
+    def dual_options(self, user: Mapping[str, Any]) -> dict[str, Any]:
+        """Options for a solve that starts from given multipliers (``NLP.lam_z0`` and
+        ``lam_g0``, a dual warm start), leaving out what the ``user`` sets; none by default.
+
+        >>> from judo.interesso.solvers import solver
+        >>> solver("sqpmethod").dual_options({})
+        {}
+        """
+        return {}
+
     def check(self, user: Mapping[str, Any]) -> None:  # noqa: B027 (nothing to check, by default)
         """Raise :class:`~judo.interface.errors.InvalidOption` now, when the optimizer is
         made, if this solver cannot run here with the ``user``'s options.

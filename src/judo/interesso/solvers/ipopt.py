@@ -28,7 +28,7 @@ from judo.interface.status import TerminationStatus
 if TYPE_CHECKING:
     from judo.interesso.transcription.mapping import NLP
 
-__all__ = ["IPOPT_STATUS", "Ipopt"]
+__all__ = ["DUAL_OPTIONS", "IPOPT_STATUS", "NEAR_OPTIONS", "Ipopt"]
 
 # IPOPT's return codes, as CasADi reports them, to MathOptInterface's statuses (as Ipopt.jl).
 IPOPT_STATUS: dict[str, TerminationStatus] = {
@@ -57,6 +57,25 @@ IPOPT_STATUS: dict[str, TerminationStatus] = {
 # The small initial barrier of a warm start: measured, the shuttle's second solve fell from 21
 # to 10 iterations, the cart-pole's from 13 to 4.
 WARM_MU_INIT = 1e-6
+# A start that is a solution on a nearby discretisation (the certificate's check on halved
+# meshes): kept on its active bounds (IPOPT pushes a start 1e-2 into the interior by default)
+# and started with a barrier below the NLP's tolerance. Alone (primal only), the check's
+# iterations fell (Bryson-Denham 15 to 6, the shuttle 10 to 3) but rose on bang-bang problems
+# (moon_lander 13 to 28, min_fuel_double_integrator 19 to 54): the bounds' multipliers did not
+# know which bound is active. With the multipliers carried (DUAL_OPTIONS) they fell on all:
+# moon_lander 6, min_fuel_double_integrator 18, triple_integrator_min_time 17 to 4,
+# Bryson-Denham 4, the shuttle 3, the cart-pole 5 to 2.
+NEAR_OPTIONS: dict[str, Any] = {"mu_init": 1e-9, "bound_push": 1e-8, "bound_frac": 1e-8}
+# A start from given multipliers (transcription/duals.py): IPOPT takes them, and the primal
+# and dual points, bounds and slacks are pushed off their bounds as little as the start is.
+DUAL_OPTIONS: dict[str, Any] = {
+    "warm_start_init_point": "yes",
+    "warm_start_bound_push": 1e-8,
+    "warm_start_bound_frac": 1e-8,
+    "warm_start_mult_bound_push": 1e-8,
+    "warm_start_slack_bound_push": 1e-8,
+    "warm_start_slack_bound_frac": 1e-8,
+}
 # Scaled variables are of order one: an iterate 1e10 times its scale is diverging, which is
 # how an unbounded objective shows (in a few dozen iterations, where IPOPT's default of 1e20
 # took 3000 iterations to say only ITERATION_LIMIT).
@@ -113,6 +132,24 @@ class Ipopt(CasadiNlpsol):
         if scaled:
             options["diverging_iterates_tol"] = SCALED_DIVERGING
         return {**options, **user}
+
+    def near_options(self, user: Mapping[str, Any]) -> dict[str, Any]:
+        """:data:`NEAR_OPTIONS`, but those the ``user`` sets.
+
+        >>> from judo.interesso.solvers.ipopt import Ipopt
+        >>> Ipopt().near_options({"mu_init": 1e-4})
+        {'bound_push': 1e-08, 'bound_frac': 1e-08}
+        """
+        return {key: value for key, value in NEAR_OPTIONS.items() if key not in user}
+
+    def dual_options(self, user: Mapping[str, Any]) -> dict[str, Any]:
+        """:data:`DUAL_OPTIONS`, but those the ``user`` sets.
+
+        >>> from judo.interesso.solvers.ipopt import Ipopt
+        >>> Ipopt().dual_options({})["warm_start_init_point"]
+        'yes'
+        """
+        return {key: value for key, value in DUAL_OPTIONS.items() if key not in user}
 
     def tolerance_given(self, user: Mapping[str, Any]) -> bool:
         """Whether the user sets IPOPT's ``tol``."""

@@ -155,6 +155,8 @@ class CasadiNlpsol(NLPSolver):
             function = self.create(problem, {**made, **self.derivatives(nlp, expand)}, options)
         built = time.perf_counter()
         arguments = {"x0": start, "lbx": nlp.lbz, "ubx": nlp.ubz, "lbg": nlp.lbg, "ubg": nlp.ubg}
+        if nlp.lam_z0 is not None and nlp.lam_g0 is not None:
+            arguments.update(lam_x0=nlp.lam_z0, lam_g0=nlp.lam_g0)
         with InterruptWatch() as watch, quiet(self.captures_output and not verbose):
             try:
                 result = function(**arguments)

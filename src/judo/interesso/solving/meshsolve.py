@@ -42,6 +42,8 @@ from judo.interesso.points import Points
 from judo.interesso.sensitivity import trajectories as sensitivity
 from judo.interesso.solvers import NLPSolver
 from judo.interesso.solvers.nlp import NLPResult, solve_nlp
+from judo.interesso.solving.built import Built
+from judo.interesso.transcription.duals import start_duals
 from judo.interesso.transcription.grid import Grid
 from judo.interesso.transcription.periodic import unwrap_angles
 from judo.interesso.transcription.readback import (
@@ -94,6 +96,7 @@ class MeshSolve:
         meshes: each phase's mesh, with its free boundaries where the NLP moved them.
         lam_z: the multipliers of the NLP variables' bounds (positive where an upper bound
             is active), or None.
+        lam_g: the multipliers of the NLP's rows, or None.
         built: the NLP and its solver, to solve again with new parameters (a plain solve's).
         cost: what this NLP solve cost.
         family: the point family it was solved on.
@@ -120,6 +123,7 @@ class MeshSolve:
     # The NLP of the check that confirmed this solve (refinement.check), to check a re-solve
     # with new parameters without building it again.
     checked: Built | None = None
+    lam_g: np.ndarray | None = None
 
     @property
     def status(self) -> TerminationStatus:
@@ -192,12 +196,15 @@ class MeshSolver:
         family: type[Points],
         reuse: Built | None = None,
         options: Mapping[str, Any] | None = None,
+        duals: MeshSolve | None = None,
     ) -> OnMesh:
         """The solves on ``meshes``, as a method's scheme calls them; ``reuse``: an NLP built
         before, for the first of them if it is the same; ``options``: solver options for
-        these solves beyond the optimizer's."""
+        these solves beyond the optimizer's; ``duals``: a solve whose multipliers the first
+        of them starts from, if warm (:mod:`judo.interesso.transcription.duals`)."""
+        extra, first = dict(options or {}), [reuse] if reuse else []
         return OnMesh(
-            self, list(meshes), tolerance, family, dict(options or {}), [], [reuse] if reuse else []
+            self, list(meshes), tolerance, family, extra, [], first, [duals] if duals else []
         )
 
     def nlp_options(self, tolerance: Tolerance) -> dict[str, Any]:
@@ -225,6 +232,19 @@ class MeshSolver:
             return None
         return tolerance.tighter()
 
+    def _options(
+        self, tolerance: Tolerance, extra: Mapping[str, Any] | None, warm: bool, dual: bool
+    ) -> dict[str, Any]:
+        """A solve's options: the NLP solver's for the tolerance and the user's, then
+        ``extra``, a warm start's and a dual start's beneath what is given."""
+        nlp_solver = self.settings.nlp_solver
+        options = {**self.nlp_options(tolerance), **(extra or {})}
+        if dual:
+            options = {**options, **nlp_solver.dual_options(self.settings.options)}
+        if warm:
+            options = {**nlp_solver.options({}, warm=True), **options}
+        return options
+
     def solve(
         self,
         problem: Problem,
@@ -237,6 +257,7 @@ class MeshSolver:
         warm: bool = False,
         extra_options: Mapping[str, Any] | None = None,
         reuse: Built | None = None,
+        duals: MeshSolve | None = None,
     ) -> MeshSolve:
         """Transcribe ``problem`` on ``meshes`` with ``method``, solve, read back and assess.
 
@@ -244,7 +265,9 @@ class MeshSolver:
         ``warm_barrier`` starts with a small barrier (keeping it near that point instead of
         pushing it to the centre of the feasible set). ``data`` is the method's scheme's, for
         the method alone. ``reuse``: an NLP built before, solved again if it is this one, from
-        its last point.
+        its last point. ``duals``: a solve of the same problem on other meshes whose
+        multipliers, carried onto this NLP's rows and variables, start this one (a warm
+        solve of a new NLP only), with the NLP solver's ``dual_options``.
         """
         started = time.perf_counter()
         scaling = self.settings.scaling
@@ -253,17 +276,14 @@ class MeshSolver:
         nlp, transcription, function = _nlp_of(
             problem, meshes, method, family, data, reused, scaling
         )
+        dual = warm and duals is not None and function is None and duals.lam_g is not None
+        if dual:
+            _start_duals(nlp, transcription, duals, method)  # type: ignore[arg-type]
         transcribed = time.perf_counter()
-        options = {**self.nlp_options(tolerance), **(extra_options or {})}
-        if warm:
-            options = {**self.settings.nlp_solver.options({}, warm=True), **options}
+        options = self._options(tolerance, extra_options, warm, dual)
+        settings = self.settings
         result = solve_nlp(
-            nlp,
-            self.settings.solver,
-            options,
-            self.settings.expand,
-            self.settings.verbose,
-            function,
+            nlp, settings.solver, options, settings.expand, settings.verbose, function
         )
         solved_meshes = _solved_meshes(transcription, result.z, family)
         unwrap_angles(problem, transcription, result)
@@ -274,12 +294,10 @@ class MeshSolver:
         _read_sensitivities(solution, problem, nlp, transcription, result, method)
         _describe(solution, problem, nlp, transcription, result, solved_meshes)
         size = (nlp.z.numel(), nlp.g.numel())
-        lam_z = None if result.lam_z is None else np.asarray(result.lam_z, dtype=float)
-        built = (
-            Built(method, family, list(meshes), nlp, transcription, result.function, result.z)
-            if plain
-            else None
+        lam_z, lam_g = (
+            None if m is None else np.asarray(m, float) for m in (result.lam_z, result.lam_g)
         )
+        built = Built(method, family, list(meshes), nlp, transcription, result.function, result.z)
         return MeshSolve(
             solution,
             accuracy,
@@ -288,10 +306,23 @@ class MeshSolver:
             size,
             solved_meshes,
             lam_z,
-            built,
+            built if plain else None,
             cost,
             family,
+            lam_g=lam_g,
         )
+
+
+def _start_duals(
+    nlp: NLP, transcription: Transcription, duals: MeshSolve, method: Discretisation
+) -> None:
+    """Start ``nlp`` (transcribed with ``method``) from the multipliers of the solve
+    ``duals``: as costates where both are collocation's."""
+    from judo.interesso.methods.collocation import Collocation  # (methods import this)
+
+    before = duals.built.method if duals.built is not None else None
+    costates = isinstance(method, Collocation) and isinstance(before, Collocation)
+    start_duals(nlp, transcription, duals.transcription, duals.lam_g, duals.lam_z, costates)  # type: ignore[arg-type]
 
 
 def _nlp_of(
@@ -309,6 +340,7 @@ def _nlp_of(
     if reuse is not None and reuse.matches(method, family, meshes):
         nlp, transcription = reuse.nlp, reuse.transcription
         nlp.z0 = np.array(reuse.z, dtype=float)
+        nlp.lam_z0 = nlp.lam_g0 = None
         for index, column in transcription.parameter_columns(problem).items():
             value = problem.variables[index].lower
             nlp.lbz[column] = nlp.ubz[column] = nlp.z0[column] = value
@@ -385,35 +417,12 @@ def _read_sensitivities(
         solution.sensitivities = sensitivity.attach(nlp, transcription, result, columns)
 
 
-@dataclass
-class Built:
-    """An NLP as transcribed and the CasADi solver made for it, kept to solve the same
-    problem again when only its parameters' values changed (``Problem.parameters``): their
-    columns' bounds are set to the new values, and the solve starts from ``z``.
-
-    >>> from judo.interesso.solving.meshsolve import Built
-    >>> Built.__dataclass_fields__.keys() >= {"nlp", "transcription", "function", "z"}
-    True
-    """
-
-    method: Discretisation  # the method the NLP was transcribed with
-    family: type[Points]
-    meshes: list[Mesh]  # the meshes it was transcribed on (free boundaries where they started)
-    nlp: NLP
-    transcription: Transcription
-    function: Any
-    z: np.ndarray
-
-    def matches(self, method: Discretisation, family: type[Points], meshes: list[Mesh]) -> bool:
-        """Whether a solve with ``method`` and ``family`` on ``meshes`` is this NLP's."""
-        return self.method == method and self.family is family and self.meshes == list(meshes)
-
-
 @dataclass(frozen=True)
 class OnMesh:
     """The solves on one refinement iteration's meshes, family and tolerance: what a method's
     scheme calls, once or several times. Each solve's cost is added to ``costs``, which the
-    refinement sums; ``reuse`` holds an NLP built before, offered to the first solve only.
+    refinement sums; ``reuse`` holds an NLP built before, and ``duals`` a solve to start the
+    multipliers from, each offered to the first solve only.
 
     >>> from judo.interesso.mesh import Mesh
     >>> from judo.interesso.solving.meshsolve import MeshSolver, SolverSettings
@@ -431,6 +440,7 @@ class OnMesh:
     options: Mapping[str, Any] = field(default_factory=dict)
     costs: list[Cost] = field(default_factory=list)
     reuse: list[Built] = field(default_factory=list)
+    duals: list[MeshSolve] = field(default_factory=list)
 
     @property
     def cost(self) -> Cost:
@@ -447,6 +457,7 @@ class OnMesh:
     ) -> MeshSolve:
         """One solve of ``problem`` on these meshes (see :meth:`MeshSolver.solve`)."""
         reuse = self.reuse.pop() if self.reuse else None
+        duals = self.duals.pop() if self.duals else None
         solved = self.solver.solve(
             problem,
             self.meshes,
@@ -457,6 +468,7 @@ class OnMesh:
             warm=warm,
             extra_options=self.options,
             reuse=reuse,
+            duals=duals,
         )
         self.costs.append(solved.cost)
         return solved

@@ -60,6 +60,9 @@ class NLP:
     # can couple every node): the Hessian is taken in blocks, so that a global variable's
     # dense row does not make its colouring quadratic.
     blocks: list[tuple[casadi.MX, bool]] | None = None
+    # Multipliers to start from (a dual warm start), of z's bounds and of g, or None.
+    lam_z0: np.ndarray | None = None
+    lam_g0: np.ndarray | None = None
 
 
 @dataclass

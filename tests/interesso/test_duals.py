@@ -1,0 +1,135 @@
+"""The multipliers carried from one mesh's NLP onto another's (transcription/duals.py), and the
+certificate's check started from them."""
+
+import math
+
+import numpy as np
+import pytest
+
+from judo import DynModel, derivative, final, initial, integral
+from judo.interesso import Optimizer
+from judo.interesso.assessment.tolerance import Tolerance
+from judo.interesso.mesh import Mesh
+from judo.interesso.methods import Collocation
+from judo.interesso.points import RadauIIA
+from judo.interesso.refinement import check
+from judo.interesso.refinement.check import halved
+from judo.interesso.solving import meshsolve
+from judo.interesso.solving.meshsolve import MeshSolver, SolverSettings
+from judo.interesso.transcription.duals import carried_duals, density_weights
+
+
+def bryson_denham(optimizer: object) -> DynModel:
+    """Bryson and Denham's problem with x <= 1/9: a state bound active on an arc, so that the
+    bounds' multipliers and the costates both matter; J* = 4 / (9 l) = 4 (Bryson and Ho,
+    Applied Optimal Control, section 3.11)."""
+    dop = DynModel(optimizer)
+    t = dop.phase("t")
+    dop.constraint(initial(t) == 0)
+    dop.constraint(final(t) == 1)
+    x = dop.variable("x", defined_on=t, upper=1 / 9)
+    v = dop.variable("v", defined_on=t)
+    u = dop.variable("u", defined_on=t)
+    dop.constraint(derivative(x) == v)
+    dop.constraint(derivative(v) == u)
+    for condition in (initial(x) == 0, initial(v) == 1, final(x) == 0, final(v) == -1):
+        dop.constraint(condition)
+    dop.objective("min", integral(0.5 * u**2))
+    return dop
+
+
+def solve_on(problem, mesh: Mesh):  # noqa: ANN001, ANN201
+    """One collocation solve on ``mesh`` (RadauIIA, a tight NLP tolerance)."""
+    on = MeshSolver(SolverSettings()).on([mesh], Tolerance(1e-8), RadauIIA)
+    return on(problem, Collocation())
+
+
+def test_density_weights_split_zero_to_one_between_the_nodes() -> None:
+    weights = density_weights(np.array([0.0, 0.2, 0.2, 1.0]))
+    assert math.isclose(weights.sum(), 1.0)
+    assert np.allclose(weights, [0.1, 0.25, 0.25, 0.4])
+
+
+@pytest.mark.parametrize(
+    "mesh",
+    [
+        Mesh((0.0, 0.2, 0.4, 0.6, 0.8, 1.0), (4,) * 5),  # the arc's junctions inside intervals
+        Mesh((0.0, 1 / 3, 2 / 3, 1.0), (5,) * 3),  # on boundaries
+    ],
+)
+def test_carried_multipliers_are_near_those_the_halved_mesh_solves_to(mesh: Mesh) -> None:
+    # The reference is the halved mesh's own solve from the user's guesses (no carried
+    # multipliers): its rows' and bounds' multipliers.
+    problem = bryson_denham(Optimizer()).problem
+    coarse, fine = solve_on(problem, mesh), solve_on(problem, halved(mesh))
+    assert coarse.status.is_success and fine.status.is_success
+    lam_z, lam_g = carried_duals(
+        coarse.transcription, coarse.lam_g, coarse.lam_z, fine.transcription, fine.size
+    )
+    assert lam_z.shape == fine.lam_z.shape and lam_g.shape == fine.lam_g.shape
+    # The defects' multipliers, carried as costates: observed 9.6e-2 and 1.0e-1 (the
+    # costate of x jumps at the junctions, where the coarse mesh smears it).
+    rows_error = np.linalg.norm(lam_g - fine.lam_g) / np.linalg.norm(fine.lam_g)
+    assert rows_error < 0.15, rows_error
+    # The fixed ends' multipliers (the costates there, point values): observed within 2%.
+    states = fine.transcription.phases[0].x_slice
+    nodes = np.arange(states.start, states.stop).reshape((2, -1), order="F")
+    ends = nodes[:, [0, -1]].ravel()
+    assert np.allclose(lam_z[ends], fine.lam_z[ends], rtol=0.05), (lam_z[ends], fine.lam_z[ends])
+
+
+def test_multipliers_without_a_counterpart_start_at_zero() -> None:
+    solved = solve_on(bryson_denham(Optimizer()).problem, Mesh.uniform(4, 3))
+    other = bryson_denham(Optimizer())
+    w = other.variable("w", lower=0.0, upper=2.0)  # a static the first NLP does not have
+    other.constraint(w >= 0.5)
+    target = solve_on(other.problem, Mesh.uniform(4, 3))
+    lam_z, lam_g = carried_duals(
+        solved.transcription, solved.lam_g, solved.lam_z, target.transcription, target.size
+    )
+    assert np.all(lam_z[target.transcription.static_slice] == 0.0)
+    assert lam_g.size == target.size[1] > solved.size[1]
+    assert lam_g[-1] == 0.0  # the new boundary row (w >= 0.5), the last
+
+
+def test_the_check_starts_from_the_carried_multipliers_and_its_answer_is_the_cold_ones() -> None:
+    # The check's first solve takes the carried multipliers with IPOPT's warm-start options;
+    # the answer must be the halved mesh's own optimum, which a cold solve finds too.
+    seen = []
+    original = meshsolve.solve_nlp
+
+    def recorded(nlp, which, options, *args, **kwargs):  # noqa: ANN001, ANN002, ANN003, ANN202
+        result = original(nlp, which, options, *args, **kwargs)
+        seen.append((nlp.lam_g0 is not None, options.get("warm_start_init_point"), result))
+        return result
+
+    meshsolve.solve_nlp = recorded
+    try:
+        dop = bryson_denham(Optimizer())
+        dop.optimize()
+    finally:
+        meshsolve.solve_nlp = original
+    assert math.isclose(dop.objective_value(), 4.0, rel_tol=1e-5)
+    started = [entry for entry in seen if entry[0]]
+    assert len(started) == 1 and started[0][1] == "yes"  # the check's solve, only
+    assert all(option is None for given, option, _ in seen if not given)
+    assert any("checked on" in note for note in dop.summary().notes)
+
+
+def test_only_the_checks_first_solve_is_given_the_multipliers_and_near_options(
+    monkeypatch,
+) -> None:
+    calls = []
+    original = check.Loop.solve
+
+    def solve(self, state, **kwargs):  # noqa: ANN001, ANN003, ANN202
+        calls.append(kwargs)
+        return original(self, state, **kwargs)
+
+    monkeypatch.setattr(check.Loop, "solve", solve)
+    dop = bryson_denham(Optimizer())
+    dop.optimize()
+    given = [call for call in calls if call.get("duals") is not None]
+    assert len(given) == 1 and given[0]["options"]["bound_push"] == 1e-8
+    others = [call for call in calls if call.get("duals") is None]
+    assert all("bound_push" not in (call.get("options") or {}) for call in others)
