@@ -2,6 +2,7 @@
 certificate's check started from them."""
 
 import math
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -92,16 +93,15 @@ def test_multipliers_without_a_counterpart_start_at_zero() -> None:
     assert lam_g[-1] == 0.0  # the new boundary row (w >= 0.5), the last
 
 
-def test_the_check_starts_from_the_carried_multipliers_and_its_answer_is_the_cold_ones() -> None:
-    # The check's first solve takes the carried multipliers with IPOPT's warm-start options;
-    # the answer must be the halved mesh's own optimum, which a cold solve finds too.
+def test_warm_solves_start_from_carried_multipliers_and_reach_the_optimum() -> None:
+    # The refinement's warm solves and the check's take the carried multipliers with IPOPT's
+    # warm-start options; the cold first solve does not. The answer is the known optimum.
     seen = []
     original = meshsolve.solve_nlp
 
     def recorded(nlp, which, options, *args, **kwargs):  # noqa: ANN001, ANN002, ANN003, ANN202
-        result = original(nlp, which, options, *args, **kwargs)
-        seen.append((nlp.lam_g0 is not None, options.get("warm_start_init_point"), result))
-        return result
+        seen.append((nlp.lam_g0 is not None, dict(options)))
+        return original(nlp, which, options, *args, **kwargs)
 
     meshsolve.solve_nlp = recorded
     try:
@@ -110,15 +110,15 @@ def test_the_check_starts_from_the_carried_multipliers_and_its_answer_is_the_col
     finally:
         meshsolve.solve_nlp = original
     assert math.isclose(dop.objective_value(), 4.0, rel_tol=1e-5)
-    started = [entry for entry in seen if entry[0]]
-    assert len(started) == 1 and started[0][1] == "yes"  # the check's solve, only
-    assert all(option is None for given, option, _ in seen if not given)
+    assert len(seen) >= 2 and not seen[0][0]  # the first solve is cold
+    for given, options in seen:
+        assert given == (options.get("warm_start_init_point") == "yes")
+        assert given == (options.get("mu_init") == 1e-9)
+    assert seen[-1][0]  # the check's
     assert any("checked on" in note for note in dop.summary().notes)
 
 
-def test_only_the_checks_first_solve_is_given_the_multipliers_and_near_options(
-    monkeypatch,
-) -> None:
+def test_the_checks_first_solve_is_given_the_solves_multipliers(monkeypatch) -> None:
     calls = []
     original = check.Loop.solve
 
@@ -129,7 +129,25 @@ def test_only_the_checks_first_solve_is_given_the_multipliers_and_near_options(
     monkeypatch.setattr(check.Loop, "solve", solve)
     dop = bryson_denham(Optimizer())
     dop.optimize()
-    given = [call for call in calls if call.get("duals") is not None]
-    assert len(given) == 1 and given[0]["options"]["bound_push"] == 1e-8
-    others = [call for call in calls if call.get("duals") is None]
-    assert all("bound_push" not in (call.get("options") or {}) for call in others)
+    checks = [call for call in calls if "max_wall_time" in (call.get("options") or {})]
+    assert checks and checks[0]["duals"] is not None  # the check's first solve
+    assert checks[0]["duals"].solution.objective_value == dop.objective_value()
+    assert all(call.get("duals") is None for call in checks[1:])  # its fallbacks: cold
+
+
+def test_a_warm_start_carries_the_multipliers_of_the_solve_it_comes_from() -> None:
+    from judo.interesso.refinement.driver import _start_of
+
+    trajectory = object()
+    variable = SimpleNamespace(index=0, is_dynamic=True, start=trajectory)
+    solution = SimpleNamespace(trajectories={0: trajectory})
+    solved = SimpleNamespace(solution=solution, lam_g=np.zeros(1))
+    entries = [SimpleNamespace(solved=solved)]
+    state = SimpleNamespace(warm=True, start=SimpleNamespace(variables=[variable]))
+    assert _start_of(state, entries) is solved
+    other = SimpleNamespace(index=0, is_dynamic=True, start=object())  # another start
+    assert (
+        _start_of(SimpleNamespace(warm=True, start=SimpleNamespace(variables=[other])), entries)
+        is None
+    )
+    assert _start_of(SimpleNamespace(warm=False, start=state.start), entries) is None

@@ -165,17 +165,11 @@ class Check:
 def _check_solve(
     checked: LoopState, loop: Loop, budget: dict[str, float], duals: MeshSolve | None = None
 ) -> tuple[MeshSolve, Cost]:
-    """The check's solve on the halved meshes, from the solution (and the multipliers of the
-    solve ``duals``, carried, with the NLP solver's ``near_options``: the start is a solution
-    on a nearby discretisation); again from other starts, with the solver's own options, if
-    that one fails within its budget; and what they cost."""
-    # Primal alone, the near start's options took more iterations on bang-bang problems
-    # (moon_lander's check 13 to 28): the bounds' multipliers matter as much as the point.
-    settings = loop.solver.settings
-    near = settings.nlp_solver.near_options(settings.options) if duals is not None else {}
-    again, cost = loop.solve(
-        checked, reuse=loop.check_reuse, options={**near, **budget}, duals=duals
-    )
+    """The check's solve on the halved meshes, from the solution and the multipliers of the
+    solve ``duals``, carried (with the NLP solver's ``near_options`` and ``dual_options``);
+    again from other starts, with the solver's own options, if that one fails within its
+    budget; and what they cost."""
+    again, cost = loop.solve(checked, reuse=loop.check_reuse, options=budget, duals=duals)
     # A warm start at a point that is already optimal can stall IPOPT (SLOW_PROGRESS on a
     # Zermelo problem in a time unit of 4e-3, from the solution's guesses with a small
     # barrier or its own): then from the user's guesses, as the first solve was. Not

@@ -81,6 +81,8 @@ class NLPSolver(ABC):
       a start that is an earlier mesh's solution (a small initial barrier).
     - ``adaptive_barrier``: :meth:`options` with ``adaptive=True`` asks for an adaptive
       barrier update, a rescue of a failed first solve; ``adaptive_name`` names it in notes.
+    - ``warm_duals``: a solve may start from given multipliers (``NLP.lam_z0`` and
+      ``lam_g0``) with :meth:`dual_options` and :meth:`near_options`.
 
     >>> from judo.interesso.solvers import solver
     >>> ipopt = solver("ipopt")
@@ -92,6 +94,7 @@ class NLPSolver(ABC):
     takes_tolerance: bool = False
     warm_barrier: bool = False
     adaptive_barrier: bool = False
+    warm_duals: bool = False
     tolerance_name: str = "the NLP solver's tolerance"
     adaptive_name: str = "an adaptive barrier"
 

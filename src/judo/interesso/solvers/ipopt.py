@@ -57,17 +57,18 @@ IPOPT_STATUS: dict[str, TerminationStatus] = {
 # The small initial barrier of a warm start: measured, the shuttle's second solve fell from 21
 # to 10 iterations, the cart-pole's from 13 to 4.
 WARM_MU_INIT = 1e-6
-# A start that is a solution on a nearby discretisation (the certificate's check on halved
-# meshes): kept on its active bounds (IPOPT pushes a start 1e-2 into the interior by default)
-# and started with a barrier below the NLP's tolerance. Alone (primal only), the check's
-# iterations fell (Bryson-Denham 15 to 6, the shuttle 10 to 3) but rose on bang-bang problems
-# (moon_lander 13 to 28, min_fuel_double_integrator 19 to 54): the bounds' multipliers did not
-# know which bound is active. With the multipliers carried (DUAL_OPTIONS) they fell on all:
-# moon_lander 6, min_fuel_double_integrator 18, triple_integrator_min_time 17 to 4,
-# Bryson-Denham 4, the shuttle 3, the cart-pole 5 to 2.
+# A start that is a solution on a nearby mesh, with its multipliers carried
+# (transcription/duals.py: the refinement's warm solves and the certificate's check): a
+# barrier below the NLP's tolerance, the point kept on its active bounds. Measured on the
+# library (python -m judo.problems --fast, NLP iterations): 1814 before, 1441 with both,
+# 42 PASS each. Primal alone (no multipliers) it cost more on bang-bang problems (the check of
+# moon_lander 13 to 28 iterations, of min_fuel_double_integrator 19 to 54), and on all warm
+# solves rayleigh_mixed 67 to 104; with mu_init 1e-8 and the multipliers rayleigh_mixed FAILed
+# (its accuracy not met in the refinements' budget, 159 iterations), with 1e-6 robertson_
+# temperature took 93 iterations instead of 58 (72 with 1e-9).
 NEAR_OPTIONS: dict[str, Any] = {"mu_init": 1e-9, "bound_push": 1e-8, "bound_frac": 1e-8}
-# A start from given multipliers (transcription/duals.py): IPOPT takes them, and the primal
-# and dual points, bounds and slacks are pushed off their bounds as little as the start is.
+# A start from given multipliers: IPOPT takes them, and pushes the primal and dual points,
+# the bounds and slacks off their bounds as little as the start is near them.
 DUAL_OPTIONS: dict[str, Any] = {
     "warm_start_init_point": "yes",
     "warm_start_bound_push": 1e-8,
@@ -102,6 +103,7 @@ class Ipopt(CasadiNlpsol):
     takes_tolerance = True
     warm_barrier = True
     adaptive_barrier = True
+    warm_duals = True
     tolerance_name = "IPOPT's tol"
     adaptive_name = "IPOPT's adaptive barrier (mu_strategy adaptive)"
     captures_output = False  # print_level 0 and sb silence it

@@ -200,12 +200,10 @@ class MeshSolver:
     ) -> OnMesh:
         """The solves on ``meshes``, as a method's scheme calls them; ``reuse``: an NLP built
         before, for the first of them if it is the same; ``options``: solver options for
-        these solves beyond the optimizer's; ``duals``: a solve whose multipliers the first
-        of them starts from, if warm (:mod:`judo.interesso.transcription.duals`)."""
-        extra, first = dict(options or {}), [reuse] if reuse else []
-        return OnMesh(
-            self, list(meshes), tolerance, family, extra, [], first, [duals] if duals else []
-        )
+        these solves beyond the optimizer's; ``duals``: a solve whose multipliers start the
+        first of them, if warm."""
+        firsts = ([reuse] if reuse else [], [duals] if duals else [])
+        return OnMesh(self, list(meshes), tolerance, family, dict(options or {}), [], *firsts)
 
     def nlp_options(self, tolerance: Tolerance) -> dict[str, Any]:
         """The solver options: the user's, over what the NLP solver takes from the tolerance,
@@ -235,12 +233,14 @@ class MeshSolver:
     def _options(
         self, tolerance: Tolerance, extra: Mapping[str, Any] | None, warm: bool, dual: bool
     ) -> dict[str, Any]:
-        """A solve's options: the NLP solver's for the tolerance and the user's, then
-        ``extra``, a warm start's and a dual start's beneath what is given."""
+        """A solve's options: the solver's for the tolerance and the user's, ``extra``, a start
+        from carried multipliers' (``dual``: ``near_options``, ``dual_options``), a warm one's."""
         nlp_solver = self.settings.nlp_solver
         options = {**self.nlp_options(tolerance), **(extra or {})}
         if dual:
-            options = {**options, **nlp_solver.dual_options(self.settings.options)}
+            user = self.settings.options
+            near = {**nlp_solver.near_options(user), **nlp_solver.dual_options(user)}
+            options = {**options, **near}
         if warm:
             options = {**nlp_solver.options({}, warm=True), **options}
         return options
@@ -265,9 +265,8 @@ class MeshSolver:
         ``warm_barrier`` starts with a small barrier (keeping it near that point instead of
         pushing it to the centre of the feasible set). ``data`` is the method's scheme's, for
         the method alone. ``reuse``: an NLP built before, solved again if it is this one, from
-        its last point. ``duals``: a solve of the same problem on other meshes whose
-        multipliers, carried onto this NLP's rows and variables, start this one (a warm
-        solve of a new NLP only), with the NLP solver's ``dual_options``.
+        its last point. ``duals``: a solve on other meshes whose multipliers, carried, start
+        a warm solve of a new NLP (:mod:`judo.interesso.transcription.duals`).
         """
         started = time.perf_counter()
         scaling = self.settings.scaling
@@ -276,9 +275,8 @@ class MeshSolver:
         nlp, transcription, function = _nlp_of(
             problem, meshes, method, family, data, reused, scaling
         )
-        dual = warm and duals is not None and function is None and duals.lam_g is not None
-        if dual:
-            _start_duals(nlp, transcription, duals, method)  # type: ignore[arg-type]
+        dual = warm and function is None and self.settings.nlp_solver.warm_duals
+        dual = dual and _start_duals(nlp, transcription, duals, method)
         transcribed = time.perf_counter()
         options = self._options(tolerance, extra_options, warm, dual)
         settings = self.settings
@@ -314,15 +312,18 @@ class MeshSolver:
 
 
 def _start_duals(
-    nlp: NLP, transcription: Transcription, duals: MeshSolve, method: Discretisation
-) -> None:
+    nlp: NLP, transcription: Transcription, duals: MeshSolve | None, method: Discretisation
+) -> bool:
     """Start ``nlp`` (transcribed with ``method``) from the multipliers of the solve
-    ``duals``: as costates where both are collocation's."""
+    ``duals``, as costates where both are collocation's; whether it did (it has some)."""
     from judo.interesso.methods.collocation import Collocation  # (methods import this)
 
+    if duals is None or duals.lam_g is None:
+        return False
     before = duals.built.method if duals.built is not None else None
     costates = isinstance(method, Collocation) and isinstance(before, Collocation)
-    start_duals(nlp, transcription, duals.transcription, duals.lam_g, duals.lam_z, costates)  # type: ignore[arg-type]
+    start_duals(nlp, transcription, duals.transcription, duals.lam_g, duals.lam_z, costates)
+    return True
 
 
 def _nlp_of(
