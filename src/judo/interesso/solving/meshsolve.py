@@ -322,8 +322,7 @@ def _start_duals(
         return False
     before = duals.built.method if duals.built is not None else None
     costates = isinstance(method, Collocation) and isinstance(before, Collocation)
-    start_duals(nlp, transcription, duals.transcription, duals.lam_g, duals.lam_z, costates)
-    return True
+    return start_duals(nlp, transcription, duals.transcription, duals.lam_g, duals.lam_z, costates)
 
 
 def _nlp_of(
