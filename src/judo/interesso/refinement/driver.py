@@ -60,9 +60,7 @@ def refine(
     for iteration in range(refinements + 1):
         state = state.replace(iteration=iteration)
         loop.step(state)
-        # A warm start carries the multipliers of the solve it starts from, too.
-        duals = _start_of(state, entries)
-        solved, spent = loop.solve(state, reuse=reuse if iteration == 0 else None, duals=duals)
+        solved, spent = loop.solve(state, reuse=reuse if iteration == 0 else None)
         cost += spent
         for policy in settle:
             decision = policy.after(solved, state, loop, entries)
@@ -100,20 +98,6 @@ def refine(
         if decision is None or decision.stop:
             break
     return Record(tuple(entries), tuple(notes), cost, state)
-
-
-def _start_of(state: LoopState, entries: Sequence[Entry]) -> MeshSolve | None:
-    """The solve whose solution is the state's warm start (its trajectories are the start's
-    guesses), to carry its multipliers too; None for a cold start or another start."""
-    if not state.warm or not entries:
-        return None
-    solved = entries[-1].solved
-    trajectories = solved.solution.trajectories
-    dynamic = [variable for variable in state.start.variables if variable.is_dynamic]
-    same = bool(dynamic) and all(
-        variable.start is trajectories.get(variable.index) for variable in dynamic
-    )
-    return solved if same and solved.lam_g is not None else None
 
 
 def _with_change(solved: MeshSolve, last_objective: float | None) -> MeshSolve:
