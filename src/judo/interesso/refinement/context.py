@@ -63,7 +63,8 @@ class Loop:
         reuse: Built | None = None,
         duals: MeshSolve | None = None,
     ) -> tuple[MeshSolve, Cost]:
-        """The method's solve(s) on the state's meshes (or those given), with what they cost."""
+        """The method's solve(s) on the state's meshes (or those given), with what they cost;
+        ``duals``: a solve whose multipliers start the first, if warm (the check's)."""
         on = self.solver.on(
             list(state.meshes if meshes is None else meshes),
             state.tolerance,
