@@ -61,14 +61,17 @@ class Loop:
         warm: bool | None = None,
         options: Mapping[str, Any] | None = None,
         reuse: Built | None = None,
+        duals: MeshSolve | None = None,
     ) -> tuple[MeshSolve, Cost]:
-        """The method's solve(s) on the state's meshes (or those given), with what they cost."""
+        """The method's solve(s) on the state's meshes (or those given), with what they cost;
+        ``duals``: a solve whose multipliers start the first, if warm (the check's)."""
         on = self.solver.on(
             list(state.meshes if meshes is None else meshes),
             state.tolerance,
             state.family if family is None else family,
             reuse,
             options,
+            duals,
         )
         solved = state.method.solve_on_mesh(
             state.start if start is None else start, on, state.warm if warm is None else warm

@@ -81,6 +81,8 @@ class NLPSolver(ABC):
       a start that is an earlier mesh's solution (a small initial barrier).
     - ``adaptive_barrier``: :meth:`options` with ``adaptive=True`` asks for an adaptive
       barrier update, a rescue of a failed first solve; ``adaptive_name`` names it in notes.
+    - ``warm_duals``: a solve may start from given multipliers (``NLP.lam_z0`` and
+      ``lam_g0``) with :meth:`dual_options` and :meth:`near_options`.
 
     >>> from judo.interesso.solvers import solver
     >>> ipopt = solver("ipopt")
@@ -92,6 +94,7 @@ class NLPSolver(ABC):
     takes_tolerance: bool = False
     warm_barrier: bool = False
     adaptive_barrier: bool = False
+    warm_duals: bool = False
     tolerance_name: str = "the NLP solver's tolerance"
     adaptive_name: str = "an adaptive barrier"
 
@@ -125,6 +128,27 @@ class NLPSolver(ABC):
         (True, False)
         """
         return False
+
+    def near_options(self, user: Mapping[str, Any]) -> dict[str, Any]:
+        """Options for a solve whose start is a solution of the same problem on a nearby
+        discretisation (the certificate's check), beyond those of any warm start, leaving out
+        what the ``user`` sets; none by default.
+
+        >>> from judo.interesso.solvers import solver
+        >>> solver("sqpmethod").near_options({})
+        {}
+        """
+        return {}
+
+    def dual_options(self, user: Mapping[str, Any]) -> dict[str, Any]:
+        """Options for a solve that starts from given multipliers (``NLP.lam_z0`` and
+        ``lam_g0``, a dual warm start), leaving out what the ``user`` sets; none by default.
+
+        >>> from judo.interesso.solvers import solver
+        >>> solver("sqpmethod").dual_options({})
+        {}
+        """
+        return {}
 
     def check(self, user: Mapping[str, Any]) -> None:  # noqa: B027 (nothing to check, by default)
         """Raise :class:`~judo.interface.errors.InvalidOption` now, when the optimizer is

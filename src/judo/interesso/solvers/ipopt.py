@@ -28,7 +28,7 @@ from judo.interface.status import TerminationStatus
 if TYPE_CHECKING:
     from judo.interesso.transcription.mapping import NLP
 
-__all__ = ["IPOPT_STATUS", "Ipopt"]
+__all__ = ["DUAL_OPTIONS", "IPOPT_STATUS", "NEAR_OPTIONS", "Ipopt"]
 
 # IPOPT's return codes, as CasADi reports them, to MathOptInterface's statuses (as Ipopt.jl).
 IPOPT_STATUS: dict[str, TerminationStatus] = {
@@ -57,6 +57,25 @@ IPOPT_STATUS: dict[str, TerminationStatus] = {
 # The small initial barrier of a warm start: measured, the shuttle's second solve fell from 21
 # to 10 iterations, the cart-pole's from 13 to 4.
 WARM_MU_INIT = 1e-6
+# A start that is a solution on a nearby mesh, with its multipliers carried
+# (transcription/duals.py; the certificate's check on halved meshes): a barrier below the
+# NLP's tolerance, the point kept on its active bounds. Measured on the library (python -m
+# judo.problems --fast, NLP iterations): 1814 before, 1673 after, 42 PASS each. Primal alone
+# (no multipliers) it cost more on bang-bang problems (the check of moon_lander 13 to 28
+# iterations, of min_fuel_double_integrator 19 to 54). On the refinements' warm solves too,
+# 1441, but two tests of test_refinement_growth.py ended OTHER_LIMIT (not kept), and with
+# mu_init 1e-8 there rayleigh_mixed FAILed.
+NEAR_OPTIONS: dict[str, Any] = {"mu_init": 1e-9, "bound_push": 1e-8, "bound_frac": 1e-8}
+# A start from given multipliers: IPOPT takes them, and pushes the primal and dual points,
+# the bounds and slacks off their bounds as little as the start is near them.
+DUAL_OPTIONS: dict[str, Any] = {
+    "warm_start_init_point": "yes",
+    "warm_start_bound_push": 1e-8,
+    "warm_start_bound_frac": 1e-8,
+    "warm_start_mult_bound_push": 1e-8,
+    "warm_start_slack_bound_push": 1e-8,
+    "warm_start_slack_bound_frac": 1e-8,
+}
 # Scaled variables are of order one: an iterate 1e10 times its scale is diverging, which is
 # how an unbounded objective shows (in a few dozen iterations, where IPOPT's default of 1e20
 # took 3000 iterations to say only ITERATION_LIMIT).
@@ -83,6 +102,7 @@ class Ipopt(CasadiNlpsol):
     takes_tolerance = True
     warm_barrier = True
     adaptive_barrier = True
+    warm_duals = True
     tolerance_name = "IPOPT's tol"
     adaptive_name = "IPOPT's adaptive barrier (mu_strategy adaptive)"
     captures_output = False  # print_level 0 and sb silence it
@@ -113,6 +133,24 @@ class Ipopt(CasadiNlpsol):
         if scaled:
             options["diverging_iterates_tol"] = SCALED_DIVERGING
         return {**options, **user}
+
+    def near_options(self, user: Mapping[str, Any]) -> dict[str, Any]:
+        """:data:`NEAR_OPTIONS`, but those the ``user`` sets.
+
+        >>> from judo.interesso.solvers.ipopt import Ipopt
+        >>> Ipopt().near_options({"mu_init": 1e-4})
+        {'bound_push': 1e-08, 'bound_frac': 1e-08}
+        """
+        return {key: value for key, value in NEAR_OPTIONS.items() if key not in user}
+
+    def dual_options(self, user: Mapping[str, Any]) -> dict[str, Any]:
+        """:data:`DUAL_OPTIONS`, but those the ``user`` sets.
+
+        >>> from judo.interesso.solvers.ipopt import Ipopt
+        >>> Ipopt().dual_options({})["warm_start_init_point"]
+        'yes'
+        """
+        return {key: value for key, value in DUAL_OPTIONS.items() if key not in user}
 
     def tolerance_given(self, user: Mapping[str, Any]) -> bool:
         """Whether the user sets IPOPT's ``tol``."""
