@@ -386,8 +386,8 @@ def _path_violation(
 
 
 def _size(bound: float) -> float:
-    """A bound's magnitude, 1 for a bound 0."""
-    return abs(bound) if bound != 0 else 1.0
+    """A bound's magnitude, 1 for a bound 0 (or below 1e-100, whose inverse would overflow)."""
+    return abs(bound) if abs(bound) > 1e-100 else 1.0
 
 
 def summarise(

@@ -23,6 +23,7 @@ from judo.interesso.transcription.ends import state_end
 from judo.interesso.transcription.grid import Grid
 from judo.interesso.transcription.rows import Label
 from judo.interesso.transcription.starts import (
+    NEAR,
     duration_floor,
     evaluate_guess,
     magnitude,
@@ -143,8 +144,13 @@ class PhaseRows(NLPBlocks):
         if not (lower[0] == upper[0] and lower[-1] == upper[-1]):
             return self._scale(index, times, span)
         start = node_guess(variable, times, span, lower, upper)
-        size = float(np.max(np.abs(start))) if start.size else 0.0
-        return magnitude(size, (variable.lower, variable.upper))
+        size = magnitude(float(np.max(np.abs(start))), (variable.lower, variable.upper))
+        # Only a scale far from the one it replaces: a state from rest to 0.5 keeps its scale 1
+        # (tests/sensitivity: the parameter sensitivities' active bounds are judged against the
+        # largest multiplier, which a scale of 0.5 moved enough to change a final time's
+        # derivative from 0.9428 to 0.9567).
+        scale = self._scale(index, times, span)
+        return size if not scale / NEAR <= size <= NEAR * scale else scale
 
     def _boundary_bounds(self, index: int, lower: np.ndarray, upper: np.ndarray) -> None:
         """Turn ``initial(x) in S`` and ``final(x) in S`` of state x into its end nodes' bounds."""
@@ -294,7 +300,7 @@ class PhaseRows(NLPBlocks):
 
 def bound_scales(lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
     """What each boundary row is divided by: the size of its largest finite bound, or 1
-    where its bounds are 0 or infinite.
+    where its bounds are 0 (below :data:`TINY`) or infinite.
 
     >>> import numpy as np
     >>> from judo.interesso.transcription.phase_rows import bound_scales
@@ -303,4 +309,10 @@ def bound_scales(lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
     """
     sizes = np.where(np.isfinite(lower), np.abs(lower), 0.0)
     sizes = np.maximum(sizes, np.where(np.isfinite(upper), np.abs(upper), 0.0))
-    return np.where(sizes > 0.0, sizes, 1.0)
+    # A bound below TINY is a zero: dividing by it (x <= 2.2e-311, a subnormal number drawn by
+    # tests/properties) overflowed the row to infinity and IPOPT ended NUMERICAL_ERROR.
+    return np.where(sizes > TINY, sizes, 1.0)
+
+
+#: Bounds smaller than this are zeros for the rows' scales (1 / TINY stays finite).
+TINY = 1e-100
