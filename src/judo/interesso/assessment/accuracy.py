@@ -58,6 +58,7 @@ import numpy as np
 
 from judo.interesso.assessment.scales import state_floors
 from judo.interesso.transcription.grid import GaussRule
+from judo.interesso.transcription.phase_rows import TINY
 from judo.interesso.transcription.transcribe import PhaseMap
 from judo.interface.problem import Problem
 from judo.interface.records import Accuracy
@@ -386,8 +387,8 @@ def _path_violation(
 
 
 def _size(bound: float) -> float:
-    """A bound's magnitude, 1 for a bound 0 (or below 1e-100, whose inverse would overflow)."""
-    return abs(bound) if abs(bound) > 1e-100 else 1.0
+    """A bound's magnitude, 1 for a bound 0 (below :data:`TINY`, as the rows' scales)."""
+    return abs(bound) if abs(bound) > TINY else 1.0
 
 
 def summarise(

@@ -25,7 +25,6 @@ from judo.interesso.transcription.rows import Label
 from judo.interesso.transcription.starts import (
     NEAR,
     duration_floor,
-    evaluate_guess,
     magnitude,
     node_guess,
     phase_time_guess,
@@ -114,11 +113,7 @@ class PhaseRows(NLPBlocks):
         upper = np.empty((len(indices), count))
         start = np.empty((len(indices), count))
         for row, index in enumerate(indices):
-            variable = self.problem.variables[index]
-            lower[row], upper[row] = variable.lower, variable.upper
-            if boundary:
-                self._boundary_bounds(index, lower[row], upper[row])
-            start[row] = node_guess(variable, times, span, lower[row], upper[row])
+            lower[row], upper[row], start[row] = self._node_limits(index, times, span, boundary)
         for row, columns, value in pins or []:
             lower[row, columns] = upper[row, columns] = start[row, columns] = value
         self.bounds.add(lower / scale[:, None], upper / scale[:, None], start / scale[:, None])
@@ -135,22 +130,31 @@ class PhaseRows(NLPBlocks):
         the fed-batch bioreactor's substrate (consumed towards 0) refined to a different mesh
         and ended 1.5e-6 short of its tolerance after 10 refinements, against met at 1.3e-6 off
         scaled by 1 (tests/interesso/test_refinement_growth.py)."""
+        scale = self._scale(index, times, span)
         variable = self.problem.variables[index]
-        if not self.scaling or evaluate_guess(variable, times) is not None:
-            return self._scale(index, times, span)
-        lower = np.full(times.shape, variable.lower, dtype=float)
-        upper = np.full(times.shape, variable.upper, dtype=float)
-        self._boundary_bounds(index, lower, upper)
+        if not self.scaling or variable.start is not None:
+            return scale
+        lower, upper, start = self._node_limits(index, times, span, boundary=True)
         if not (lower[0] == upper[0] and lower[-1] == upper[-1]):
-            return self._scale(index, times, span)
-        start = node_guess(variable, times, span, lower, upper)
+            return scale
         size = magnitude(float(np.max(np.abs(start))), (variable.lower, variable.upper))
         # Only a scale far from the one it replaces: a state from rest to 0.5 keeps its scale 1
         # (tests/sensitivity: the parameter sensitivities' active bounds are judged against the
         # largest multiplier, which a scale of 0.5 moved enough to change a final time's
         # derivative from 0.9428 to 0.9567).
-        scale = self._scale(index, times, span)
         return size if not scale / NEAR <= size <= NEAR * scale else scale
+
+    def _node_limits(
+        self, index: int, times: np.ndarray, span: tuple[float, float], boundary: bool
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """A variable's bounds at its nodes (with its boundary conditions as its end nodes'
+        bounds if ``boundary``) and its starting values there (:func:`node_guess`)."""
+        variable = self.problem.variables[index]
+        lower = np.full(times.shape, variable.lower, dtype=float)
+        upper = np.full(times.shape, variable.upper, dtype=float)
+        if boundary:
+            self._boundary_bounds(index, lower, upper)
+        return lower, upper, node_guess(variable, times, span, lower, upper)
 
     def _boundary_bounds(self, index: int, lower: np.ndarray, upper: np.ndarray) -> None:
         """Turn ``initial(x) in S`` and ``final(x) in S`` of state x into its end nodes' bounds."""
