@@ -2,6 +2,7 @@
 certificate's check started from them."""
 
 import math
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -92,10 +93,9 @@ def test_multipliers_without_a_counterpart_start_at_zero() -> None:
     assert lam_g[-1] == 0.0  # the new boundary row (w >= 0.5), the last
 
 
-def test_the_check_starts_from_carried_multipliers_and_reaches_the_optimum() -> None:
-    # The check's first solve takes the carried multipliers with IPOPT's warm-start options;
-    # the refinement's solves do not (measured: with them, two tests of
-    # test_refinement_growth.py ended OTHER_LIMIT). The answer is the known optimum.
+def test_warm_solves_start_from_carried_multipliers_and_reach_the_optimum() -> None:
+    # The refinement's warm solves and the check's take the carried multipliers with IPOPT's
+    # warm-start options; the cold first solve does not. The answer is the known optimum.
     seen = []
     original = meshsolve.solve_nlp
 
@@ -110,10 +110,11 @@ def test_the_check_starts_from_carried_multipliers_and_reaches_the_optimum() -> 
     finally:
         meshsolve.solve_nlp = original
     assert math.isclose(dop.objective_value(), 4.0, rel_tol=1e-5)
-    assert [given for given, _ in seen].count(True) == 1 and seen[-1][0]  # the check's
+    assert len(seen) >= 2 and not seen[0][0]  # the first solve is cold
     for given, options in seen:
         assert given == (options.get("warm_start_init_point") == "yes")
         assert given == (options.get("mu_init") == 1e-9)
+    assert seen[-1][0]  # the check's
     assert any("checked on" in note for note in dop.summary().notes)
 
 
@@ -132,3 +133,27 @@ def test_the_checks_first_solve_is_given_the_solves_multipliers(monkeypatch) -> 
     assert checks and checks[0]["duals"] is not None  # the check's first solve
     assert checks[0]["duals"].solution.objective_value == dop.objective_value()
     assert all(call.get("duals") is None for call in checks[1:])  # its fallbacks: cold
+
+
+def test_a_warm_start_carries_the_multipliers_of_the_solve_it_comes_from() -> None:
+    from judo.interesso.refinement.driver import _start_of
+
+    method, smoothed = object(), object()  # the user's method and a smoothed one
+    loop = SimpleNamespace(user_method=method)
+    trajectory = object()
+    variable = SimpleNamespace(index=0, is_dynamic=True, start=trajectory)
+    solution = SimpleNamespace(trajectories={0: trajectory})
+    solved = SimpleNamespace(solution=solution, lam_g=np.zeros(1))
+    entries = [SimpleNamespace(solved=solved, method=method)]
+    start = SimpleNamespace(variables=[variable])
+    state = SimpleNamespace(warm=True, start=start, method=method)
+    assert _start_of(state, entries, loop) is solved
+    other = SimpleNamespace(index=0, is_dynamic=True, start=object())  # another start
+    another = SimpleNamespace(warm=True, start=SimpleNamespace(variables=[other]), method=method)
+    assert _start_of(another, entries, loop) is None
+    assert _start_of(SimpleNamespace(warm=False, start=start, method=method), entries, loop) is None
+    # Smoothed by the chattering remedy: the penalised problem's multipliers are not carried.
+    smoothed_state = SimpleNamespace(warm=True, start=start, method=smoothed)
+    assert _start_of(smoothed_state, entries, loop) is None
+    penalised = [SimpleNamespace(solved=solved, method=smoothed)]
+    assert _start_of(state, penalised, loop) is None

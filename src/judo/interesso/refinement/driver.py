@@ -60,7 +60,9 @@ def refine(
     for iteration in range(refinements + 1):
         state = state.replace(iteration=iteration)
         loop.step(state)
-        solved, spent = loop.solve(state, reuse=reuse if iteration == 0 else None)
+        # A warm start carries the multipliers of the solve it starts from, too.
+        duals = _start_of(state, entries, loop)
+        solved, spent = loop.solve(state, reuse=reuse if iteration == 0 else None, duals=duals)
         cost += spent
         for policy in settle:
             decision = policy.after(solved, state, loop, entries)
@@ -98,6 +100,29 @@ def refine(
         if decision is None or decision.stop:
             break
     return Record(tuple(entries), tuple(notes), cost, state)
+
+
+def _start_of(state: LoopState, entries: Sequence[Entry], loop: Loop) -> MeshSolve | None:
+    """The solve whose solution is the state's warm start (its trajectories are the start's
+    guesses), to carry its multipliers too; None for a cold start, another start, or a
+    smoothed problem.
+
+    Smoothed (the chattering remedy's penalty on the control steps), the problem changes
+    from solve to solve with the penalty's weight, and its multipliers are the penalised
+    problem's: carried, the fed-batch bioreactor of ``tests/interesso/test_refinement_growth.py``
+    (a singular feed) went another way through its penalties and ended OTHER_LIMIT.
+    """
+    if not state.warm or not entries:
+        return None
+    if state.method is not loop.user_method or entries[-1].method is not state.method:
+        return None
+    solved = entries[-1].solved
+    trajectories = solved.solution.trajectories
+    dynamic = [variable for variable in state.start.variables if variable.is_dynamic]
+    same = bool(dynamic) and all(
+        variable.start is trajectories.get(variable.index) for variable in dynamic
+    )
+    return solved if same and solved.lam_g is not None else None
 
 
 def _with_change(solved: MeshSolve, last_objective: float | None) -> MeshSolve:

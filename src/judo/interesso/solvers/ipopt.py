@@ -58,13 +58,15 @@ IPOPT_STATUS: dict[str, TerminationStatus] = {
 # to 10 iterations, the cart-pole's from 13 to 4.
 WARM_MU_INIT = 1e-6
 # A start that is a solution on a nearby mesh, with its multipliers carried
-# (transcription/duals.py; the certificate's check on halved meshes): a barrier below the
-# NLP's tolerance, the point kept on its active bounds. Measured on the library (python -m
-# judo.problems --fast, NLP iterations): 1814 before, 1673 after, 42 PASS each. Primal alone
-# (no multipliers) it cost more on bang-bang problems (the check of moon_lander 13 to 28
-# iterations, of min_fuel_double_integrator 19 to 54). On the refinements' warm solves too,
-# 1441, but two tests of test_refinement_growth.py ended OTHER_LIMIT (not kept), and with
-# mu_init 1e-8 there rayleigh_mixed FAILed.
+# (transcription/duals.py: the refinement's warm solves of the user's own problem, and the
+# certificate's check): a barrier below the NLP's tolerance, the point kept on its active
+# bounds. Measured on the library (python -m judo.problems --fast, NLP iterations): 1814
+# before, 1673 with the check's, 1590 with the refinements' too (at f8e17a6: 1686 to 1590),
+# 42 PASS each. Primal alone (no multipliers) it cost more on bang-bang problems (the check of
+# moon_lander 13 to 28 iterations, of min_fuel_double_integrator 19 to 54), and on all warm
+# solves rayleigh_mixed 67 to 104; with mu_init 1e-8 and the multipliers rayleigh_mixed FAILed
+# (its accuracy not met in the refinements' budget, 159 iterations), with 1e-6 robertson_
+# temperature took 93 iterations instead of 58 (72 with 1e-9).
 NEAR_OPTIONS: dict[str, Any] = {"mu_init": 1e-9, "bound_push": 1e-8, "bound_frac": 1e-8}
 # A start from given multipliers: IPOPT takes them, and pushes the primal and dual points,
 # the bounds and slacks off their bounds as little as the start is near them.
