@@ -202,27 +202,28 @@ def test_singular_arcs_are_smoothed_and_converge(name: str) -> None:
     assert solution.accuracy.met, solution.summary.notes
     assert library.relative_error(solution.objective_value) < 1e-6
     assert any("chattered" in note for note in solution.summary.notes)
-    # What is left is a ringing in the interval after the junction, decaying: no chattering
-    # pair of intervals one interval past it.
+    # What is left is a ringing just after the junction, decaying: no chattering pair of
+    # intervals from one first-mesh interval past it on (in time: refinement splits the
+    # junction's interval into pieces, and the ringing's length is the solution's, not a
+    # number of intervals; measured, it dies within 0.07 of singular_tracking's junction).
     index = dop.problem.controls(0)[0]
     trajectory = solution.trajectories[index]
     junction = KNOWN_SWITCHES[name][0][0]
-    after = [k for k, edge in enumerate(trajectory.edges[:-1]) if edge >= junction - 1e-3]
+    edges = np.asarray(trajectory.edges)
+    width = (edges[-1] - edges[0]) / 20  # the first mesh's (20 equal intervals)
+    after = [k for k, edge in enumerate(edges[:-1]) if edge >= junction + width]
     values = trajectory.node_values
-    pairs = [chattering(np.concatenate(values[k : k + 2]), -1.0, 1.0, 4) for k in after[1:-1]]
-    assert not any(pairs)
+    pairs = [chattering(np.concatenate(values[k : k + 2]), -1.0, 1.0, 4) for k in after[:-1]]
+    assert after and not any(pairs)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="issue 32: the penalty's effect on the objective now counts in the accuracy; at the "
-    "weight the chattering needs (1.9), a tenth of it moves Goddard's objective by 3.1e-5, so "
-    "the (right, 3.9e-8) answer is no longer certified",
-)
 def test_a_penalty_too_weak_for_the_chattering_is_made_stronger() -> None:
     # The one-phase Goddard rocket's thrust still chatters on its singular arc at the first
     # weight (1e-6 |J|) and at ten times it; the weight rises until it stops (measured: 7
-    # refinements to 246 intervals with the weight held at 1e-6 |J|).
+    # refinements to 246 intervals with the weight held at 1e-6 |J|). Since the penalty's
+    # effect counts in the accuracy (issue 32) this was a strict xfail (a tenth of the weight
+    # moved the objective by 3.1e-5); with the isolated intervals split at once (PHRefinement)
+    # the solve is met again: 89 intervals, 369 iterations, 3.9e-8 off (measured).
     library, dop = _solve("goddard_single_phase")
     solution = dop.solution
     assert solution.accuracy.met, solution.summary.notes

@@ -74,7 +74,10 @@ def refine(
         # With the free boundaries where the NLP put them.
         state = state.replace(meshes=tuple(solved.meshes or state.meshes))
         if solved.usable:
-            solved = _with_change(solved, state.last_objective)
+            # The objective's change since the coarser mesh before counts in the accuracy,
+            # unless the certificate's check will compare it with a finer mesh instead.
+            counted = not (loop.check and state.tolerance.refines)
+            solved = _with_change(solved, state.last_objective, counted)
             state = state.replace(last_objective=solved.solution.objective_value)
         entries.append(Entry(solved, state.method, _step(iteration, state.meshes, solved, cost)))
         _log(entries[-1].step)
@@ -125,9 +128,19 @@ def _start_of(state: LoopState, entries: Sequence[Entry], loop: Loop) -> MeshSol
     return solved if same and solved.lam_g is not None else None
 
 
-def _with_change(solved: MeshSolve, last_objective: float | None) -> MeshSolve:
-    """The solve with its accuracy counting the objective's change since the last solve."""
-    solved.solution.accuracy = with_objective_change(solved.solution, last_objective)
+def _with_change(solved: MeshSolve, last_objective: float | None, counted: bool) -> MeshSolve:
+    """The solve with the objective's change since the last solve in its accuracy, counted
+    against the tolerance or only recorded.
+
+    With the certificate's check on (:mod:`judo.interesso.refinement.check`), a solve whose
+    assessed errors meet the tolerance is solved again on its meshes halved, and met only
+    where the two objectives agree within the tolerance: a finer mesh than the one before
+    measures the objective's error better, so the change since the coarser mesh is only
+    recorded there. Counted too, it made a mesh more of every solve whose first mesh was off
+    by more than the tolerance: Bryson-Denham's mesh of 25 intervals met its tolerance
+    (1.99e-7) but had moved 5.4e-6 from the first, and was refined once more before its check.
+    """
+    solved.solution.accuracy = with_objective_change(solved.solution, last_objective, counted)
     return solved
 
 

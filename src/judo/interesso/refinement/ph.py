@@ -75,6 +75,15 @@ class PHRefinement(Refinement):
       or an error at a floor that a higher degree does not lower) and is halved at its
       earlier degree, as in the smoothness test of Liu, Hager and Rao (2015).
 
+    An interval inside the phase whose error is ``ISOLATED`` (100) times each neighbour's is
+    taken as not smooth at once, before any raise: a local singularity (a state constraint's
+    junction, a kink of the control inside it), the error of the smooth stretches around it
+    far lower. It is split at its degree into two to four equal pieces, one more for each
+    factor of two its error is over the tolerance. On Bryson-Denham (its state constraint's
+    junctions at 1/3 and 2/3 inside intervals of the first mesh) the raise had cost two
+    meshes: 4 to 7 lowered the error 1.96e-5 to 1.27e-6, 4 to 6 on the other junction 4.79e-6
+    to 4.07e-6.
+
     With many states, high degrees make dense blocks in the KKT system: an interval's nodes
     are all coupled through the differentiation matrix, and its states through the dynamics
     at each node, so that the linear solver's front grows like states x degree and its work
@@ -151,6 +160,12 @@ class PHRefinement(Refinement):
                 degrees.append(degree)
                 continue
             before, error_before = earlier.get((start, end), (None, math.nan))
+            if before is None and _isolated(errors, k):
+                # A local singularity: split at once (a higher degree would not deliver).
+                pieces = _isolated_pieces(error, tolerance)
+                boundaries.extend(np.linspace(start, end, pieces + 1)[1:])
+                degrees.extend([degree] * pieces)
+                continue
             if before is not None and before < degree:
                 # Raising the degree did not deliver the predicted accuracy.
                 rate = _fall_rate(error_before, error, degree - before)
@@ -181,6 +196,39 @@ class PHRefinement(Refinement):
             if error * math.exp(rate * (degree - halves)) * 2.0**-halves <= tolerance:
                 return halves
         return self.max_degree
+
+
+# An interval whose error is this many times each neighbour's holds a local singularity
+# (a state constraint's junction, a kink of the control) more likely than a smooth stretch.
+ISOLATED = 100.0
+
+
+def _isolated(errors: np.ndarray, k: int) -> bool:
+    """Whether interval ``k``, inside the phase, has a finite error ``ISOLATED`` times each
+    neighbour's.
+
+    >>> import numpy as np
+    >>> from judo.interesso.refinement.ph import _isolated
+    >>> errors = np.array([1e-9, 2e-5, 1e-7, 1e-6])
+    >>> [_isolated(errors, k) for k in range(4)]
+    [False, True, False, False]
+    """
+    if not 0 < k < len(errors) - 1 or not math.isfinite(float(errors[k])):
+        return False
+    return all(float(errors[k]) >= ISOLATED * float(errors[j]) for j in (k - 1, k + 1))
+
+
+def _isolated_pieces(error: float, tolerance: float) -> int:
+    """Into how many equal pieces an isolated interval (its error finite) is split: one more
+    for each factor of two its error is over the tolerance (an interval holding a junction
+    lost only a factor 3 to 19 of its error when halved, on Bryson-Denham at degree 4), from
+    two to four.
+
+    >>> from judo.interesso.refinement.ph import _isolated_pieces
+    >>> [_isolated_pieces(error, 1e-6) for error in (1.96e-5, 4.79e-6, 1.5e-6)]
+    [4, 3, 2]
+    """
+    return min(max(math.ceil(math.log2(error / tolerance)), 2), 4)
 
 
 def _raise_by(error: float, tolerance: float, rate: float) -> int:
