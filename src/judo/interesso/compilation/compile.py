@@ -93,6 +93,28 @@ class PhaseFunctions:
     function: casadi.Function
     path: list[int]
     integrals: list[Integral]
+    packed: casadi.Function | None = None
+
+    def mapped(self, nodes: int) -> casadi.Function:
+        """``function`` mapped over ``nodes`` nodes, on the packed signature: one input, the
+        rows ``(x, u, t, p)`` stacked, and one output, the rows ``(dynamics, path,
+        integrands)`` stacked (a column per node).
+
+        The same expressions as ``function``'s; with one input and one output, CasADi's
+        derivatives of the NLP graph create calls of far fewer arguments (a forward derivative
+        in k directions takes ``2 + k`` of them instead of ``7 + 4 k``), and their creation
+        checks each argument against the others.
+
+        >>> import numpy as np
+        >>> from judo.interesso.compilation.compile import compile_phase
+        >>> from judo.interface import Problem
+        >>> problem = Problem(); _ = problem.add_phase("t"); x = problem.add_variable("x", 0)
+        >>> problem.add_dynamics(x, -x); functions = compile_phase(problem, 0, [])
+        >>> print(functions.mapped(2)(np.array([[1.0, 2.0], [0.0, 0.5]])))  # rows x and t
+        [[-1, -2]]
+        """
+        packed = self.packed if self.packed is not None else _packed(self.function)
+        return packed.map(nodes, "serial")
 
 
 def _symbols(problem: Problem, phase: int) -> tuple[casadi.SX, ...]:
@@ -145,12 +167,13 @@ def compile_phase(problem: Problem, phase: int, integrals: list[Integral]) -> Ph
         if kept is not None:
             _PHASES.move_to_end(key)
     if kept is None:
-        kept = (sources, _phase_function(problem, phase, sources, len(states), own))
+        function = _phase_function(problem, phase, sources, len(states), own)
+        kept = (sources, function, _packed(function))
         with _PHASES_LOCK:
             _PHASES[key] = kept
             while len(_PHASES) > _PHASES_KEPT:
                 _PHASES.popitem(last=False)
-    return PhaseFunctions(kept[1], path, own)
+    return PhaseFunctions(kept[1], path, own, kept[2])
 
 
 def _phase_function(
@@ -176,6 +199,18 @@ def _phase_function(
         ["x", "u", "t", "p"],
         ["dynamics", "path", "integrands"],
     )
+
+
+def _packed(function: casadi.Function) -> casadi.Function:
+    """``function`` on one input, its inputs stacked, and one output, its outputs stacked (see
+    :meth:`PhaseFunctions.mapped`); the same SX expressions."""
+    stacked = casadi.SX.sym("v", sum(function.numel_in(k) for k in range(function.n_in())))
+    parts, start = [], 0
+    for k in range(function.n_in()):
+        parts.append(stacked[start : start + function.numel_in(k)])
+        start += function.numel_in(k)
+    outputs = function.call(parts)
+    return casadi.Function(f"{function.name()}_packed", [stacked], [casadi.vertcat(*outputs)])
 
 
 def compile_kinks(problem: Problem, phase: int, arguments: list[Expression]) -> casadi.Function:
@@ -210,7 +245,9 @@ def compile_kinks(problem: Problem, phase: int, arguments: list[Expression]) -> 
 # (judo's expression trees are immutable). Each entry keeps those expressions alive, so that
 # no identity in a key is reused by another object. Measured (issue 28): compiling was about
 # a third of a transcription of the shuttle, which a refinement repeats on every mesh.
-_PHASES: OrderedDict[tuple[Any, ...], tuple[tuple[Any, ...], casadi.Function]] = OrderedDict()
+_PHASES: OrderedDict[tuple[Any, ...], tuple[tuple[Any, ...], casadi.Function, casadi.Function]] = (
+    OrderedDict()
+)
 _PHASES_KEPT = 16
 _PHASES_LOCK = threading.Lock()  # solves may run in threads (judo.batch)
 

@@ -441,8 +441,13 @@ def _mapped(
     nodes = grid.collocation_count
     Xc = X[:, list(grid.collocation_index)] if X.size1() else casadi.MX(0, nodes)
     Uc = U if U.size1() else casadi.MX(0, nodes)
-    mapped = functions.function.map(nodes, "serial")
-    dynamics, path, integrands = mapped(Xc, Uc, T, casadi.repmat(statics, 1, nodes))
+    # One stacked argument and one stacked result (PhaseFunctions.mapped): cheaper to
+    # differentiate than the four arguments and three results.
+    stacked = functions.mapped(nodes)(casadi.vertcat(Xc, Uc, T, casadi.repmat(statics, 1, nodes)))
+    sizes = [functions.function.numel_out(k) for k in range(3)]
+    dynamics = stacked[: sizes[0], :]
+    path = stacked[sizes[0] : sizes[0] + sizes[1], :]
+    integrands = stacked[sizes[0] + sizes[1] :, :]
     if ratio is not None:
         # Each interval's width is its fixed one times its ratio (free boundaries): the
         # defects' B and the quadrature weights scale with it (see Grid.defects).
