@@ -14,6 +14,7 @@ import numpy as np
 
 from judo.interesso.methods.base import AddConstraint, CostateNodes, Imposed, Method, PhaseDynamics
 from judo.interesso.transcription.grid import Grid
+from judo.interesso.transcription.matrices import sparse_dm
 from judo.interesso.transcription.rows import Label
 
 __all__ = ["Collocation"]
@@ -39,7 +40,7 @@ class Collocation(Method):
     ) -> Imposed:
         # A x = duration * B f, with rows on each interval's reference span [-1, 1] (see
         # Grid.defects), and each state's rows divided by its scale (Zx is x / scale).
-        A, B = (casadi.DM(matrix) for matrix in phase.grid.defects)
+        A, B = (sparse_dm(matrix) for matrix in phase.grid.defects)
         inverse = casadi.diag(casadi.DM(1.0 / phase.x_scale))
         rates = -phase.duration * inverse @ phase.dynamics @ B.T
         zeros = np.zeros(rates.numel())

@@ -380,16 +380,20 @@ def _stack(blocks: list[tuple[np.ndarray, int, int]], rows: int, cols: int) -> s
     >>> _stack([(np.eye(2), 0, 0)], 2, 2).nnz
     2
     """
-    values, row_index, col_index = [], [], []
-    places: dict[tuple[int, ...], tuple[np.ndarray, np.ndarray]] = {}  # the blocks' shapes repeat
+    # The blocks of one shape at once (the shapes repeat: one per degree): one array
+    # operation per shape instead of a few per block.
+    groups: dict[tuple[int, ...], tuple[list[np.ndarray], list[int], list[int]]] = {}
     for block, row, col in blocks:
-        if block.shape not in places:
-            indices = np.indices(block.shape)
-            places[block.shape] = (indices[0].ravel(), indices[1].ravel())
-        block_rows, block_cols = places[block.shape]
-        values.append(block.ravel())
-        row_index.append(block_rows + row)
-        col_index.append(block_cols + col)
+        group = groups.setdefault(block.shape, ([], [], []))
+        group[0].append(block)
+        group[1].append(row)
+        group[2].append(col)
+    values, row_index, col_index = [], [], []
+    for shape, (arrays, block_rows, block_cols) in groups.items():
+        indices = np.indices(shape)
+        values.append(np.asarray(arrays, dtype=float).ravel())
+        row_index.append((np.asarray(block_rows)[:, None] + indices[0].ravel()[None, :]).ravel())
+        col_index.append((np.asarray(block_cols)[:, None] + indices[1].ravel()[None, :]).ravel())
     data = (np.concatenate(values), (np.concatenate(row_index), np.concatenate(col_index)))
     matrix = sparse.csr_matrix(data, shape=(rows, cols))  # duplicates summed
     matrix.eliminate_zeros()

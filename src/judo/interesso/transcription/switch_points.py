@@ -24,6 +24,7 @@ import casadi
 import numpy as np
 
 from judo.interesso.transcription.grid import Grid
+from judo.interesso.transcription.matrices import sparse_dm
 from judo.interesso.transcription.rows import Label
 
 if TYPE_CHECKING:
@@ -147,7 +148,7 @@ def guard_rows(
     guarded = grid.mesh.control_guards if controls else grid.mesh.guards
     points = np.flatnonzero(np.isin(rule.interval, guarded))
     matrix = rule.control if controls else rule.state
-    at = casadi.DM(matrix[points].T)  # nodes x points
+    at = sparse_dm(matrix[points].T)  # nodes x points
     size = x_scale[rows][:, None]
     values = casadi.mtimes(X[rows, :], at) / casadi.repmat(casadi.DM(size), 1, points.size)
     count = points.size
