@@ -37,13 +37,19 @@ class PiecewisePolynomial(Trajectory):
     """
 
     def __init__(
-        self, edges: list[float] | np.ndarray, supports: list[np.ndarray], values: list[np.ndarray]
+        self,
+        edges: list[float] | np.ndarray,
+        supports: list[np.ndarray],
+        values: list[np.ndarray],
+        layout: _Layout | None = None,
     ) -> None:
         self.edges = np.asarray(edges, dtype=float)
         self.supports = [np.asarray(s, dtype=float) for s in supports]
         self.node_values = [np.asarray(v, dtype=float) for v in values]
         # The intervals grouped by number of nodes, with their barycentric weights: made at
-        # the first evaluation (see _groups).
+        # the first evaluation (see _groups), or shared by the trajectories on the same nodes
+        # (``layout``, from on_nodes).
+        self._layout = layout
         self._grouped: list[tuple[np.ndarray, ...]] | None = None
         self.t_initial = float(self.edges[0])
         self.t_final = float(self.edges[-1])
@@ -102,12 +108,21 @@ class PiecewisePolynomial(Trajectory):
         >>> round(p(1.0), 12)
         1.5
         """
-        times = t0 + (tf - t0) * tau
-        return cls(
-            t0 + (tf - t0) * np.asarray(grid.mesh.boundaries),
-            [times[a:b] for a, b in slices],
-            [values[a:b] for a, b in slices],
-        )
+        # The variables of a phase share their nodes: their times, grouping and barycentric
+        # weights are made once per grid, node kind and time span.
+        layouts = grid.__dict__.setdefault("_trajectory_layouts", {})
+        # (A layout holds its tau, so that no other array takes its id while it is kept.)
+        key = (id(tau), tuple(tuple(part) for part in slices), float(t0), float(tf))
+        layout = layouts.get(key)
+        if layout is None:
+            times = t0 + (tf - t0) * tau
+            layout = _Layout(
+                tau,
+                t0 + (tf - t0) * np.asarray(grid.mesh.boundaries),
+                [times[a:b] for a, b in slices],
+            )
+            layouts[key] = layout
+        return cls(layout.edges, layout.supports, [values[a:b] for a, b in slices], layout)
 
     @property
     def nodes(self) -> np.ndarray:
@@ -139,21 +154,49 @@ class PiecewisePolynomial(Trajectory):
         """Per number of nodes: each interval's row in the arrays (-1 if it has another
         number), and the arrays of those intervals' nodes, barycentric weights and values."""
         if self._grouped is None:
-            sizes = np.array([s.size for s in self.supports])
-            self._grouped = []
-            for size in np.unique(sizes):
-                members = np.flatnonzero(sizes == size)
-                rows = np.full(sizes.size, -1)
-                rows[members] = np.arange(members.size)
-                supports = np.array([self.supports[k] for k in members])
-                weights = (
-                    np.array([barycentric_weights(s) for s in supports])
-                    if size > 1
-                    else np.ones((members.size, 1))
-                )
-                values = np.array([self.node_values[k] for k in members])
-                self._grouped.append((rows, supports, weights, values))
+            shared = self._layout.groups() if self._layout is not None else _group(self.supports)
+            self._grouped = [
+                (rows, supports, weights, np.array([self.node_values[k] for k in members]))
+                for members, rows, supports, weights in shared
+            ]
         return self._grouped
+
+
+class _Layout:
+    """The nodes that the trajectories of one phase's states (or controls) share: their
+    normalised times ``tau``, the interval edges and each interval's nodes in physical time,
+    and their grouping with barycentric weights (made when first needed)."""
+
+    def __init__(self, tau: np.ndarray, edges: np.ndarray, supports: list[np.ndarray]) -> None:
+        self.tau = tau
+        self.edges = edges
+        self.supports = supports
+        self._groups: list[tuple[np.ndarray, ...]] | None = None
+
+    def groups(self) -> list[tuple[np.ndarray, ...]]:
+        """:func:`_group` of the supports, once."""
+        if self._groups is None:
+            self._groups = _group(self.supports)
+        return self._groups
+
+
+def _group(supports: list[np.ndarray]) -> list[tuple[np.ndarray, ...]]:
+    """Per number of nodes: the intervals that have it, each interval's row in the arrays (-1
+    if it has another number), and those intervals' nodes and barycentric weights."""
+    sizes = np.array([s.size for s in supports])
+    groups: list[tuple[np.ndarray, ...]] = []
+    for size in np.unique(sizes):
+        members = np.flatnonzero(sizes == size)
+        rows = np.full(sizes.size, -1)
+        rows[members] = np.arange(members.size)
+        stacked = np.array([supports[k] for k in members])
+        weights = (
+            np.array([barycentric_weights(s) for s in stacked])
+            if size > 1
+            else np.ones((members.size, 1))
+        )
+        groups.append((members, rows, stacked, weights))
+    return groups
 
 
 def _barycentric_rows(
