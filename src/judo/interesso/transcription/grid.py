@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from functools import cache, cached_property
-from typing import Any, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
 import scipy.sparse as sparse
@@ -294,8 +294,14 @@ class Grid:
         >>> rule = Grid(Mesh.uniform(2, 3)).assessment()
         >>> rule.tau.size, float(round(rule.weights.sum(), 12))
         (18, 1.0)
+
+        Made once per grid and ``extra`` (the accuracy assessment and the check's Hamiltonian
+        both read it); its arrays are shared: do not change them.
         """
-        return self.gauss_rule(lambda degree: 2 * degree + extra)
+        rules = self.__dict__.setdefault("_assessment_rules", {})
+        if extra not in rules:
+            rules[extra] = self.gauss_rule(lambda degree: 2 * degree + extra)
+        return rules[extra]
 
     def gauss_rule(self, points: Callable[[int], int]) -> GaussRule:
         """``points(n)`` Gauss points in each interval of degree n, and the matrices there.
@@ -305,41 +311,70 @@ class Grid:
         >>> Grid(Mesh.uniform(2, 3)).gauss_rule(lambda n: n + 2).tau.size
         10
         """
-        edges = np.asarray(self.mesh.boundaries)
-        widths = self.mesh.widths()
-        taus: list[Any] = []
-        weights: list[Any] = []
-        owners: list[Any] = []
-        blocks: dict[str, list[Any]] = {"state": [], "derivative": [], "control": []}
-        row = 0
+        edges, widths = np.asarray(self.mesh.boundaries), self.mesh.widths()
+        degrees = np.asarray(self.mesh.degrees)
         # The matrices are those of the reference interval [-1, 1], one set per degree: the
         # Lagrange basis is invariant under the affine map onto an interval, and d/dtau is
-        # d/dx times 2 / width.
+        # d/dx times 2 / width. The intervals of one degree are placed at once.
         rules = {
             degree: _reference_rule(self.family, degree, points(degree))
-            for degree in set(self.mesh.degrees)
+            for degree in sorted(set(self.mesh.degrees))
         }
-        for k, degree in enumerate(self.mesh.degrees):
-            nodes, rule, state, derivative, control = rules[degree]
-            tau = edges[k] + widths[k] * (nodes + 1.0) / 2.0
-            taus.append(tau)
-            weights.append(rule * widths[k] / 2.0)
-            owners.append(np.full(tau.size, k))
-            blocks["state"].append((state, row, self.state_slices[k][0]))
-            blocks["derivative"].append(
-                (derivative * (2.0 / widths[k]), row, self.state_slices[k][0])
-            )
-            blocks["control"].append((control, row, self.collocation_slices[k][0]))
-            row += tau.size
+        counts = np.array([rules[degree][0].size for degree in self.mesh.degrees])
+        offsets = np.concatenate(([0], np.cumsum(counts)))
+        tau, weights = np.empty(offsets[-1]), np.empty(offsets[-1])
+        starts = {
+            "state": np.array([first for first, _ in self.state_slices]),
+            "control": np.array([first for first, _ in self.collocation_slices]),
+        }
+        entries: dict[str, list[tuple[np.ndarray, ...]]] = {
+            "state": [],
+            "derivative": [],
+            "control": [],
+        }
+        for degree, (nodes, rule, state, derivative, control) in rules.items():
+            members = np.flatnonzero(degrees == degree)
+            rows = offsets[members][:, None] + np.arange(nodes.size)[None, :]
+            width = widths[members][:, None]
+            tau[rows] = edges[members][:, None] + width * (nodes[None, :] + 1.0) / 2.0
+            weights[rows] = rule[None, :] * width / 2.0
+            scaled = derivative[None, :, :] * (2.0 / widths[members])[:, None, None]
+            for name, values, first in (
+                ("state", state, starts["state"][members]),
+                ("derivative", scaled, starts["state"][members]),
+                ("control", control, starts["control"][members]),
+            ):
+                entries[name].append(_block_entries(values, rows, first))
         shapes = {
             "state": self.state_count,
             "derivative": self.state_count,
             "control": self.collocation_count,
         }
-        matrices = {name: _stack(parts, row, shapes[name]) for name, parts in blocks.items()}
-        return GaussRule(
-            np.concatenate(taus), np.concatenate(weights), np.concatenate(owners), **matrices
-        )
+        matrices = {
+            name: _assemble(
+                [values for values, _, _ in parts],
+                [rows for _, rows, _ in parts],
+                [columns for _, _, columns in parts],
+                (tau.size, shapes[name]),
+            )
+            for name, parts in entries.items()
+        }
+        owners = np.repeat(np.arange(self.mesh.intervals), counts)
+        return GaussRule(tau, weights, owners, **matrices)
+
+
+def _block_entries(
+    values: np.ndarray, rows: np.ndarray, first: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The entries of a block per interval (``values``: one block, or one per interval), the
+    intervals' rows ``rows`` (intervals x block rows) and first columns ``first``."""
+    shape = (rows.shape[0], *values.shape[-2:])
+    columns = first[:, None, None] + np.arange(shape[2])[None, None, :]
+    return (
+        np.broadcast_to(values, shape),
+        np.broadcast_to(rows[:, :, None], shape),
+        np.broadcast_to(columns, shape),
+    )
 
 
 @cache
@@ -394,7 +429,21 @@ def _stack(blocks: list[tuple[np.ndarray, int, int]], rows: int, cols: int) -> s
         values.append(np.asarray(arrays, dtype=float).ravel())
         row_index.append((np.asarray(block_rows)[:, None] + indices[0].ravel()[None, :]).ravel())
         col_index.append((np.asarray(block_cols)[:, None] + indices[1].ravel()[None, :]).ravel())
-    data = (np.concatenate(values), (np.concatenate(row_index), np.concatenate(col_index)))
-    matrix = sparse.csr_matrix(data, shape=(rows, cols))  # duplicates summed
+    return _assemble(values, row_index, col_index, (rows, cols))
+
+
+def _assemble(
+    values: list[np.ndarray], rows: list[np.ndarray], cols: list[np.ndarray], shape: tuple[int, int]
+) -> sparse.csr_matrix:
+    """The CSR matrix of the entries ``values`` at ``(rows, cols)`` (parts of any shape, the
+    three alike), duplicates summed and zeros dropped (see :func:`_stack`)."""
+    data = (
+        np.concatenate([part.ravel() for part in values]),
+        (
+            np.concatenate([part.ravel() for part in rows]),
+            np.concatenate([part.ravel() for part in cols]),
+        ),
+    )
+    matrix = sparse.csr_matrix(data, shape=shape)  # duplicates summed
     matrix.eliminate_zeros()
     return matrix
