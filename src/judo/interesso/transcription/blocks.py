@@ -10,11 +10,9 @@ import numpy as np
 from judo.interesso.methods.discretisation import Discretisation, PhaseLimits
 from judo.interesso.transcription.mapping import PhaseMap, _Bounds
 from judo.interesso.transcription.rows import ConstraintRows, Label, RowBlock, constraint_label
-from judo.interesso.transcription.starts import (
-    variable_scale,
-)
+from judo.interesso.transcription.starts import evaluate_guess, variable_scale
 from judo.interface.guesses import linked_time_guesses
-from judo.interface.problem import Problem
+from judo.interface.problem import Problem, VariableData
 
 
 class NLPBlocks:
@@ -55,6 +53,9 @@ class NLPBlocks:
         self.phase_data = linked_time_guesses(problem)  # free times guessed through linkages
         self.columns: list[RowBlock] = []
         self.constraint_rows: dict[int, ConstraintRows] = {}  # by Constraint.key
+        # Each variable's guess at an array of times, evaluated once: its scale and its
+        # start both read it (see _guess_at).
+        self._guesses: dict[tuple[int, int], tuple[np.ndarray, np.ndarray | None]] = {}
 
     def _keyed(self, positions: list[int], scales: np.ndarray | None = None) -> None:
         """Record the last block of rows as the constraints at ``positions`` (of
@@ -133,4 +134,16 @@ class NLPBlocks:
         return rows
 
     def _scale(self, index: int, times: np.ndarray | None, span: tuple[float, float]) -> float:
-        return variable_scale(self.problem.variables[index], times, span) if self.scaling else 1.0
+        if not self.scaling:
+            return 1.0
+        return variable_scale(self.problem.variables[index], times, span, self._guess_at)
+
+    def _guess_at(self, variable: VariableData, times: np.ndarray) -> np.ndarray | None:
+        """:func:`evaluate_guess` of ``variable`` at ``times``, once per array of times (kept
+        with the array, so that no other array takes its id)."""
+        key = (variable.index, id(times))
+        kept = self._guesses.get(key)
+        if kept is None or kept[0] is not times:
+            kept = (times, evaluate_guess(variable, times))
+            self._guesses[key] = kept
+        return kept[1]

@@ -154,7 +154,7 @@ class PhaseRows(NLPBlocks):
         upper = np.full(times.shape, variable.upper, dtype=float)
         if boundary:
             self._boundary_bounds(index, lower, upper)
-        return lower, upper, node_guess(variable, times, span, lower, upper)
+        return lower, upper, node_guess(variable, times, span, lower, upper, self._guess_at)
 
     def _boundary_bounds(self, index: int, lower: np.ndarray, upper: np.ndarray) -> None:
         """Turn ``initial(x) in S`` and ``final(x) in S`` of state x into its end nodes' bounds."""

@@ -16,6 +16,7 @@ from __future__ import annotations
 import copy
 import dataclasses
 import math
+from collections.abc import Callable
 
 import numpy as np
 
@@ -37,18 +38,24 @@ __all__ = [
 ]
 
 
+#: What evaluates a variable's guess at times: :func:`evaluate_guess`, or a memo of it.
+GuessAt = Callable[[VariableData, np.ndarray], "np.ndarray | None"]
+
+
 def node_guess(
     variable: VariableData,
     times: np.ndarray | None,
     span: tuple[float, float],
     lower: np.ndarray,
     upper: np.ndarray,
+    guess_at: GuessAt = evaluate_guess,
 ) -> np.ndarray:
     """The starting values of a variable at its nodes, inside its bounds.
 
     Without a user guess: the straight line between the variable's fixed initial and final
     values where both are fixed (end nodes with equal bounds), a constant where one is, else
-    zero; in every case moved into the bounds.
+    zero; in every case moved into the bounds. ``guess_at`` evaluates the user's guess
+    (:func:`evaluate_guess`, or a memo of it).
 
     >>> import numpy as np
     >>> from judo.interesso.transcription.starts import node_guess
@@ -59,7 +66,7 @@ def node_guess(
     array([1., 2., 3.])
     """
     nodes = np.array([0.0]) if times is None else times
-    guess = evaluate_guess(variable, nodes) if times is not None else None
+    guess = guess_at(variable, nodes) if times is not None else None
     if guess is None and times is None and variable.start is not None:
         guess = np.array([float(variable.start)])  # type: ignore[arg-type]
     lower = np.broadcast_to(lower, nodes.shape)
@@ -115,10 +122,14 @@ def magnitude(guess: float, bounds: tuple[float, float], floor: float = 0.0) -> 
 
 
 def variable_scale(
-    variable: VariableData, times: np.ndarray | None, span: tuple[float, float]
+    variable: VariableData,
+    times: np.ndarray | None,
+    span: tuple[float, float],
+    guess_at: GuessAt = evaluate_guess,
 ) -> float:
     """A typical magnitude of a variable: its guess's largest size, from a bound only where
-    the bound is near it (see :func:`magnitude`) or there is no guess.
+    the bound is near it (see :func:`magnitude`) or there is no guess (evaluated by
+    ``guess_at``, as in :func:`node_guess`).
 
     >>> import numpy as np
     >>> from judo.interesso.transcription.starts import variable_scale
@@ -129,7 +140,7 @@ def variable_scale(
     >>> variable_scale(loose, np.zeros(2), (0, 1))  # the bound is 500 times the guess
     2.0
     """
-    guess = evaluate_guess(variable, times) if times is not None else None
+    guess = guess_at(variable, times) if times is not None else None
     if guess is None and times is None and variable.start is not None:
         guess = np.array([float(variable.start)])  # type: ignore[arg-type]
     size = float(np.max(np.abs(guess))) if guess is not None and guess.size else 0.0
