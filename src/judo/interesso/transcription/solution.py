@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from judo.interesso.points import barycentric_weights
+from judo.interesso.points import barycentric_weights_rows
 from judo.interesso.transcription.grid import Grid
 from judo.interface.trajectory import Trajectory
 
@@ -190,11 +190,7 @@ def _group(supports: list[np.ndarray]) -> list[tuple[np.ndarray, ...]]:
         rows = np.full(sizes.size, -1)
         rows[members] = np.arange(members.size)
         stacked = np.array([supports[k] for k in members])
-        weights = (
-            np.array([barycentric_weights(s) for s in stacked])
-            if size > 1
-            else np.ones((members.size, 1))
-        )
+        weights = barycentric_weights_rows(stacked) if size > 1 else np.ones((members.size, 1))
         groups.append((members, rows, stacked, weights))
     return groups
 
