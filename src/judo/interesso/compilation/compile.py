@@ -249,6 +249,10 @@ _PHASES: OrderedDict[tuple[Any, ...], tuple[tuple[Any, ...], casadi.Function, ca
     OrderedDict()
 )
 _PHASES_KEPT = 16
+# The boundary functions kept, in the same way: by the phases' variables, the boundary
+# constraints' positions, the integrals' count, the x.at(...) terms' fractions and the
+# identities of the expressions (kept alive with the entry).
+_BOUNDARIES: OrderedDict[tuple[Any, ...], tuple[tuple[Any, ...], casadi.Function]] = OrderedDict()
 _PHASES_LOCK = threading.Lock()  # solves may run in threads (judo.batch)
 
 
@@ -363,14 +367,55 @@ def compile_boundary(problem: Problem, integrals: list[Integral]) -> BoundaryFun
     >>> problem.objective = Objective(ObjectiveSense.MIN, Integral(x * x, 0) + Final(x, 0))
     >>> compile_boundary(problem, collect_integrals(problem)).function.name_out()
     ['objective', 'constraints']
+
+    A refinement transcribes the same problem on every mesh; the function compiled from the
+    same expressions is kept and given again (see :data:`_BOUNDARIES`).
     """
+    fractions = _at_fractions(problem)
+    positions = [k for k, c in enumerate(problem.constraints) if c.kind is ConstraintKind.BOUNDARY]
+    sources = (
+        problem.objective.function,
+        *(problem.constraints[k].function for k in positions),
+        *integrals,
+    )
+    key = (
+        tuple(
+            (tuple(problem.states(k)), tuple(problem.controls(k)))
+            for k in range(len(problem.phases))
+        ),
+        tuple(problem.statics()),
+        tuple(positions),
+        len(integrals),
+        tuple(sorted(fractions.items())),
+        tuple(id(source) for source in sources),
+    )
+    with _PHASES_LOCK:
+        kept = _BOUNDARIES.get(key)
+        if kept is not None:
+            _BOUNDARIES.move_to_end(key)
+    if kept is None:
+        kept = (sources, _boundary_function(problem, integrals, fractions, positions))
+        with _PHASES_LOCK:
+            _BOUNDARIES[key] = kept
+            while len(_BOUNDARIES) > _PHASES_KEPT:
+                _BOUNDARIES.popitem(last=False)
+    return BoundaryFunctions(kept[1], positions, list(integrals), _points_of(fractions))
+
+
+def _boundary_function(
+    problem: Problem,
+    integrals: list[Integral],
+    fractions: dict[int, tuple[int, float]],
+    positions: list[int],
+) -> casadi.Function:
+    """The function of :func:`compile_boundary`: the objective and the boundary constraints
+    at ``positions``, of the phases' boundary values, the statics and the ``integrals``."""
     p = casadi.SX.sym("p", len(problem.statics()))
     integral_symbols = casadi.SX.sym("I", len(integrals))
     integral_by_id = {id(node): integral_symbols[k] for k, node in enumerate(integrals)}
     inputs: list[casadi.SX] = []
     names: list[str] = []
     ends: dict[tuple[int, object], tuple[_Leaves, dict[int, casadi.SX]]] = {}
-    fractions = _at_fractions(problem)
     points = _points_of(fractions)
     for phase in range(len(problem.phases)):
         x0, u0, t0, _ = _symbols(problem, phase)
@@ -404,13 +449,11 @@ def compile_boundary(problem: Problem, integrals: list[Integral]) -> BoundaryFun
         return to_casadi(expression, static_leaves.ids.get, memo, boundary)
 
     objective = compiled(problem.objective.function)
-    positions = [k for k, c in enumerate(problem.constraints) if c.kind is ConstraintKind.BOUNDARY]
     values = [compiled(problem.constraints[k].function) for k in positions]
-    function = casadi.Function(
+    return casadi.Function(
         "boundary",
         [*inputs, p, integral_symbols],
         [objective, casadi.vertcat(*values)],
         [*names, "p", "I"],
         ["objective", "constraints"],
     )
-    return BoundaryFunctions(function, positions, integrals, points)
