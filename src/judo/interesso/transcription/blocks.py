@@ -4,6 +4,8 @@ and keys (the base of the transcription's builder, :mod:`~judo.interesso.transcr
 
 from __future__ import annotations
 
+from collections import OrderedDict
+
 import casadi
 import numpy as np
 
@@ -11,6 +13,7 @@ from judo.interesso.methods.discretisation import Discretisation, PhaseLimits
 from judo.interesso.transcription.mapping import PhaseMap, _Bounds
 from judo.interesso.transcription.rows import ConstraintRows, Label, RowBlock, constraint_label
 from judo.interesso.transcription.starts import evaluate_guess, variable_scale
+from judo.interface.expressions import Expression
 from judo.interface.guesses import linked_time_guesses
 from judo.interface.problem import Problem, VariableData
 
@@ -103,7 +106,7 @@ class NLPBlocks:
         """Each state's dynamic equation as text, for messages."""
         variables, dynamics = self.problem.variables, self.problem.dynamics
         return tuple(
-            f"the dynamic equation `derivative({variables[i].name}) == {dynamics[i].rhs}`"
+            f"the dynamic equation `derivative({variables[i].name}) == {_text(dynamics[i].rhs)}`"
             for i in states
         )
 
@@ -147,3 +150,21 @@ class NLPBlocks:
             kept = (times, evaluate_guess(variable, times))
             self._guesses[key] = kept
         return kept[1]
+
+
+# An expression's text, kept by identity (the expressions are immutable, and each entry keeps
+# its expression alive, so that no other object takes its id): the refinement labels the
+# same dynamic equations on every mesh, and rendering them was a twentieth of a transcription.
+_TEXTS: OrderedDict[int, tuple[Expression, str]] = OrderedDict()
+_TEXTS_KEPT = 256
+
+
+def _text(expression: Expression) -> str:
+    """``str(expression)``, made once per expression."""
+    kept = _TEXTS.get(id(expression))
+    if kept is None or kept[0] is not expression:
+        kept = (expression, str(expression))
+        _TEXTS[id(expression)] = kept
+        while len(_TEXTS) > _TEXTS_KEPT:
+            _TEXTS.popitem(last=False)
+    return kept[1]

@@ -439,7 +439,7 @@ def _mapped(
     """The phase's function mapped over its collocation nodes: its dynamics, path
     constraints and integrands there."""
     nodes = grid.collocation_count
-    Xc = X[:, list(grid.collocation_index)] if X.size1() else casadi.MX(0, nodes)
+    Xc = X[:, _columns(grid.collocation_index)] if X.size1() else casadi.MX(0, nodes)
     Uc = U if U.size1() else casadi.MX(0, nodes)
     # One stacked argument and one stacked result (PhaseFunctions.mapped): cheaper to
     # differentiate than the four arguments and three results.
@@ -453,3 +453,11 @@ def _mapped(
         # defects' B and the quadrature weights scale with it (see Grid.defects).
         dynamics = scaled_columns(dynamics, ratio)
     return dynamics, path, integrands
+
+
+def _columns(index: np.ndarray) -> slice | list[int]:
+    """``index`` as a slice where it is a run of consecutive columns (Radau's and Lobatto's
+    collocation nodes), which CasADi indexes at a fraction of a list's cost; else a list."""
+    if index.size and np.array_equal(index, np.arange(index[0], index[0] + index.size)):
+        return slice(int(index[0]), int(index[0]) + index.size)
+    return [int(k) for k in index]
