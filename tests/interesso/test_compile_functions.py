@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from judo import atan2, erf, fmax, fmin, hypot, if_else, interpolant, log10, sign
-from judo.interesso.compilation.compile import compile_phase
+from judo.interesso.compilation.compile import compile_boundary, compile_phase
 from judo.interesso.compilation.expressions import to_casadi
 from judo.interesso.compilation.resimulation import phase_dynamics
 from judo.interface import Problem, Solution, TerminationStatus
@@ -201,3 +201,49 @@ def test_a_phase_is_compiled_once_for_the_same_expressions_and_again_for_new_one
     assert again.function is not first.function
     assert float(again.function(2.0, [], 0.0, [])[0]) == 6.0
     assert float(first.function(2.0, [], 0.0, [])[0]) == -2.0
+
+
+def test_the_packed_map_gives_the_phase_function_values_and_derivatives_to_the_bit() -> None:
+    problem = Problem()
+    problem.add_phase("t")
+    x = problem.add_variable("x", phase=0)
+    v = problem.add_variable("v", phase=0)
+    u = problem.add_variable("u", phase=0)
+    p = problem.add_variable("p")
+    problem.add_dynamics(x, v)
+    problem.add_dynamics(v, p * u - 0.1 * v * v + x * x)
+    functions = compile_phase(problem, 0, [])
+    nodes = 7
+    stacked = casadi.MX.sym("v", 5, nodes)  # x, v, u, t, p
+    packed = functions.mapped(nodes)(stacked)
+    X, U, T, P = stacked[:2, :], stacked[2:3, :], stacked[3:4, :], stacked[4:5, :]
+    plain = casadi.vertcat(*functions.function.map(nodes, "serial")(X, U, T, P))
+    both = casadi.Function("both", [stacked], [packed, plain])
+    jacobians = casadi.Function(
+        "jacobians", [stacked], [casadi.jacobian(packed, stacked), casadi.jacobian(plain, stacked)]
+    )
+    values = np.random.default_rng(2).normal(size=(5, nodes))
+    ours, theirs = both(values)
+    np.testing.assert_array_equal(ours.full(), theirs.full())
+    ours, theirs = jacobians(values)
+    assert ours.sparsity() == theirs.sparsity()
+    np.testing.assert_array_equal(ours.full(), theirs.full())
+
+
+def test_the_boundary_function_is_compiled_once_for_the_same_expressions() -> None:
+    from judo.interface import Final
+    from judo.interface.problem import Objective, ObjectiveSense
+
+    problem = Problem()
+    problem.add_phase("t")
+    x = problem.add_variable("x", phase=0)
+    problem.add_dynamics(x, -x)
+    problem.objective = Objective(ObjectiveSense.MIN, Final(x, 0) ** 2)
+    first = compile_boundary(problem, [])
+    assert compile_boundary(problem, []).function is first.function
+    problem.objective = Objective(ObjectiveSense.MIN, Final(x, 0) ** 3)  # another objective
+    again = compile_boundary(problem, [])
+    assert again.function is not first.function
+    arguments = [2.0, 2.0, [], [], 0.0, 1.0, [], []]  # x0, xf, u0, uf, t0, tf, p, I
+    assert float(again.function(*arguments)[0]) == 8.0
+    assert float(first.function(*arguments)[0]) == 4.0

@@ -124,3 +124,34 @@ def test_control_end_rows_of_every_family(family: type) -> None:
     first, last = grid.control_end_rows()
     control = 2.0 + grid.collocation_tau  # degree 1: exact on every interval's control
     assert np.isclose(first @ control, 2.0) and np.isclose(last @ control, 3.0)
+
+
+@pytest.mark.parametrize("family", [Radau, RadauIIA, Lobatto, Gauss])
+def test_the_gauss_rule_is_the_per_interval_rule(family: type) -> None:
+    """Each interval's points and matrices are those of its degree's reference rule, mapped
+    onto it: the rule built one degree at a time is the rule built interval by interval."""
+    from judo.interesso.points import differentiation_matrix, interpolation_matrix, legendre_gauss
+
+    mesh = Mesh((0.0, 0.1, 0.35, 0.5, 0.9, 1.0), (3, 5, 4, 3, 5))
+    grid = Grid(mesh, family)
+    rule = grid.gauss_rule(lambda degree: degree + 2)
+    widths, row = mesh.widths(), 0
+    for k, degree in enumerate(mesh.degrees):
+        points = family(degree)
+        nodes, weights = legendre_gauss(degree + 2)
+        rows = slice(row, row + nodes.size)
+        tau = mesh.boundaries[k] + widths[k] * (nodes + 1.0) / 2.0
+        np.testing.assert_array_equal(rule.tau[rows], tau)
+        np.testing.assert_array_equal(rule.weights[rows], weights * widths[k] / 2.0)
+        assert (rule.interval[rows] == k).all()
+        support = points.state_nodes()
+        first, last = grid.state_slices[k]
+        state = rule.state[rows].toarray()
+        np.testing.assert_array_equal(state[:, first:last], interpolation_matrix(support, nodes))
+        derivative = rule.derivative[rows].toarray()[:, first:last]
+        expected = differentiation_matrix(support, nodes) * (2.0 / widths[k])
+        np.testing.assert_array_equal(derivative, expected)
+        assert not np.delete(state, np.s_[first:last], axis=1).any()
+        row += nodes.size
+    assert row == rule.tau.size
+    assert grid.assessment() is grid.assessment()  # made once per grid

@@ -35,3 +35,24 @@ def test_nodes_and_values_outside_the_span() -> None:
     assert np.isnan(trajectory(2.5)) and np.isnan(trajectory(-0.1))
     assert isinstance(trajectory(0.5), float)
     assert trajectory(np.ones((2, 2))).shape == (2, 2)
+
+
+def test_trajectories_on_one_grid_share_their_nodes_and_evaluate_as_unshared_ones() -> None:
+    from judo.interesso.transcription.solution import PiecewisePolynomial
+
+    grid = Grid(Mesh((0.0, 0.2, 0.6, 1.0), (3, 5, 4)))
+    rng = np.random.default_rng(7)
+    first, second = rng.normal(size=grid.state_count), rng.normal(size=grid.state_count)
+    a = PiecewisePolynomial.for_state(grid, first, 1.0, 3.0)
+    b = PiecewisePolynomial.for_state(grid, second, 1.0, 3.0)
+    assert all(s is t for s, t in zip(a.supports, b.supports)) and a.edges is b.edges
+    times = np.linspace(1.0, 3.0, 41)
+    for trajectory, values in ((a, first), (b, second)):
+        alone = PiecewisePolynomial(
+            1.0 + 2.0 * np.asarray(grid.mesh.boundaries),
+            [1.0 + 2.0 * grid.state_tau[i:j] for i, j in grid.state_slices],
+            [values[i:j] for i, j in grid.state_slices],
+        )
+        np.testing.assert_array_equal(trajectory(times), alone(times))
+    other = PiecewisePolynomial.for_state(grid, first, 0.0, 3.0)  # another span: its own
+    assert other.edges is not a.edges and other(0.0) == first[0]

@@ -103,3 +103,19 @@ def test_the_rows_of_each_user_constraint_are_given_by_its_key() -> None:
     assert np.all(nlp.ubg[rows.indices()] == 1.0) and np.all(np.isinf(nlp.lbg[rows.indices()]))
     row = inverse.constraint_rows[boundary.key].indices().start
     assert nlp.lbg[row] == 1.0 and np.isinf(nlp.ubg[row])
+
+
+def test_sparse_dm_keeps_the_pattern_and_values_of_casadis_own_conversion() -> None:
+    import casadi
+    import scipy.sparse
+
+    from judo.interesso.transcription.matrices import sparse_dm
+
+    rng = np.random.default_rng(5)
+    matrix = scipy.sparse.random(30, 40, density=0.1, format="csr", random_state=rng)
+    ours, theirs = sparse_dm(matrix), casadi.DM(matrix)
+    assert ours.sparsity() == theirs.sparsity()
+    np.testing.assert_array_equal(ours.full(), theirs.full())
+    # Duplicates are summed, as SciPy's own conversions do.
+    repeated = scipy.sparse.coo_matrix(([1.0, 2.0, 3.0], ([0, 0, 1], [1, 1, 0])), shape=(2, 2))
+    assert sparse_dm(repeated).full().tolist() == [[0.0, 3.0], [3.0, 0.0]]
