@@ -1,0 +1,105 @@
+"""The CPU time of the default solve split by what it does, per problem: the transcriptions,
+the derivative functions judo gives IPOPT (``derivative_options``), CasADi's ``nlpsol``
+creation, IPOPT's solves, the read-back and accuracy assessment, and the rest (refinement
+decisions, the model build). Medians of repeated solves in one process, after one untimed
+solve of each problem (imports and caches).
+
+    PYTHONPATH=src python benchmarks/build_cost.py                        # the five problems
+    PYTHONPATH=src python benchmarks/build_cost.py brachistochrone cart_pole --repeats 9
+
+CPU times (``time.process_time()``), the steadier figure on a shared machine; to compare two
+checkouts, run them one after the other, in turns. The measured figures are in
+benchmarks/README.md (issue 28, "per-mesh fixed costs").
+"""
+
+from __future__ import annotations
+
+import argparse
+import collections
+import statistics
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from judo import interesso
+from judo.interesso.solvers import ipopt, nlpsol
+from judo.interesso.solving import meshsolve
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from problems import PROBLEMS  # noqa: E402
+
+PARTS = ("transcribe", "derivatives", "nlpsol create", "IPOPT", "read and assess", "rest")
+
+
+def _timed(spent: collections.Counter, key: str, function: Callable[..., Any]) -> Any:
+    """``function`` adding its CPU time to ``spent[key]``."""
+
+    def timed(*args: Any, **kwargs: Any) -> Any:
+        started = time.process_time()
+        try:
+            return function(*args, **kwargs)
+        finally:
+            spent[key] += time.process_time() - started
+
+    return timed
+
+
+def split(name: str, repeats: int) -> dict[str, float]:
+    """The median CPU milliseconds of each of :data:`PARTS` over ``repeats`` default solves of
+    the harness problem ``name``, and of the whole (``"total"``)."""
+    spent: collections.Counter = collections.Counter()
+    patched = [
+        (meshsolve, "transcribe", "transcribe"),
+        (ipopt, "derivative_options", "derivatives"),
+        (meshsolve, "_read", "read and assess"),
+        (meshsolve, "solve_nlp", "solve_nlp"),
+        (nlpsol.CasadiNlpsol, "create", "nlpsol create"),
+    ]
+    originals = [(owner, attribute, getattr(owner, attribute)) for owner, attribute, _ in patched]
+    for owner, attribute, key in patched:
+        setattr(owner, attribute, _timed(spent, key, getattr(owner, attribute)))
+    rows: dict[str, list[float]] = {part: [] for part in (*PARTS, "total")}
+    try:
+        for _ in range(repeats):
+            spent.clear()
+            started = time.process_time()
+            PROBLEMS[name].judo_build(interesso.Optimizer()).optimize()
+            total = time.process_time() - started
+            parts = {key: spent[key] for key in ("transcribe", "derivatives", "nlpsol create")}
+            parts["IPOPT"] = spent["solve_nlp"] - parts["derivatives"] - parts["nlpsol create"]
+            parts["read and assess"] = spent["read and assess"]
+            parts["rest"] = total - sum(parts.values())
+            for part, value in {**parts, "total": total}.items():
+                rows[part].append(1000 * value)
+    finally:
+        for owner, attribute, original in originals:
+            setattr(owner, attribute, original)
+    return {part: statistics.median(values) for part, values in rows.items()}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("problems", nargs="*", help=f"of {', '.join(PROBLEMS)} (the five)")
+    parser.add_argument("--repeats", type=int, default=5)
+    arguments = parser.parse_args()
+    names = arguments.problems or list(PROBLEMS)
+    unknown = set(names) - set(PROBLEMS)
+    if unknown:
+        parser.error(
+            f"no problem {', '.join(sorted(unknown))}; the problems: {', '.join(PROBLEMS)}"
+        )
+    for name in names:  # untimed: imports and the compile caches
+        PROBLEMS[name].judo_build(interesso.Optimizer()).optimize()
+    print("| problem | total ms | " + " | ".join(PARTS) + " |")
+    print("|---|---:|" + "---:|" * len(PARTS))
+    for name in names:
+        medians = split(name, arguments.repeats)
+        cells = " | ".join(f"{medians[part]:.1f}" for part in PARTS)
+        print(f"| {name} | {medians['total']:.1f} | {cells} |")
+
+
+if __name__ == "__main__":
+    main()
