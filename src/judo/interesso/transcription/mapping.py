@@ -15,6 +15,7 @@ NLP vectors map back to trajectories, statics and the objective (all unscaled).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import casadi
@@ -193,10 +194,36 @@ class Transcription:
     constraint_rows: dict[int, ConstraintRows] = field(default_factory=dict)
     integrals: list = field(default_factory=list)  # the problem's Integral nodes, in NLP order
     objective_of_integrals: casadi.Function | None = None  # (each column block, I) -> objective
-    # (each column block, I) -> the slopes in I of the objective as minimised and of each
-    # boundary constraint (of problem.constraints at boundary_positions, in that order).
-    integral_slopes: casadi.Function | None = None
     boundary_positions: list[int] = field(default_factory=list)
+    # What makes integral_slopes when it is first read, and what it made.
+    _slopes_maker: Callable[[], casadi.Function] | None = field(default=None, repr=False)
+    _slopes: casadi.Function | None = field(default=None, repr=False)
+
+    @property
+    def integral_slopes(self) -> casadi.Function | None:
+        """``(each column block, I) ->`` the slopes in the integrals I of the objective as
+        minimised and of each boundary constraint (of ``problem.constraints`` at
+        ``boundary_positions``, in that order); made when first read (None if unknown).
+
+        >>> import casadi
+        >>> import numpy as np
+        >>> from judo.interesso.transcription.mapping import Transcription
+        >>> from judo.interface import ObjectiveSense
+        >>> inverse = Transcription([], [], slice(0, 0), np.ones(0), ObjectiveSense.MIN)
+        >>> inverse.integral_slopes is None
+        True
+        >>> I = casadi.MX.sym("I"); inverse.make_integral_slopes(
+        ...     lambda: casadi.Function("s", [I], [casadi.jacobian(3 * I, I)]))
+        >>> float(inverse.integral_slopes(1.0))
+        3.0
+        """
+        if self._slopes is None and self._slopes_maker is not None:
+            self._slopes, self._slopes_maker = self._slopes_maker(), None
+        return self._slopes
+
+    def make_integral_slopes(self, maker: Callable[[], casadi.Function]) -> None:
+        """Give what makes :attr:`integral_slopes` when it is first read (see its example)."""
+        self._slopes_maker, self._slopes = maker, None
 
     def objective_with(self, z: np.ndarray, values: dict[int, float]) -> float | None:
         """The user's objective at ``z`` with the integrals replaced by ``values`` (by the id

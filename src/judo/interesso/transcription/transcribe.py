@@ -106,22 +106,26 @@ def transcribe(
     # The objective as a function of the NLP point and of its integrals' values, so that the
     # assessment can evaluate it with the integrals on a finer rule.
     free = casadi.MX.sym("I", len(integrals))
-    with_integrals = boundary.function(*boundary_args, statics, free)[0]
+    with_integrals, constraints_of_integrals = boundary.function(*boundary_args, statics, free)
     inverse.integrals = integrals
     inverse.objective_of_integrals = casadi.Function(
         "objective_of_integrals", [*builder.variables, free], [with_integrals]
     )
     # The boundary Lagrangian's slopes in the integrals: the weights of the integrands in the
     # Hamiltonian (judo.interesso.assessment.hamiltonian), with the boundary constraints' duals.
-    constraints_of_integrals = boundary.function(*boundary_args, statics, free)[1]
+    # Made when first read: two symbolic Jacobians, about a tenth of a small transcription,
+    # which only the Hamiltonian's check reads.
     inverse.boundary_positions = list(boundary.constraints)
-    inverse.integral_slopes = casadi.Function(
-        "integral_slopes",
-        [*builder.variables, free],
-        [
-            casadi.jacobian(sign * with_integrals, free),
-            casadi.jacobian(constraints_of_integrals, free),
-        ],
+    variables = list(builder.variables)
+    inverse.make_integral_slopes(
+        lambda: casadi.Function(
+            "integral_slopes",
+            [*variables, free],
+            [
+                casadi.jacobian(sign * with_integrals, free),
+                casadi.jacobian(constraints_of_integrals, free),
+            ],
+        )
     )
     return nlp, inverse
 
