@@ -382,16 +382,3 @@ def test_public_rules_return_independent_arrays() -> None:
 def test_docstring_examples_run() -> None:
     result = doctest.testmod(points_module, optionflags=doctest.NORMALIZE_WHITESPACE)
     assert result.attempted > 0 and result.failed == 0
-
-
-def test_barycentric_weights_rows_equal_the_weights_of_each_row_to_the_bit() -> None:
-    rng = np.random.default_rng(3)
-    for count in range(2, 14):
-        shift = rng.uniform(-5, 5, (6, 1))
-        supports = np.sort(rng.random((6, count)), axis=1) * 10 ** rng.uniform(-3, 3, (6, 1))
-        supports = supports + shift
-        rows = points_module.barycentric_weights_rows(supports)
-        for row, support in zip(rows, supports):
-            assert np.array_equal(row, points_module.barycentric_weights(support))
-    with pytest.raises(ValueError, match="distinct"):
-        points_module.barycentric_weights_rows(np.array([[0.0, 1.0, 1.0]]))

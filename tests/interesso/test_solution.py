@@ -1,6 +1,7 @@
 """Tests of piecewise polynomial trajectories."""
 
 import numpy as np
+import pytest
 
 from judo.interesso.mesh import Mesh
 from judo.interesso.transcription.grid import Grid
@@ -56,3 +57,19 @@ def test_trajectories_on_one_grid_share_their_nodes_and_evaluate_as_unshared_one
         np.testing.assert_array_equal(trajectory(times), alone(times))
     other = PiecewisePolynomial.for_state(grid, first, 0.0, 3.0)  # another span: its own
     assert other.edges is not a.edges and other(0.0) == first[0]
+
+
+def test_barycentric_weights_rows_equal_the_weights_of_each_row_to_the_bit() -> None:
+    from judo.interesso.points import barycentric_weights
+    from judo.interesso.transcription.solution import barycentric_weights_rows
+
+    rng = np.random.default_rng(3)
+    for count in range(2, 14):
+        shift = rng.uniform(-5, 5, (6, 1))
+        supports = np.sort(rng.random((6, count)), axis=1) * 10 ** rng.uniform(-3, 3, (6, 1))
+        supports = supports + shift
+        rows = barycentric_weights_rows(supports)
+        for row, support in zip(rows, supports):
+            assert np.array_equal(row, barycentric_weights(support))
+    with pytest.raises(ValueError, match="distinct"):
+        barycentric_weights_rows(np.array([[0.0, 1.0, 1.0]]))

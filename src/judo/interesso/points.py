@@ -24,7 +24,6 @@ __all__ = [
     "Radau",
     "RadauIIA",
     "barycentric_weights",
-    "barycentric_weights_rows",
     "differentiation_matrix",
     "interpolation_matrix",
     "legendre_gauss",
@@ -177,34 +176,6 @@ def barycentric_weights(support: np.ndarray) -> np.ndarray:
     """
     weights, _ = _scaled_weights(_as_support(support))
     return weights / np.max(np.abs(weights))
-
-
-def barycentric_weights_rows(supports: np.ndarray) -> np.ndarray:
-    """:func:`barycentric_weights` of each row of ``supports`` (rows of at least two distinct
-    points), at once: the same arithmetic, so the same weights to the bit.
-
-    >>> import numpy as np
-    >>> from judo.interesso.points import barycentric_weights, barycentric_weights_rows
-    >>> supports = np.array([[-1.0, 0.0, 1.0], [0.0, 1.0, 3.0]])
-    >>> rows = barycentric_weights_rows(supports); print(rows[0])
-    [ 0.5 -1.   0.5]
-    >>> bool((rows[1] == barycentric_weights(supports[1])).all())
-    True
-    """
-    supports = np.asarray(supports, dtype=np.float64)
-    if supports.ndim != 2 or supports.shape[1] < 2:
-        raise ValueError("supports must be a 2-D array of rows of at least two points")
-    span = np.ptp(supports, axis=1)
-    if not np.all(span > 0):
-        raise ValueError("support points must be distinct")
-    count = supports.shape[1]
-    differences = (supports[:, :, None] - supports[:, None, :]) * (4.0 / span)[:, None, None]
-    diagonal = np.arange(count)
-    differences[:, diagonal, diagonal] = 1.0
-    if np.any(differences == 0.0):
-        raise ValueError("support points must be distinct")
-    weights = 1.0 / np.prod(differences, axis=2)
-    return weights / np.max(np.abs(weights), axis=1, keepdims=True)
 
 
 def interpolation_matrix(support: np.ndarray, x: np.ndarray) -> np.ndarray:

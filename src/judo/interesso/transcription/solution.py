@@ -14,11 +14,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from judo.interesso.points import barycentric_weights_rows
 from judo.interesso.transcription.grid import Grid
 from judo.interface.trajectory import Trajectory
 
-__all__ = ["PiecewisePolynomial"]
+__all__ = ["PiecewisePolynomial", "barycentric_weights_rows"]
 
 
 class PiecewisePolynomial(Trajectory):
@@ -210,3 +209,33 @@ def _barycentric_rows(
     hit_rows, hit_cols = np.nonzero(exact)
     result[hit_rows] = values[hit_rows, hit_cols]
     return result
+
+
+def barycentric_weights_rows(supports: np.ndarray) -> np.ndarray:
+    """:func:`~judo.interesso.points.barycentric_weights` of each row of ``supports`` (rows
+    of at least two distinct points), at once: the same arithmetic, so the same weights to
+    the bit.
+
+    >>> import numpy as np
+    >>> from judo.interesso.points import barycentric_weights
+    >>> from judo.interesso.transcription.solution import barycentric_weights_rows
+    >>> supports = np.array([[-1.0, 0.0, 1.0], [0.0, 1.0, 3.0]])
+    >>> rows = barycentric_weights_rows(supports); print(rows[0])
+    [ 0.5 -1.   0.5]
+    >>> bool((rows[1] == barycentric_weights(supports[1])).all())
+    True
+    """
+    supports = np.asarray(supports, dtype=np.float64)
+    if supports.ndim != 2 or supports.shape[1] < 2:
+        raise ValueError("supports must be a 2-D array of rows of at least two points")
+    span = np.ptp(supports, axis=1)
+    if not np.all(span > 0):
+        raise ValueError("support points must be distinct")
+    count = supports.shape[1]
+    differences = (supports[:, :, None] - supports[:, None, :]) * (4.0 / span)[:, None, None]
+    diagonal = np.arange(count)
+    differences[:, diagonal, diagonal] = 1.0
+    if np.any(differences == 0.0):
+        raise ValueError("support points must be distinct")
+    weights = 1.0 / np.prod(differences, axis=2)
+    return weights / np.max(np.abs(weights), axis=1, keepdims=True)
