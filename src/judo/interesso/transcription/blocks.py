@@ -4,17 +4,18 @@ and keys (the base of the transcription's builder, :mod:`~judo.interesso.transcr
 
 from __future__ import annotations
 
+from collections import OrderedDict
+
 import casadi
 import numpy as np
 
 from judo.interesso.methods.discretisation import Discretisation, PhaseLimits
 from judo.interesso.transcription.mapping import PhaseMap, _Bounds
 from judo.interesso.transcription.rows import ConstraintRows, Label, RowBlock, constraint_label
-from judo.interesso.transcription.starts import (
-    variable_scale,
-)
+from judo.interesso.transcription.starts import evaluate_guess, variable_scale
+from judo.interface.expressions import Expression
 from judo.interface.guesses import linked_time_guesses
-from judo.interface.problem import Problem
+from judo.interface.problem import Problem, VariableData
 
 
 class NLPBlocks:
@@ -55,6 +56,9 @@ class NLPBlocks:
         self.phase_data = linked_time_guesses(problem)  # free times guessed through linkages
         self.columns: list[RowBlock] = []
         self.constraint_rows: dict[int, ConstraintRows] = {}  # by Constraint.key
+        # Each variable's guess at an array of times, evaluated once: its scale and its
+        # start both read it (see _guess_at).
+        self._guesses: dict[tuple[int, int], tuple[np.ndarray, np.ndarray | None]] = {}
 
     def _keyed(self, positions: list[int], scales: np.ndarray | None = None) -> None:
         """Record the last block of rows as the constraints at ``positions`` (of
@@ -102,7 +106,7 @@ class NLPBlocks:
         """Each state's dynamic equation as text, for messages."""
         variables, dynamics = self.problem.variables, self.problem.dynamics
         return tuple(
-            f"the dynamic equation `derivative({variables[i].name}) == {dynamics[i].rhs}`"
+            f"the dynamic equation `derivative({variables[i].name}) == {_text(dynamics[i].rhs)}`"
             for i in states
         )
 
@@ -133,4 +137,34 @@ class NLPBlocks:
         return rows
 
     def _scale(self, index: int, times: np.ndarray | None, span: tuple[float, float]) -> float:
-        return variable_scale(self.problem.variables[index], times, span) if self.scaling else 1.0
+        if not self.scaling:
+            return 1.0
+        return variable_scale(self.problem.variables[index], times, span, self._guess_at)
+
+    def _guess_at(self, variable: VariableData, times: np.ndarray) -> np.ndarray | None:
+        """:func:`evaluate_guess` of ``variable`` at ``times``, once per array of times (kept
+        with the array, so that no other array takes its id)."""
+        key = (variable.index, id(times))
+        kept = self._guesses.get(key)
+        if kept is None or kept[0] is not times:
+            kept = (times, evaluate_guess(variable, times))
+            self._guesses[key] = kept
+        return kept[1]
+
+
+# An expression's text, kept by identity (the expressions are immutable, and each entry keeps
+# its expression alive, so that no other object takes its id): the refinement labels the
+# same dynamic equations on every mesh, and rendering them was a twentieth of a transcription.
+_TEXTS: OrderedDict[int, tuple[Expression, str]] = OrderedDict()
+_TEXTS_KEPT = 256
+
+
+def _text(expression: Expression) -> str:
+    """``str(expression)``, made once per expression."""
+    kept = _TEXTS.get(id(expression))
+    if kept is None or kept[0] is not expression:
+        kept = (expression, str(expression))
+        _TEXTS[id(expression)] = kept
+        while len(_TEXTS) > _TEXTS_KEPT:
+            _TEXTS.popitem(last=False)
+    return kept[1]

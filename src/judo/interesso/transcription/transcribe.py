@@ -106,22 +106,26 @@ def transcribe(
     # The objective as a function of the NLP point and of its integrals' values, so that the
     # assessment can evaluate it with the integrals on a finer rule.
     free = casadi.MX.sym("I", len(integrals))
-    with_integrals = boundary.function(*boundary_args, statics, free)[0]
+    with_integrals, constraints_of_integrals = boundary.function(*boundary_args, statics, free)
     inverse.integrals = integrals
     inverse.objective_of_integrals = casadi.Function(
         "objective_of_integrals", [*builder.variables, free], [with_integrals]
     )
     # The boundary Lagrangian's slopes in the integrals: the weights of the integrands in the
     # Hamiltonian (judo.interesso.assessment.hamiltonian), with the boundary constraints' duals.
-    constraints_of_integrals = boundary.function(*boundary_args, statics, free)[1]
+    # Made when first read: two symbolic Jacobians, about a tenth of a small transcription,
+    # which only the Hamiltonian's check reads.
     inverse.boundary_positions = list(boundary.constraints)
-    inverse.integral_slopes = casadi.Function(
-        "integral_slopes",
-        [*builder.variables, free],
-        [
-            casadi.jacobian(sign * with_integrals, free),
-            casadi.jacobian(constraints_of_integrals, free),
-        ],
+    variables = list(builder.variables)
+    inverse.make_integral_slopes(
+        lambda: casadi.Function(
+            "integral_slopes",
+            [*variables, free],
+            [
+                casadi.jacobian(sign * with_integrals, free),
+                casadi.jacobian(constraints_of_integrals, free),
+            ],
+        )
     )
     return nlp, inverse
 
@@ -439,12 +443,25 @@ def _mapped(
     """The phase's function mapped over its collocation nodes: its dynamics, path
     constraints and integrands there."""
     nodes = grid.collocation_count
-    Xc = X[:, list(grid.collocation_index)] if X.size1() else casadi.MX(0, nodes)
+    Xc = X[:, _columns(grid.collocation_index)] if X.size1() else casadi.MX(0, nodes)
     Uc = U if U.size1() else casadi.MX(0, nodes)
-    mapped = functions.function.map(nodes, "serial")
-    dynamics, path, integrands = mapped(Xc, Uc, T, casadi.repmat(statics, 1, nodes))
+    # One stacked argument and one stacked result (PhaseFunctions.mapped): cheaper to
+    # differentiate than the four arguments and three results.
+    stacked = functions.mapped(nodes)(casadi.vertcat(Xc, Uc, T, casadi.repmat(statics, 1, nodes)))
+    sizes = [functions.function.numel_out(k) for k in range(3)]
+    dynamics = stacked[: sizes[0], :]
+    path = stacked[sizes[0] : sizes[0] + sizes[1], :]
+    integrands = stacked[sizes[0] + sizes[1] :, :]
     if ratio is not None:
         # Each interval's width is its fixed one times its ratio (free boundaries): the
         # defects' B and the quadrature weights scale with it (see Grid.defects).
         dynamics = scaled_columns(dynamics, ratio)
     return dynamics, path, integrands
+
+
+def _columns(index: np.ndarray) -> slice | list[int]:
+    """``index`` as a slice where it is a run of consecutive columns (Radau's and Lobatto's
+    collocation nodes), which CasADi indexes at a fraction of a list's cost; else a list."""
+    if index.size and np.array_equal(index, np.arange(index[0], index[0] + index.size)):
+        return slice(int(index[0]), int(index[0]) + index.size)
+    return [int(k) for k in index]
