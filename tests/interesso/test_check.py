@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 import pytest
 
 from judo import DynModel, TerminationStatus, derivative, final, initial, integral, phase_final
@@ -130,14 +129,92 @@ def test_the_free_time_decay_is_met_with_its_hamiltonian_measured() -> None:
     assert dop.summary().accuracy.errors["hamiltonian"] <= 1e-6
 
 
-def test_a_bang_bang_phase_is_not_measured_by_its_hamiltonian() -> None:
-    # Its controls sit at their bounds, where collocation's costates are not accurate to the
-    # tolerance (3e-3 on 20 intervals): the check would refine without end.
+def test_a_bang_bang_phase_is_measured_by_its_hamiltonian_along_its_arcs() -> None:
+    # Its control sits at its bounds; H is constant along each bang arc and continuous across
+    # the switch the NLP places on a free boundary.
     dop = problem("double_integrator_min_time").build(Optimizer())
     dop.optimize()
     assert dop.termination_status() is TerminationStatus.LOCALLY_SOLVED
-    assert "hamiltonian" not in dop.summary().accuracy.errors
-    assert np.isfinite(dop.objective_value())
+    assert 0.0 <= dop.summary().accuracy.errors["hamiltonian"] <= 1e-6
+    optimum = problem("double_integrator_min_time").optimum
+    assert math.isclose(dop.objective_value(), optimum, rel_tol=1e-6)
+
+
+def bang_bang(optimizer: Optimizer) -> DynModel:
+    """min tf, x'' = u, |u| <= 1, from (1, 0) to rest at 0: u = -1 then +1, the switch at
+    t = 1, T* = 2."""
+    dop = DynModel(optimizer)
+    t = dop.phase("t")
+    dop.constraint(initial(t) == 0)
+    dop.constraint(final(t) <= 10)
+    x, v = dop.variable("x", defined_on=t), dop.variable("v", defined_on=t)
+    u = dop.variable("u", defined_on=t, lower=-1, upper=1)
+    dop.constraint(derivative(x) == v)
+    dop.constraint(derivative(v) == u)
+    for condition in (initial(x) == 1, initial(v) == 0, final(x) == 0, final(v) == 0):
+        dop.constraint(condition)
+    dop.objective("min", final(t))
+    dop.warmstart(final(t), 3.0)
+    return dop
+
+
+def _solved_on(mesh: Mesh, options: dict | None = None):  # noqa: ANN202
+    dop = bang_bang(Optimizer(tolerance=None))
+    on = MeshSolver(SolverSettings(options=options or {})).on([mesh], Tolerance(None), RadauIIA)
+    return dop._problem, Collocation().solve_on_mesh(dop._problem, on, False)
+
+
+@pytest.mark.parametrize("iterations, low, high", [(8, 1e-4, 1.0), (None, 0.0, 1e-8)])
+def test_a_bang_bang_solve_stopped_short_varies_its_hamiltonian(iterations, low, high) -> None:
+    # Stopped by IPOPT's iteration limit at T = 2.037 (T* = 2), H varies by 1e-3 (counted)
+    # along the bang arcs; converged, by 2.5e-9, the switch on a mesh boundary.
+    options = {} if iterations is None else {"max_iter": iterations}
+    user, solved = _solved_on(Mesh.uniform(4, 4), options)
+    found = deviations(user, solved)
+    assert set(found) == {0}
+    assert low <= float(found[0].max()) <= high, found[0]
+
+
+@pytest.mark.parametrize("boundaries", [(0.0, 0.3, 0.6, 1.0), (0.0, 0.2, 0.45, 1.0)])
+def test_a_free_boundary_held_short_of_its_switch_is_caught_by_the_hamiltonian(boundaries) -> None:
+    # The control pinned at -1 before the free boundary and at +1 after it: the NLP moves
+    # the boundary to the end of its window, short of the switch at tau = 1/2, and the solve is
+    # LOCALLY_SOLVED with T 4.7 % and 14 % above T* = 2. H, continuous across a switch the NLP
+    # places, jumps there by 3e-3 to 6e-3 of its terms (counted): not met.
+    mesh = Mesh(
+        boundaries, (4, 4, 4), free=(1,), pins=((0, 0, -1.0, "nodes"), (1, 0, 1.0, "nodes"))
+    )
+    user, solved = _solved_on(mesh)
+    assert solved.status is TerminationStatus.LOCALLY_SOLVED
+    assert solved.solution.objective_value > 2.0 * (1 + 1e-2)
+    assert float(deviations(user, solved)[0].max()) > 1e-3
+
+
+def test_an_interval_holding_an_unplaced_switch_is_left_out_of_the_hamiltonian() -> None:
+    # On 5 intervals the switch (tau = 1/2) falls inside the third: the discrete H jumps there
+    # (6.3e-4, counted, measured over the whole phase), a mesh error the dynamics' own
+    # measure refines. Along the bang arcs either side it is constant to 1e-9.
+    user, solved = _solved_on(Mesh.uniform(5, 4))
+    deviation = deviations(user, solved)[0]
+    assert deviation[2] == 0.0
+    assert float(deviation.max()) <= 1e-8, deviation
+
+
+def test_a_switch_on_a_fixed_boundary_does_not_fail_a_right_answer() -> None:
+    # bang_bang_min_time #241 of the random families: the switch point refinement's free
+    # boundary is rejected (a pin's multiplier of the wrong sign), so the switch sits on a fixed
+    # boundary. With every control node at a bound (from 44 intervals on, when H's jump was
+    # counted) the NLP's active constraints outnumber its variables and its multipliers are not
+    # unique: H's jump across the switch (5e-4 to 1e-3 of its terms on 44 to 158 intervals) is
+    # no first-order condition of the discrete problem. Counted, this right answer (6e-9 off)
+    # ended OTHER_LIMIT; measured along the arcs either side, it is met on 20 intervals.
+    instance = draw("bang_bang_min_time", 241)
+    dop = instance.problem().build(Optimizer())
+    dop.optimize()
+    summary = dop.summary()
+    assert dop.termination_status() is TerminationStatus.LOCALLY_SOLVED, summary.notes
+    assert summary.accuracy.met and summary.accuracy.errors["hamiltonian"] <= 1e-6
+    assert math.isclose(dop.objective_value(), instance.optimum, rel_tol=1e-6)
 
 
 def test_a_check_out_of_its_budget_is_made_on_the_other_point_family(monkeypatch) -> None:

@@ -5,15 +5,20 @@ On a phase whose functions do not depend on time (an autonomous phase), the Hami
 
     H(t) = sum_k w_k g_k(x, u, p) + lambda(t)^T f(x, u, p)
 
-is constant, where ``g_k`` are the phase's integrands, weighted by the slope of the boundary
-Lagrangian (the objective as minimised, plus each boundary constraint times its dual) in
-their integral, ``f`` the dynamics and ``lambda`` the costates. The NLP's own stationarity in a
+is constant along the optimal trajectory, where ``g_k`` are the phase's integrands, weighted by
+the slope of the boundary Lagrangian (the objective as minimised, plus each boundary constraint
+times its dual) in their integral, ``f`` the dynamics and ``lambda`` the costates. It stays
+constant where a control sits at a bound and across a bang-bang switch, and, with the costates
+of direct adjoining (those collocation's multipliers estimate), along a state constraint's
+boundary arc and across its junctions, for constraints without explicit time (``mu c`` adds
+nothing: ``mu = 0`` off the arc, ``c`` at its bound on it). The NLP's own stationarity in a
 free time holds only H's quadrature mean to its value (``-dPhi/dt_f``, or the value on the
 other side of a free interior time); H's constancy makes it hold at the time itself. So on
 every autonomous phase with a free initial or final time, the solve's H is measured at the
-assessment's Gauss points against its mean, relative to the size of its terms,
+assessment's Gauss points against its mean ``H_arc`` along each arc (:class:`Arcs`), relative
+to the size of its terms,
 
-    e_k = max over the points of interval k of |H(t) - mean H| / max_t (sum |w g| + sum |lambda f|)
+    e_k = max over the points of interval k of |H(t) - H_arc| / max_t (sum |w g| + sum |lambda f|)
 
 divided by ``MARGIN`` (100) and multiplied by ``min(1, |J|)`` (the objective's own measure is
 relative to ``max(1, |J|)``, and H off by e of its terms moves J by about e |J|), and a solve
@@ -25,14 +30,27 @@ Shuttle at a tolerance of 1e-8, H varied by 4.0e-8 of its terms on 78 intervals 
 interior time that stopped where the objective only has an inflection (issue 32: dJ/dsplit 6e-5
 at a split certified LOCALLY_SOLVED, 8 % above the optimum) is seen where its H jumps by more
 than 100 tolerances; no discretisation check can see it.
-Phases that depend on time explicitly, phases where a state or control touches a bound or that
-have path constraints (collocation's costate estimates there are not accurate to 1e-6: 3e-3 on a
-bang-bang minimum time, not converging as its mesh is refined), and solves without costates or
-duals are not measured. (Measured again with the kinks, junctions and guards placed, issue 32: H
-varied by 1e-11 to 3e-10 of its terms on the final meshes of bang-bang, speed-limited,
-brachistochrone and Zermelo instances, but on a bang-bang instance whose switch the switch point
-refinement could not place (bang_bang_min_time#241) by 4e-4 to 9e-3 on every mesh to 316
-intervals, its objective right to 6e-9: measured there, a right answer became a failure.)
+
+The arcs follow the switches judo finds on the solve
+(:func:`judo.interesso.switching.junctions.switches_of`: controls' switches and junctions,
+path constraints' junctions, states' arcs on their bounds, kinks' crossings). A discrete H
+jumps where a switch falls inside an interval, whose polynomials cannot follow it: such an
+interval is left out (its error is the dynamics' to measure, and the switch refinement places
+it), and the arcs either side are measured apart. A switch on a *free* boundary joins its arcs:
+the NLP's stationarity in the boundary is the switch time's first-order condition, H's
+continuity, so that a boundary held short of its switch (by the end of its window: T 4.7 %
+above T* on a bang-bang minimum time, LOCALLY_SOLVED) is seen where H jumps (3e-3 of its terms,
+``tests/interesso/test_check.py``). A switch on a *fixed* boundary cuts its arcs without
+comparing their levels: the discrete problem holds no condition for a time it does not move,
+and where every control node sits at a bound (bang_bang_min_time #241 of the random families
+from 44 intervals on, the switch within 3e-11 of its boundary) the NLP's active constraints
+outnumber its variables, its multipliers are not unique, and H's jump there (5e-4 to 1e-3 of
+its terms on 44 to 158 intervals, the objective right to 6e-9) is whichever multipliers IPOPT
+returned: counted, that right answer ended OTHER_LIMIT. Such a solve's objective stands on the
+check of :mod:`judo.interesso.refinement.check` (an independent mesh, no pins), and the switch
+refinement frees the boundary where it can. Before the arcs (at 9a573f2), phases at a bound or
+with path constraints were left out whole. Phases that depend on time explicitly and solves
+without costates or duals are not measured.
 
 >>> import numpy as np
 >>> from judo.interesso.assessment.hamiltonian import per_interval
@@ -42,14 +60,21 @@ intervals, its objective right to 6e-9: measured there, a right answer became a 
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
 import numpy as np
 
 from judo.interesso.assessment.accuracy import PhaseAccuracy, _evaluate, polynomials_at
 from judo.interesso.solving.meshsolve import MeshSolve
+from judo.interesso.switching.junctions import switches_of
+from judo.interesso.switching.switch_mesh import NEAR
 from judo.interesso.transcription.mapping import PhaseMap, Transcription
 from judo.interface.problem import Problem
+from judo.interface.solution import Solution
 
-__all__ = ["deviations", "per_interval", "with_hamiltonian"]
+__all__ = ["Arcs", "arcs_of", "deviations", "per_interval", "with_hamiltonian"]
 
 KIND = "hamiltonian"
 # The deviation of H that counts as an error of 1 (see the module).
@@ -81,14 +106,89 @@ def deviations(problem: Problem, solved: MeshSolve) -> dict[int, np.ndarray]:
     # was refined 14 times for an H that varied by 1e-2, its objective right to 1e-10.
     objective = abs(float(solution.objective_value))
     size = min(1.0, objective) if np.isfinite(objective) else 1.0
+    measured = [
+        position
+        for position, phase_map in enumerate(transcription.phases)
+        if _measured(phase_map, solution.costates)
+    ]
+    times = _switch_times(problem, solution) if measured else {}
     found = {}
-    for position, phase_map in enumerate(transcription.phases):
-        if not _measured(phase_map, solution.costates) or _at_bounds(problem, phase_map, solved):
-            continue
-        deviation = _phase_deviation(problem, solved, phase_map, weights, statics)
+    for position in measured:
+        phase_map = transcription.phases[position]
+        mesh = phase_map.grid.mesh
+        t0, tf = phase_map.times(solved.z)
+        edges = t0 + (tf - t0) * np.asarray(mesh.boundaries, dtype=float)
+        arcs = arcs_of(edges, mesh.free, times.get(position, ()))
+        deviation = _phase_deviation(problem, solved, phase_map, weights, statics, arcs)
         if deviation is not None:
             found[position] = size * deviation
     return found
+
+
+@dataclass(frozen=True)
+class Arcs:
+    """A phase's intervals as the arcs along which its Hamiltonian is measured: ``skipped``,
+    the intervals that hold a switch inside (not measured), and ``cuts``, the interior
+    boundaries at a switch that the NLP does not move (H is not compared across them); a
+    switch at a free boundary joins the arcs either side.
+
+    >>> from judo.interesso.assessment.hamiltonian import Arcs
+    >>> Arcs(frozenset({1}), frozenset({3})).labels(5)
+    [0, -1, 1, 2, 2]
+    """
+
+    skipped: frozenset[int] = frozenset()
+    cuts: frozenset[int] = frozenset()
+
+    def labels(self, intervals: int) -> list[int]:
+        """Each interval's arc (numbered from 0 along the phase), -1 where it is skipped
+        (see the class's example)."""
+        labels: list[int] = []
+        arc = -1
+        for k in range(intervals):
+            if k in self.skipped:
+                labels.append(-1)
+                continue
+            if arc < 0 or labels[-1] < 0 or k in self.cuts:
+                arc += 1
+            labels.append(arc)
+        return labels
+
+
+def arcs_of(edges: np.ndarray, free: Sequence[int], times: Sequence[float]) -> Arcs:
+    """The arcs of a phase of interval boundaries ``edges`` (in time), of which those at the
+    indices ``free`` are the NLP's variables, with switches at ``times``: a switch within
+    ``NEAR`` of its interval's width from a boundary is on it (a cut unless the boundary is
+    free, nothing at the phase's ends), else its interval is skipped.
+
+    >>> import numpy as np
+    >>> from judo.interesso.assessment.hamiltonian import arcs_of
+    >>> arcs = arcs_of(np.array([0.0, 1.0, 2.0, 3.0, 4.0]), (2,), [0.5, 2.0, 3.0 + 1e-9])
+    >>> sorted(arcs.skipped), sorted(arcs.cuts), arcs.labels(4)
+    ([0], [3], [-1, 0, 0, 1])
+    """
+    edges = np.asarray(edges, dtype=float)
+    last = edges.size - 1
+    skipped, cuts = set(), set()
+    for time in times:
+        k = int(np.clip(np.searchsorted(edges, time, side="right") - 1, 0, last - 1))
+        width = edges[k + 1] - edges[k]
+        nearest = k if time - edges[k] <= edges[k + 1] - time else k + 1
+        if abs(time - edges[nearest]) > NEAR * width:
+            skipped.add(k)
+        elif 0 < nearest < last and nearest not in free:
+            cuts.add(nearest)
+    return Arcs(frozenset(skipped), frozenset(cuts))
+
+
+def _switch_times(problem: Problem, solution: Solution) -> dict[int, list[float]]:
+    """The times of every switch, junction, arc end and kink crossing found on the
+    solution (:func:`judo.interesso.switching.junctions.switches_of`), by phase."""
+    times: dict[int, list[float]] = {}
+    for switch in switches_of(problem, solution):
+        if np.isfinite(switch.time):
+            times.setdefault(switch.phase, []).append(float(switch.time))
+    return times
 
 
 def with_hamiltonian(phase: PhaseAccuracy, deviation: np.ndarray) -> PhaseAccuracy:
@@ -129,27 +229,6 @@ def _measured(phase_map: PhaseMap, costates: dict) -> bool:
     return not any(function.which_depends(function.name_in(2), function.name_out(), 1, False))
 
 
-def _at_bounds(problem: Problem, phase_map: PhaseMap, solved: MeshSolve) -> bool:
-    """Whether a state or control of the phase touches one of its bounds at a node, or a path
-    constraint is active: there the costate estimates of collocation are not accurate to the
-    tolerance (on a bang-bang minimum time, 3e-3 on 20 intervals, and not converging as the
-    mesh is refined), so that H's constancy is not a certificate."""
-    z = solved.z
-    blocks = (
-        (phase_map.states, phase_map.state_values(z)),
-        (phase_map.controls, phase_map.control_values(z)),
-    )
-    for indices, values in blocks:
-        for row, index in enumerate(indices):
-            variable = problem.variables[index]
-            for bound in (variable.lower, variable.upper):
-                if bound is None or not np.isfinite(bound):
-                    continue
-                if np.any(np.abs(values[row] - bound) <= 1e-6 * (1.0 + abs(bound))):
-                    return True
-    return bool(phase_map.functions is not None and phase_map.functions.path)
-
-
 def _integral_weights(problem: Problem, solved: MeshSolve) -> np.ndarray | None:
     """The slope of the boundary Lagrangian in each integral (in the NLP's order), or None
     where a boundary constraint on an integral has no dual."""
@@ -177,8 +256,34 @@ def _phase_deviation(
     phase_map: PhaseMap,
     weights: np.ndarray,
     statics: np.ndarray,
+    arcs: Arcs,
 ) -> np.ndarray | None:
-    """H's deviation from its mean on the phase's assessment points, per interval."""
+    """H's deviation from its arc's mean on the phase's assessment points, per interval (0 on
+    the intervals ``arcs`` skips), relative to the size of its terms on the measured ones."""
+    hamiltonian, sizes, rule = _phase_hamiltonian(problem, solved, phase_map, weights, statics)
+    intervals = phase_map.grid.mesh.intervals
+    arc = np.asarray(arcs.labels(intervals))[rule.interval]
+    kept = arc >= 0
+    scale = float(np.max(sizes[kept])) if np.any(kept) else 0.0
+    if not np.isfinite(scale) or scale == 0.0:
+        return None
+    deviation = np.zeros(hamiltonian.size)
+    for label in np.unique(arc[kept]):
+        on = arc == label
+        mean = float(np.sum(hamiltonian[on] * rule.weights[on]) / np.sum(rule.weights[on]))
+        deviation[on] = np.abs(hamiltonian[on] - mean) / (MARGIN * scale)
+    return per_interval(deviation, rule.interval, intervals)
+
+
+def _phase_hamiltonian(
+    problem: Problem,
+    solved: MeshSolve,
+    phase_map: PhaseMap,
+    weights: np.ndarray,
+    statics: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, Any]:
+    """H and the size of its terms (``sum |w g| + sum |lambda f|``) on the phase's assessment
+    points, and their rule."""
     grid, z = phase_map.grid, solved.z
     t0, tf = phase_map.times(z)
     rule = grid.assessment()
@@ -194,9 +299,4 @@ def _phase_deviation(
     sizes = (np.abs(own) @ np.abs(integrands) if own.size else 0.0) + np.sum(
         np.abs(costates * dynamics), axis=0
     )
-    scale = float(np.max(sizes)) if sizes.size else 0.0
-    if not np.isfinite(scale) or scale == 0.0:
-        return None
-    mean = float(np.sum(hamiltonian * rule.weights) / np.sum(rule.weights))
-    deviation = np.abs(hamiltonian - mean) / (MARGIN * scale)
-    return per_interval(deviation, rule.interval, grid.mesh.intervals)
+    return hamiltonian, np.broadcast_to(sizes, hamiltonian.shape), rule
