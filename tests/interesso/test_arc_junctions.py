@@ -13,6 +13,8 @@ import pytest
 from judo import DynModel, TerminationStatus, derivative, final, initial, phase_final
 from judo.interesso import Optimizer
 from judo.interface.switches import ConstraintSource, SwitchKind, VariableSource
+from judo.problems.random import draw
+from judo.problems.random._runner import solve_instance
 
 
 def _speed_limited(vmax: float, upper: float, path: bool) -> tuple[DynModel, object]:
@@ -51,3 +53,20 @@ def test_a_speed_limit_is_met_at_its_closed_form(vmax: float, upper: float, path
     assert [round(s.time, 5) for s in junctions] == [round(vmax, 5), round(1 / vmax, 5)]
     kind = ConstraintSource if path else VariableSource
     assert all(s.arc is not None and isinstance(s.arc[0], kind) for s in junctions)
+
+
+@pytest.mark.parametrize("units", [0, -3, 3])
+@pytest.mark.parametrize("seed", [270, 990])
+def test_a_jump_onto_an_arc_is_an_arc_junction_in_every_unit(seed: int, units: int) -> None:
+    # The random families' two honest failures at f8e17a6 (5.1e-6 and 5.7e-6 off): #270's
+    # discrete arc rippled 1.3e-5 to 3.6e-5 of its scale below the speed limit, more than the
+    # 1e-5 that typed a jump an arc junction; #990's jump was estimated on the boundary before
+    # the interval where the speed reaches its limit. The thrust chattered along the arc and
+    # the smoothing penalty's effect stayed above the tolerance. The same in time and state
+    # units 10^-3 and 10^3 (the typing measures a state against its own scale). The optimum is
+    # the closed form T* = d / vmax + vmax / a.
+    instance = draw("speed_limited_min_time", seed)
+    instance = instance.scaled(units) if units else instance
+    row = solve_instance(instance, max_wall_time=30.0)
+    assert row.verdict == "PASS", row
+    assert row.error <= instance.tolerance, row

@@ -22,6 +22,7 @@ import math
 
 import numpy as np
 
+from judo.interesso.assessment.scales import state_floors
 from judo.interesso.switching.kinks import argument_values, crossings, node_trajectory
 from judo.interesso.switching.switches import find_switches
 from judo.interface.expressions import VariableRef, walk
@@ -70,18 +71,29 @@ def switches_of(problem, solution) -> list[Switch]:  # noqa: ANN001
     return sorted(found, key=lambda s: (s.phase, s.time))
 
 
-# A state within this of its bound, relative to 1 + max |x|, at every node of an interval
+# A state within this of its bound, relative to its scale (the assessment's, floor + max |x|:
+# judo.interesso.assessment.scales; for a path constraint the same, its bound's size at most 1
+# for the floor, so that the typing is the same in every unit), at every node of an interval
 # beside a control's jump is on a boundary arc there: the jump is the arc's junction. (Looser
 # than ON_BOUND: with the junction inside an interval, the discrete arc ripples below the bound,
-# measured 4e-7 on a speed limit, the control chattering between the nodes.)
-NEAR_ARC = 1e-5
+# the control chattering between the nodes: measured 4e-7 on a speed limit, but 3.6e-5 on the
+# first mesh of the random families' speed_limited_min_time #270 and 1.3e-5 after its smoothing
+# penalty, where 1e-5 left the jump untyped on every mesh and the penalty's effect above the
+# tolerance, an honest failure 5.1e-6 off.)
+NEAR_ARC = 1e-4
+# The arc is looked for in the interval beside the one holding the jump and in the next: the
+# jump's estimate can fall on the boundary before the interval where the state reaches its
+# bound, an interval early (speed_limited_min_time #990: its entry at 0.684862, on the
+# boundary, the speed reaching its limit in the interval after it: an honest failure 5.7e-6
+# off, the jump untyped and the thrust chattering as #270's).
+ARC_REACH = 2
 
 
 def _at_arcs(problem, solution, found: list[Switch]) -> list[Switch]:  # noqa: ANN001
     """``found`` (a control's switches) with each jump from a bound onto a state's boundary
     arc, or off one onto a bound, typed ``"arc junction"``: a state (or a path constraint of
-    the states alone) is on its bound at every node of the interval after the jump (before,
-    for a jump onto a bound)."""
+    the states alone) is on its bound at every node of one of the two intervals after the
+    interval holding the jump (before, for a jump onto a bound)."""
     typed = []
     for switch in found:
         source = switch.source
@@ -104,23 +116,38 @@ def _arc_beside(
     side: int,
 ) -> tuple[VariableSource | ConstraintSource, float] | None:
     """The state, or path constraint of the states alone, of the switch's phase on its bound
-    at every node of the interval next to the one holding the switch, on ``side`` (1: after,
-    -1: before), and the bound; None if there is none."""
-    phase = switch.phase
-    states = problem.states(phase)
-    trajectory = node_trajectory(problem, solution, phase)
+    at every node of one of the ``ARC_REACH`` intervals next to the one holding the switch, on
+    ``side`` (1: after, -1: before), and the bound; None if there is none."""
+    trajectory = node_trajectory(problem, solution, switch.phase)
     if trajectory is None:
         return None
     edges = np.asarray(trajectory.edges)
     k = int(np.clip(np.searchsorted(edges, switch.time, side="right") - 1, 0, edges.size - 2))
-    k += side
-    if not 0 <= k < edges.size - 1:
-        return None
-    for index in states:
+    for offset in range(1, ARC_REACH + 1):
+        interval = k + side * offset
+        if not 0 <= interval < edges.size - 1:
+            return None
+        arc = _on_arc(problem, solution, switch.phase, interval, trajectory.supports)
+        if arc is not None:
+            return arc
+    return None
+
+
+def _on_arc(
+    problem,  # noqa: ANN001
+    solution,  # noqa: ANN001
+    phase: int,
+    k: int,
+    supports,  # noqa: ANN001
+) -> tuple[VariableSource | ConstraintSource, float] | None:
+    """The state, or path constraint of the states alone, of ``phase`` on its bound (within
+    ``NEAR_ARC`` of its scale) at every node of interval ``k``, and the bound; None if none."""
+    states = problem.states(phase)
+    for index, floor in zip(states, state_floors(problem, states)):
         variable, values = problem.variables[index], solution.trajectories[index]
         if not hasattr(values, "node_values"):
             continue
-        scale = 1.0 + float(np.max(np.abs(np.concatenate(values.node_values))))
+        scale = floor + float(np.max(np.abs(np.concatenate(values.node_values))))
         nodes = np.asarray(values.node_values[k], dtype=float)
         for bound in (variable.lower, variable.upper):
             if math.isfinite(bound) and np.all(np.abs(nodes - bound) <= NEAR_ARC * scale):
@@ -132,11 +159,12 @@ def _arc_beside(
         leaves = walk(constraint.function)
         if any(isinstance(n, VariableRef) and n.index in controls for n in leaves):
             continue
-        values = _constraint_values(constraint, solution, trajectory.supports)
+        values = _constraint_values(constraint, solution, supports)
         if values is None:
             continue
-        scale = 1.0 + float(np.max(np.abs(np.concatenate(values))))
+        largest = float(np.max(np.abs(np.concatenate(values))))
         for bound in constraint.set.bounds():
+            scale = min(1.0, abs(bound) or 1.0) + largest
             if math.isfinite(bound) and np.all(np.abs(values[k] - bound) <= NEAR_ARC * scale):
                 return ConstraintSource(constraint.key, constraint.name), bound
     return None
