@@ -89,8 +89,9 @@ def per_interval(values: np.ndarray, interval: np.ndarray, count: int) -> np.nda
 
 
 def deviations(problem: Problem, solved: MeshSolve) -> dict[int, np.ndarray]:
-    """Each measured phase's deviation of H from its mean, per interval (relative to its
-    terms, over ``MARGIN``, times ``min(1, |J|)``), by the phase's position in
+    """Each measured phase's deviation of H from its mean along each arc (:func:`arcs_of`,
+    at the switches found on the solve), per interval (relative to its terms, over
+    ``MARGIN``, times ``min(1, |J|)``; 0 on an interval left out), by the phase's position in
     ``solved.accuracy`` (see the module); empty where nothing is measured."""
     solution = solved.solution
     transcription = solved.transcription
