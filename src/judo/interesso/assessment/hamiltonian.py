@@ -33,7 +33,8 @@ than 100 tolerances; no discretisation check can see it.
 
 The arcs follow the switches judo finds on the solve
 (:func:`judo.interesso.switching.junctions.switches_of`: controls' switches and junctions,
-path constraints' junctions, states' arcs on their bounds, kinks' crossings). A discrete H
+path constraints' junctions, states' arcs on their bounds, kinks' crossings), and the times an
+argument of a linear table crosses one of its knots (its slope jumps there). A discrete H
 jumps where a switch falls inside an interval, whose polynomials cannot follow it: such an
 interval is left out (its error is the dynamics' to measure, and the switch refinement places
 it), and the arcs either side are measured apart. A switch on a *free* boundary joins its arcs:
@@ -69,8 +70,11 @@ import numpy as np
 from judo.interesso.assessment.accuracy import PhaseAccuracy, _evaluate, polynomials_at
 from judo.interesso.solving.meshsolve import MeshSolve
 from judo.interesso.switching.junctions import switches_of
+from judo.interesso.switching.kinks import argument_values, node_trajectory
 from judo.interesso.switching.switch_mesh import NEAR
 from judo.interesso.transcription.mapping import PhaseMap, Transcription
+from judo.interface.calls import Lookup
+from judo.interface.expressions import walk
 from judo.interface.problem import Problem
 from judo.interface.solution import Solution
 
@@ -119,7 +123,8 @@ def deviations(problem: Problem, solved: MeshSolve) -> dict[int, np.ndarray]:
         mesh = phase_map.grid.mesh
         t0, tf = phase_map.times(solved.z)
         edges = t0 + (tf - t0) * np.asarray(mesh.boundaries, dtype=float)
-        arcs = arcs_of(edges, mesh.free, times.get(position, ()))
+        knots = _knot_crossings(problem, solution, position, phase_map)
+        arcs = arcs_of(edges, mesh.free, [*times.get(position, ()), *knots])
         deviation = _phase_deviation(problem, solved, phase_map, weights, statics, arcs)
         if deviation is not None:
             found[position] = size * deviation
@@ -190,6 +195,49 @@ def _switch_times(problem: Problem, solution: Solution) -> dict[int, list[float]
         if np.isfinite(switch.time):
             times.setdefault(switch.phase, []).append(float(switch.time))
     return times
+
+
+def _knot_crossings(
+    problem: Problem, solution: Solution, phase: int, phase_map: PhaseMap
+) -> list[float]:
+    """The times at which an argument of a linear table (``interpolant(..., method="linear")``)
+    in the phase's dynamics, path constraints or integrands crosses one of the table's knots,
+    between the phase's nodes (linearly interpolated). The table's slope jumps there, and the
+    discrete H with it where the crossing falls inside an interval, as at a kink of ``fmax``
+    (whose crossings ``switches_of`` finds): on the river crossing through a linear table
+    (examples/river_crossing.py), H varied by 1.5e-4 to 3.9e-4 of its terms on every mesh to
+    84 intervals, its objective confirmed by the check to 1e-8."""
+    trajectory = node_trajectory(problem, solution, phase)
+    if trajectory is None or phase_map.functions is None:
+        return []
+    supports = trajectory.supports
+    times = np.unique(np.concatenate([np.asarray(t, dtype=float) for t in supports]))
+    sources = [problem.dynamics[index].rhs for index in phase_map.states]
+    sources += [problem.constraints[k].function for k in phase_map.functions.path]
+    sources += [node.argument for node in phase_map.functions.integrals]
+    found: list[float] = []
+    for source in sources:
+        for node in walk(source):
+            if not isinstance(node, Lookup) or getattr(node.table, "method", None) != "linear":
+                continue
+            for argument, axis in zip(node.arguments, getattr(node.table, "grid", ())):
+                values = argument_values(argument, solution, times)
+                if values is not None:
+                    found += _crossings_of(times, values, np.asarray(axis, dtype=float))
+    return found
+
+
+def _crossings_of(times: np.ndarray, values: np.ndarray, knots: np.ndarray) -> list[float]:
+    """Where ``values`` (at ``times``) cross each of ``knots``, linearly interpolated between
+    the times (at a time where they equal a knot, that time)."""
+    found: list[float] = []
+    for knot in knots:
+        gap = values - knot
+        found += [float(t) for t in times[gap == 0.0]]
+        change = np.flatnonzero(gap[:-1] * gap[1:] < 0.0)
+        share = gap[change] / (gap[change] - gap[change + 1])
+        found += (times[change] + share * (times[change + 1] - times[change])).tolist()
+    return found
 
 
 def with_hamiltonian(phase: PhaseAccuracy, deviation: np.ndarray) -> PhaseAccuracy:
