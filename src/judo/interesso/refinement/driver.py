@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from judo.interesso.assessment.accuracy import with_objective_change
+from judo.interesso.assessment.tolerance import Tolerance
 from judo.interesso.mesh import Mesh
 from judo.interesso.refinement.context import Loop
 from judo.interesso.refinement.policies import NEXT, SETTLE, Policy
@@ -74,10 +75,7 @@ def refine(
         # With the free boundaries where the NLP put them.
         state = state.replace(meshes=tuple(solved.meshes or state.meshes))
         if solved.usable:
-            # The objective's change since the coarser mesh before counts in the accuracy,
-            # unless the certificate's check will compare it with a finer mesh instead.
-            counted = not (loop.check and state.tolerance.refines)
-            solved = _with_change(solved, state.last_objective, counted)
+            solved = _with_change(solved, state.last_objective, loop.check, state.tolerance)
             state = state.replace(last_objective=solved.solution.objective_value)
         entries.append(Entry(solved, state.method, _step(iteration, state.meshes, solved, cost)))
         _log(entries[-1].step)
@@ -128,19 +126,35 @@ def _start_of(state: LoopState, entries: Sequence[Entry], loop: Loop) -> MeshSol
     return solved if same and solved.lam_g is not None else None
 
 
-def _with_change(solved: MeshSolve, last_objective: float | None, counted: bool) -> MeshSolve:
+# A change of the objective since the mesh before by more than this many tolerances counts
+# in the accuracy even with the check on (see _with_change): about what one halving of the
+# mesh resolves (the objective's error of collocation at degree N falls like h^(2N - 1):
+# 32 times at degree 3, 128 at 4).
+FAR = 100.0
+
+
+def _with_change(
+    solved: MeshSolve, last_objective: float | None, check: bool, tolerance: Tolerance
+) -> MeshSolve:
     """The solve with the objective's change since the last solve in its accuracy, counted
     against the tolerance or only recorded.
 
     With the certificate's check on (:mod:`judo.interesso.refinement.check`), a solve whose
     assessed errors meet the tolerance is solved again on its meshes halved, and met only
     where the two objectives agree within the tolerance: a finer mesh than the one before
-    measures the objective's error better, so the change since the coarser mesh is only
-    recorded there. Counted too, it made a mesh more of every solve whose first mesh was off
-    by more than the tolerance: Bryson-Denham's mesh of 25 intervals met its tolerance
-    (1.99e-7) but had moved 5.4e-6 from the first, and was refined once more before its check.
+    measures the objective's error better, so a change since the coarser mesh of up to
+    ``FAR`` tolerances is only recorded. Counted too, it made a mesh more of every solve
+    whose first mesh was off by more than the tolerance: Bryson-Denham's second mesh met its
+    tolerance (1.99e-7) but had moved 1.35e-5 from the first, and was refined once more
+    before its check. A larger change still counts: the solve is not yet where one halving
+    tells its error (the COPS methanol fit moved by 8.2e-3, from 0.01725 to 0.0090223 on its
+    second mesh, another local minimum, and its third mesh was 2e-8 nearer the optimum).
     """
-    solved.solution.accuracy = with_objective_change(solved.solution, last_objective, counted)
+    accuracy = with_objective_change(solved.solution, last_objective, counted=True)
+    change, value = accuracy.objective_change, tolerance.value
+    if check and value is not None and change is not None and change <= FAR * value:
+        accuracy = with_objective_change(solved.solution, last_objective, counted=False)
+    solved.solution.accuracy = accuracy
     return solved
 
 
