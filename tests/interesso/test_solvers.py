@@ -220,3 +220,51 @@ def test_trust_constr_solves_again_with_a_new_parameter_value_without_building()
     dop.set_value(p, 2.0)
     dop.optimize()  # the NLP and its CasADi functions of the first solve: u = -2
     assert abs(dop.objective_value() - 4.0) < 1e-6
+
+
+def test_many_state_phases_get_mumps_row_column_scaling() -> None:
+    ipopt = Ipopt()
+    assert ipopt.states_options({}, 8) == {"mumps_scaling": 8}
+    assert ipopt.states_options({}, 7) == {}
+    assert ipopt.states_options({"mumps_scaling": 77}, 30) == {}
+    assert ipopt.states_options({"linear_solver": "ma27"}, 30) == {}
+    assert CasadiPlugin("sqpmethod").states_options({}, 30) == {}
+    assert ScipyTrustConstr().states_options({}, 30) == {}
+
+
+def chain(optimizer: Optimizer, states: int) -> DynModel:
+    """``states`` first-order lags driven by one bounded control, the first from rest to 0.5."""
+    dop = DynModel(optimizer)
+    t = dop.phase("t")
+    dop.constraint(initial(t) == 0)
+    dop.constraint(final(t) == 1)
+    x = [dop.variable(f"x{i}", defined_on=t) for i in range(states)]
+    u = dop.variable("u", defined_on=t, lower=-50, upper=50)
+    for i in range(states):
+        dop.constraint(derivative(x[i]) == u - (i + 1) * x[i])
+        dop.constraint(initial(x[i]) == 0)
+    dop.constraint(final(x[0]) == 0.5)
+    dop.objective("min", integral(u**2))
+    return dop
+
+
+@pytest.mark.parametrize(
+    ("states", "user", "expected"), [(8, {}, 8), (7, {}, None), (8, {"mumps_scaling": 77}, 77)]
+)
+def test_the_solve_of_a_many_state_phase_takes_the_scaling_under_the_users_options(
+    monkeypatch: pytest.MonkeyPatch, states: int, user: dict, expected: int | None
+) -> None:
+    import judo.interesso.solving.meshsolve as meshsolve
+
+    seen: list[dict] = []
+    real = meshsolve.solve_nlp
+
+    def spy(nlp, solver, options, *rest):  # noqa: ANN001, ANN202
+        seen.append(dict(options))
+        return real(nlp, solver, options, *rest)
+
+    monkeypatch.setattr(meshsolve, "solve_nlp", spy)
+    dop = chain(Optimizer(intervals=4, tolerance=None, solver_options=user), states)
+    dop.optimize()
+    assert dop.termination_status() is TerminationStatus.LOCALLY_SOLVED
+    assert [options.get("mumps_scaling") for options in seen] == [expected]

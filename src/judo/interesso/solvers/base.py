@@ -150,6 +150,17 @@ class NLPSolver(ABC):
         """
         return {}
 
+    def states_options(self, user: Mapping[str, Any], states: int) -> dict[str, Any]:
+        """Options for an NLP whose largest phase has ``states`` states (the structure of
+        its KKT system follows from them), leaving out what the ``user`` sets; none by
+        default.
+
+        >>> from judo.interesso.solvers import solver
+        >>> solver("sqpmethod").states_options({}, 30)
+        {}
+        """
+        return {}
+
     def check(self, user: Mapping[str, Any]) -> None:  # noqa: B027 (nothing to check, by default)
         """Raise :class:`~judo.interface.errors.InvalidOption` now, when the optimizer is
         made, if this solver cannot run here with the ``user``'s options.

@@ -86,6 +86,19 @@ SCALED_DIVERGING = 1e10
 # as the square of the mesh (6.2 s of CPU on 5000 x Radau(3), before the first iteration),
 # under QAMD linearly (0.68 s), with the same iterates (benchmarks/big_start.py, issue 28).
 MUMPS_QAMD = 6
+# MUMPS' scaling of the KKT matrix on an NLP with a many-state phase (at least MANY_STATES
+# states, PHRefinement's ``many_states``): 8, its simultaneous row and column iterative
+# scaling, instead of IPOPT's default 77 (MUMPS' automatic choice). On a graded mesh the stiff
+# states' collocation rows differ by orders of magnitude between short and long intervals;
+# under the default scaling MUMPS then reported a wrong inertia and IPOPT regularised the
+# Hessian, one more factorisation each time, with a step almost nil. Measured on
+# heat_bounded_boundary (30 states, 100 intervals of RadauIIA(4) graded into both ends, cold):
+# 24 iterations, 9 of them regularised, 0.36 s each, against 12, none regularised, 0.09 s each
+# (a uniform mesh of the same size: 11 and 0.08 s); the default solve at 10 states went from
+# 65 to 50 iterations and half the time. Not on every NLP: on the hanging chain (one state)
+# it took IPOPT from 359 to 1393 iterations.
+MUMPS_ROW_COLUMN_SCALING = 8
+MANY_STATES = 8
 
 
 class Ipopt(CasadiNlpsol):
@@ -151,6 +164,22 @@ class Ipopt(CasadiNlpsol):
         'yes'
         """
         return {key: value for key, value in DUAL_OPTIONS.items() if key not in user}
+
+    def states_options(self, user: Mapping[str, Any], states: int) -> dict[str, Any]:
+        """MUMPS' row and column scaling (``mumps_scaling`` 8,
+        :data:`MUMPS_ROW_COLUMN_SCALING`) when a phase has at least :data:`MANY_STATES`
+        ``states`` and MUMPS is the linear solver, unless the ``user`` sets it.
+
+        >>> from judo.interesso.solvers.ipopt import Ipopt
+        >>> Ipopt().states_options({}, 30), Ipopt().states_options({}, 4)
+        ({'mumps_scaling': 8}, {})
+        >>> Ipopt().states_options({"mumps_scaling": 77}, 30)
+        {}
+        """
+        mumps = user.get("linear_solver", "mumps") == "mumps"
+        if states < MANY_STATES or not mumps or "mumps_scaling" in user:
+            return {}
+        return {"mumps_scaling": MUMPS_ROW_COLUMN_SCALING}
 
     def tolerance_given(self, user: Mapping[str, Any]) -> bool:
         """Whether the user sets IPOPT's ``tol``."""
