@@ -18,8 +18,9 @@ row runs in a fresh process, IPOPT and MUMPS loaded before the clock:
   against a uniform RadauIIA(4) mesh with the same number of nodes (so the same variables),
   ``--iterations`` IPOPT iterations each.
 
-``--ipopt '{"mumps_scaling": 8}'`` adds IPOPT options to judo's rows (the default: none), to
-measure an option's effect against the defaults.
+``--ipopt '{"mumps_scaling": 77}'`` adds IPOPT options to judo's rows (the default: none), to
+measure an option's effect against the defaults (77, IPOPT's own choice of MUMPS' scaling:
+judo without the row and column scaling it gives a phase of 8 states or more).
 
 Times: ``t`` the wall time of the whole solve (model statements to solution), ``cpu`` the
 process's CPU time over the same span (the machine is shared, so the CPU time is the steadier
@@ -27,8 +28,8 @@ figure), per iteration both divided by IPOPT's iterations.
 
     python benchmarks/heat_growth.py                      # 10, 30, 100 states: the table
     python benchmarks/heat_growth.py --states 30 --wall 60
-    python benchmarks/heat_growth.py --states 30 --ipopt '{"mumps_scaling": 8}'
-    python benchmarks/heat_growth.py --kkt 30 100 4 --ipopt '{"mumps_scaling": 8}'
+    python benchmarks/heat_growth.py --states 30 --ipopt '{"mumps_scaling": 77}'
+    python benchmarks/heat_growth.py --kkt 30 100 4 --ipopt '{"mumps_scaling": 77}'
 
 ``--kkt STATES INTERVALS DEGREE`` solves fixed meshes only, cold, at IPOPT's default tol:
 uniform and the expert's ``ends`` grading with the same variables (and both again with

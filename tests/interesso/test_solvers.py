@@ -21,6 +21,7 @@ from judo.interesso.solvers import (
     register,
     solver,
 )
+from judo.interesso.solvers.ipopt import states_options
 from judo.interesso.solving import progress
 from judo.interesso.solving.meshsolve import MeshSolver, SolverSettings
 
@@ -222,16 +223,6 @@ def test_trust_constr_solves_again_with_a_new_parameter_value_without_building()
     assert abs(dop.objective_value() - 4.0) < 1e-6
 
 
-def test_many_state_phases_get_mumps_row_column_scaling() -> None:
-    ipopt = Ipopt()
-    assert ipopt.states_options({}, 8) == {"mumps_scaling": 8}
-    assert ipopt.states_options({}, 7) == {}
-    assert ipopt.states_options({"mumps_scaling": 77}, 30) == {}
-    assert ipopt.states_options({"linear_solver": "ma27"}, 30) == {}
-    assert CasadiPlugin("sqpmethod").states_options({}, 30) == {}
-    assert ScipyTrustConstr().states_options({}, 30) == {}
-
-
 def chain(optimizer: Optimizer, states: int) -> DynModel:
     """``states`` first-order lags driven by one bounded control, the first from rest to 0.5."""
     dop = DynModel(optimizer)
@@ -246,6 +237,17 @@ def chain(optimizer: Optimizer, states: int) -> DynModel:
     dop.constraint(final(x[0]) == 0.5)
     dop.objective("min", integral(u**2))
     return dop
+
+
+def test_many_state_phases_get_mumps_row_column_scaling() -> None:
+    assert states_options({}, 8) == {"mumps_scaling": 8}
+    assert states_options({}, 7) == {}
+    assert states_options({"mumps_scaling": 77}, 30) == {}
+    assert states_options({"linear_solver": "ma27"}, 30) == {}
+    dop = chain(Optimizer(), 8)
+    assert Ipopt().problem_options({}, dop.problem) == {"mumps_scaling": 8}
+    assert CasadiPlugin("sqpmethod").problem_options({}, dop.problem) == {}
+    assert ScipyTrustConstr().problem_options({}, dop.problem) == {}
 
 
 @pytest.mark.parametrize(

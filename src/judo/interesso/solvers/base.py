@@ -20,6 +20,7 @@ from judo.interface.status import ResultStatus, TerminationStatus
 
 if TYPE_CHECKING:
     from judo.interesso.transcription.mapping import NLP
+    from judo.interface.problem import Problem
 
 __all__ = ["NLPResult", "NLPSolver", "primal_status"]
 
@@ -150,13 +151,13 @@ class NLPSolver(ABC):
         """
         return {}
 
-    def states_options(self, user: Mapping[str, Any], states: int) -> dict[str, Any]:
-        """Options for an NLP whose largest phase has ``states`` states (the structure of
-        its KKT system follows from them), leaving out what the ``user`` sets; none by
-        default.
+    def problem_options(self, user: Mapping[str, Any], problem: Problem) -> dict[str, Any]:
+        """Options for the NLPs of ``problem`` from its structure (its phases' numbers of
+        states, say), leaving out what the ``user`` sets; none by default.
 
         >>> from judo.interesso.solvers import solver
-        >>> solver("sqpmethod").states_options({}, 30)
+        >>> from judo.interface import Problem
+        >>> solver("sqpmethod").problem_options({}, Problem())
         {}
         """
         return {}

@@ -27,8 +27,9 @@ from judo.interface.status import TerminationStatus
 
 if TYPE_CHECKING:
     from judo.interesso.transcription.mapping import NLP
+    from judo.interface.problem import Problem
 
-__all__ = ["DUAL_OPTIONS", "IPOPT_STATUS", "NEAR_OPTIONS", "Ipopt"]
+__all__ = ["DUAL_OPTIONS", "IPOPT_STATUS", "NEAR_OPTIONS", "Ipopt", "states_options"]
 
 # IPOPT's return codes, as CasADi reports them, to MathOptInterface's statuses (as Ipopt.jl).
 IPOPT_STATUS: dict[str, TerminationStatus] = {
@@ -165,21 +166,16 @@ class Ipopt(CasadiNlpsol):
         """
         return {key: value for key, value in DUAL_OPTIONS.items() if key not in user}
 
-    def states_options(self, user: Mapping[str, Any], states: int) -> dict[str, Any]:
-        """MUMPS' row and column scaling (``mumps_scaling`` 8,
-        :data:`MUMPS_ROW_COLUMN_SCALING`) when a phase has at least :data:`MANY_STATES`
-        ``states`` and MUMPS is the linear solver, unless the ``user`` sets it.
+    def problem_options(self, user: Mapping[str, Any], problem: Problem) -> dict[str, Any]:
+        """:func:`states_options` for the largest phase of ``problem``.
 
         >>> from judo.interesso.solvers.ipopt import Ipopt
-        >>> Ipopt().states_options({}, 30), Ipopt().states_options({}, 4)
-        ({'mumps_scaling': 8}, {})
-        >>> Ipopt().states_options({"mumps_scaling": 77}, 30)
+        >>> from judo.interface import Problem
+        >>> Ipopt().problem_options({}, Problem())
         {}
         """
-        mumps = user.get("linear_solver", "mumps") == "mumps"
-        if states < MANY_STATES or not mumps or "mumps_scaling" in user:
-            return {}
-        return {"mumps_scaling": MUMPS_ROW_COLUMN_SCALING}
+        states = max((len(problem.states(phase.index)) for phase in problem.phases), default=0)
+        return states_options(user, states)
 
     def tolerance_given(self, user: Mapping[str, Any]) -> bool:
         """Whether the user sets IPOPT's ``tol``."""
@@ -233,6 +229,21 @@ class Ipopt(CasadiNlpsol):
 
     def __repr__(self) -> str:
         return "Ipopt()"
+
+
+def states_options(user: Mapping[str, Any], states: int) -> dict[str, Any]:
+    """IPOPT's options for an NLP whose largest phase has ``states`` states: MUMPS' row and
+    column scaling (``mumps_scaling`` 8, :data:`MUMPS_ROW_COLUMN_SCALING`) from
+    :data:`MANY_STATES` states on, when MUMPS is the linear solver, unless the ``user`` sets it.
+
+    >>> from judo.interesso.solvers.ipopt import states_options
+    >>> states_options({}, 30), states_options({}, 4), states_options({"mumps_scaling": 77}, 30)
+    ({'mumps_scaling': 8}, {}, {})
+    """
+    mumps = user.get("linear_solver", "mumps") == "mumps"
+    if states < MANY_STATES or not mumps or "mumps_scaling" in user:
+        return {}
+    return {"mumps_scaling": MUMPS_ROW_COLUMN_SCALING}
 
 
 def _rejected(text: str) -> str:

@@ -231,19 +231,12 @@ class MeshSolver:
         return tolerance.tighter()
 
     def _options(
-        self,
-        tolerance: Tolerance,
-        extra: Mapping[str, Any] | None,
-        warm: bool,
-        dual: bool,
-        states: int = 0,
+        self, tolerance: Tolerance, extra: Mapping[str, Any] | None, warm: bool, dual: bool
     ) -> dict[str, Any]:
-        """A solve's options: the solver's for the largest phase's ``states``
-        (``states_options``), for the tolerance and the user's, ``extra``, a start from
-        carried multipliers' (``dual``: ``near_options``, ``dual_options``), a warm one's."""
+        """A solve's options: the solver's for the tolerance and the user's, ``extra``, a start
+        from carried multipliers' (``dual``: ``near_options``, ``dual_options``), a warm one's."""
         nlp_solver = self.settings.nlp_solver
-        structure = nlp_solver.states_options(self.settings.options, states)
-        options = {**structure, **self.nlp_options(tolerance), **(extra or {})}
+        options = {**self.nlp_options(tolerance), **(extra or {})}
         if dual:
             user = self.settings.options
             near = {**nlp_solver.near_options(user), **nlp_solver.dual_options(user)}
@@ -285,9 +278,9 @@ class MeshSolver:
         dual = warm and function is None and self.settings.nlp_solver.warm_duals
         dual = dual and _start_duals(nlp, transcription, duals, method)
         transcribed = time.perf_counter()
-        states = max((len(problem.states(p.index)) for p in problem.phases), default=0)
-        options = self._options(tolerance, extra_options, warm, dual, states)
         settings = self.settings
+        structure = settings.nlp_solver.problem_options(settings.options, problem)
+        options = {**structure, **self._options(tolerance, extra_options, warm, dual)}
         result = solve_nlp(
             nlp, settings.solver, options, settings.expand, settings.verbose, function
         )
