@@ -27,8 +27,9 @@ from judo.interface.status import TerminationStatus
 
 if TYPE_CHECKING:
     from judo.interesso.transcription.mapping import NLP
+    from judo.interface.problem import Problem
 
-__all__ = ["DUAL_OPTIONS", "IPOPT_STATUS", "NEAR_OPTIONS", "Ipopt"]
+__all__ = ["DUAL_OPTIONS", "IPOPT_STATUS", "NEAR_OPTIONS", "Ipopt", "states_options"]
 
 # IPOPT's return codes, as CasADi reports them, to MathOptInterface's statuses (as Ipopt.jl).
 IPOPT_STATUS: dict[str, TerminationStatus] = {
@@ -88,6 +89,19 @@ SCALED_DIVERGING = 1e10
 # as the square of the mesh (6.2 s of CPU on 5000 x Radau(3), before the first iteration),
 # under QAMD linearly (0.68 s), with the same iterates (benchmarks/big_start.py, issue 28).
 MUMPS_QAMD = 6
+# MUMPS' scaling of the KKT matrix on an NLP with a many-state phase (at least MANY_STATES
+# states, PHRefinement's ``many_states``): 8, its simultaneous row and column iterative
+# scaling, instead of IPOPT's default 77 (MUMPS' automatic choice). On a graded mesh the stiff
+# states' collocation rows differ by orders of magnitude between short and long intervals;
+# under the default scaling MUMPS then reported a wrong inertia and IPOPT regularised the
+# Hessian, one more factorisation each time, with a step almost nil. Measured on
+# heat_bounded_boundary (30 states, 100 intervals of RadauIIA(4) graded into both ends, cold):
+# 24 iterations, 9 of them regularised, 0.36 s each, against 12, none regularised, 0.09 s each
+# (a uniform mesh of the same size: 11 and 0.08 s); the default solve at 10 states went from
+# 65 to 50 iterations and half the time. Not on every NLP: on the hanging chain (one state)
+# it took IPOPT from 359 to 1393 iterations.
+MUMPS_ROW_COLUMN_SCALING = 8
+MANY_STATES = 8
 
 
 class Ipopt(CasadiNlpsol):
@@ -154,6 +168,17 @@ class Ipopt(CasadiNlpsol):
         """
         return {key: value for key, value in DUAL_OPTIONS.items() if key not in user}
 
+    def problem_options(self, user: Mapping[str, Any], problem: Problem) -> dict[str, Any]:
+        """:func:`states_options` for the largest phase of ``problem``.
+
+        >>> from judo.interesso.solvers.ipopt import Ipopt
+        >>> from judo.interface import Problem
+        >>> Ipopt().problem_options({}, Problem())
+        {}
+        """
+        states = max((len(problem.states(phase.index)) for phase in problem.phases), default=0)
+        return states_options(user, states)
+
     def tolerance_given(self, user: Mapping[str, Any]) -> bool:
         """Whether the user sets IPOPT's ``tol``."""
         return "tol" in user
@@ -206,6 +231,21 @@ class Ipopt(CasadiNlpsol):
 
     def __repr__(self) -> str:
         return "Ipopt()"
+
+
+def states_options(user: Mapping[str, Any], states: int) -> dict[str, Any]:
+    """IPOPT's options for an NLP whose largest phase has ``states`` states: MUMPS' row and
+    column scaling (``mumps_scaling`` 8, :data:`MUMPS_ROW_COLUMN_SCALING`) from
+    :data:`MANY_STATES` states on, when MUMPS is the linear solver, unless the ``user`` sets it.
+
+    >>> from judo.interesso.solvers.ipopt import states_options
+    >>> states_options({}, 30), states_options({}, 4), states_options({"mumps_scaling": 77}, 30)
+    ({'mumps_scaling': 8}, {}, {})
+    """
+    mumps = user.get("linear_solver", "mumps") == "mumps"
+    if states < MANY_STATES or not mumps or "mumps_scaling" in user:
+        return {}
+    return {"mumps_scaling": MUMPS_ROW_COLUMN_SCALING}
 
 
 def _rejected(text: str) -> str:

@@ -278,8 +278,9 @@ class MeshSolver:
         dual = warm and function is None and self.settings.nlp_solver.warm_duals
         dual = dual and _start_duals(nlp, transcription, duals, method)
         transcribed = time.perf_counter()
-        options = self._options(tolerance, extra_options, warm, dual)
         settings = self.settings
+        structure = settings.nlp_solver.problem_options(settings.options, problem)
+        options = {**structure, **self._options(tolerance, extra_options, warm, dual)}
         result = solve_nlp(
             nlp, settings.solver, options, settings.expand, settings.verbose, function
         )
