@@ -75,14 +75,16 @@ def test_alternating_integrated_residuals_solve_the_cart_pole_to_the_tolerance()
     dop.optimize()
     # The objective step spends the residual budget (tolerance^2 per interval and state) on
     # the objective, which lands below the optimum by about 1e-4 relative; the objective's
-    # change between meshes shows it, so the solve does not claim the tolerance.
+    # change between meshes shows it (recorded; counted against the tolerance once over 100
+    # tolerances, else the check on halved meshes measures it), and the solve does not claim
+    # the tolerance (measured: the dynamics 1.2e-5 over it on the last mesh).
     summary = dop.summary()
     assert math.isclose(dop.objective_value(), 58.80767, rel_tol=2e-4)
     if dop.termination_status() is TerminationStatus.LOCALLY_SOLVED:
         assert summary.accuracy.met and math.isclose(dop.objective_value(), 58.80767, rel_tol=1e-5)
     else:
         assert dop.termination_status() is TerminationStatus.OTHER_LIMIT
-        assert "objective" in summary.accuracy.over
+        assert not summary.accuracy.met and summary.accuracy.objective_change > 1e-6
 
 
 def test_the_residual_step_is_more_accurate_than_collocation_on_the_same_mesh() -> None:

@@ -437,32 +437,15 @@ def with_error(accuracy: Accuracy, kind: str, value: float, where: str) -> Accur
     )
 
 
-def with_objective_change(
-    solution: Solution, previous: float | None, counted: bool = True
-) -> Accuracy:
+def with_objective_change(solution: Solution, previous: float | None) -> Accuracy:
     """The solution's accuracy with the objective's relative change since the previous mesh
-    (an estimate of the objective's own error, part of what must meet the tolerance unless
-    ``counted`` is false: then only recorded, as where the certificate's check on a finer
-    mesh measures the objective's error instead).
-
-    >>> from types import SimpleNamespace
-    >>> from judo.interesso.assessment.accuracy import with_objective_change
-    >>> from judo.interface.records import Accuracy
-    >>> solution = SimpleNamespace(accuracy=Accuracy(1e-8, 1e-6), objective_value=2.0)
-    >>> counted = with_objective_change(solution, 2.0 + 4e-6)
-    >>> round(counted.objective_change, 9), counted.met
-    (2e-06, False)
-    >>> with_objective_change(solution, 2.0 + 4e-6, counted=False).met
-    True
-    """
+    (an estimate of the objective's own error, part of what must meet the tolerance)."""
     accuracy = solution.accuracy
     assert accuracy is not None
     objective = solution.objective_value
     if previous is None or not (math.isfinite(previous) and math.isfinite(objective)):
         return accuracy
     change = abs(objective - previous) / max(1.0, abs(objective))
-    if not counted:
-        return dataclasses.replace(accuracy, objective_change=change)
     where = "the objective's change since the previous mesh"
     return dataclasses.replace(
         with_error(accuracy, "objective", change, where), objective_change=change

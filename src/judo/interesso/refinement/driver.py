@@ -7,6 +7,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -150,10 +151,12 @@ def _with_change(
     tells its error (the COPS methanol fit moved by 8.2e-3, from 0.01725 to 0.0090223 on its
     second mesh, another local minimum, and its third mesh was 2e-8 nearer the optimum).
     """
-    accuracy = with_objective_change(solved.solution, last_objective, counted=True)
+    before = solved.solution.accuracy
+    accuracy = with_objective_change(solved.solution, last_objective)
     change, value = accuracy.objective_change, tolerance.value
-    if check and value is not None and change is not None and change <= FAR * value:
-        accuracy = with_objective_change(solved.solution, last_objective, counted=False)
+    near = change is not None and value is not None and change <= FAR * value
+    if check and near and before is not None:
+        accuracy = dataclasses.replace(before, objective_change=change)  # recorded only
     solved.solution.accuracy = accuracy
     return solved
 
