@@ -50,6 +50,23 @@ def lq(p: float, **options: Any) -> tuple[DynModel, dict[str, Any]]:
     return dop, {"t": t, "x": x, "u": u, "a": a}
 
 
+def bounded_lq(p: float, **options: Any) -> tuple[DynModel, dict[str, Any]]:
+    """:func:`lq` with bounds on x and u that its optimum does not reach (x* falls from 1
+    to 0.35, u* rises from -0.84 to 0): the same optimum, and an interior point solver's
+    barrier terms beside it."""
+    dop = DynModel(interesso.Optimizer(**options))
+    t = dop.phase("t")
+    dop.constraint(initial(t) == 0)
+    dop.constraint(final(t) == 1)
+    x = dop.variable("x", defined_on=t, lower=-0.5, upper=3)
+    u = dop.variable("u", defined_on=t, lower=-2, upper=1)
+    a = dop.parameter("a", p)
+    dop.constraint(derivative(x) == a * x + u)
+    dop.constraint(initial(x) == 1)
+    dop.objective("min", integral((x**2 + u**2) / 2))
+    return dop, {"t": t, "x": x, "u": u, "a": a}
+
+
 def lq_optimum(p: complex, t: np.ndarray | float = 0.0) -> tuple[Any, Any, Any]:
     """(J*, x*(t), u*(t)) of :func:`lq`: the Riccati equation -P' = 2 p P + 1 - P^2,
     P(1) = 0, has P(t) = sinh(s r) / (s cosh(s r) - p sinh(s r)), r = 1 - t, s = sqrt(p^2+1);
@@ -118,10 +135,12 @@ def two_phases(p: float, **options: Any) -> tuple[DynModel, dict[str, Any]]:
     return dop, {"x1": x1, "u1": u1, "x2": x2, "u2": u2, "jump": jump}
 
 
-def bang_bang(p: float, **options: Any) -> tuple[DynModel, dict[str, Any]]:
+def bang_bang(p: float, unit: float = 1.0, **options: Any) -> tuple[DynModel, dict[str, Any]]:
     """x'' = u, |u| <= 1, from rest to x(tf) = p with v(tf) = 1/2, min tf: u* = 1 until
     t1 = sqrt(p + 1/8), then -1 (the refinement puts the switch on a free mesh boundary);
-    tf* = 2 t1 - 1/2, and after the switch x*(t) = p - (tf - t) / 2 - (tf - t)^2 / 2."""
+    tf* = 2 t1 - 1/2, and after the switch x*(t) = p - (tf - t) / 2 - (tf - t)^2 / 2.
+    ``unit``: x is measured in units of 1 / unit (x' = unit v, x(tf) = unit p), the same
+    problem in other numbers."""
     dop = DynModel(interesso.Optimizer(**options))
     t = dop.phase("t")
     dop.constraint(initial(t) == 0)
@@ -130,12 +149,30 @@ def bang_bang(p: float, **options: Any) -> tuple[DynModel, dict[str, Any]]:
     v = dop.variable("v", defined_on=t)
     u = dop.variable("u", defined_on=t, lower=-1, upper=1)
     distance = dop.parameter("distance", p)
-    dop.constraint(derivative(x) == v)
+    dop.constraint(derivative(x) == unit * v)
     dop.constraint(derivative(v) == u)
     dop.constraint(initial(x) == 0)
     dop.constraint(initial(v) == 0)
-    dop.constraint(final(x) == distance)
+    dop.constraint(final(x) == unit * distance)
     dop.constraint(final(v) == 0.5)
     dop.objective("min", final(t))
-    dop.warmstart(x, lambda time: time / 2)
+    dop.warmstart(x, lambda time: unit * time / 2)
     return dop, {"t": t, "x": x, "v": v, "u": u, "distance": distance}
+
+
+def exact_solves(dop: DynModel, tol: float = 1e-13) -> None:
+    """Make the re-solves of ``dop`` references for its last solve's derivatives: one solve
+    each on that solve's final meshes (no refinement, so the same NLP), to IPOPT's ``tol``.
+
+    At its default tolerance (1e-8), IPOPT stops at the solution of its barrier problem for
+    a barrier parameter of about 5e-10, whose multipliers of the inactive bounds move the point
+    off the NLP's solution: measured on the shuttle, the bank angle's derivative at the last
+    interval from central differences of such re-solves was 3.5 % off the one of re-solves at
+    1e-13 (within 3e-7 of 1e-12's, itself 5e-6 off 1e-13's: the error falls with the barrier
+    parameter)."""
+    sensitivities = dop.solution.sensitivities
+    meshes = {
+        phase.name: phase_map.grid.mesh
+        for phase, phase_map in zip(dop.problem.phases, sensitivities.transcription.phases)
+    }
+    dop.optimizer = interesso.Optimizer(mesh=meshes, tolerance=None, solver_options={"tol": tol})

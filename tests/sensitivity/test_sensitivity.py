@@ -60,6 +60,25 @@ def test_the_lq_trajectories_against_central_differences_on_a_fixed_mesh() -> No
         assert dop.sensitivity(v[name], v["a"])(times) == pytest.approx(difference, abs=1e-7)
 
 
+def test_a_loose_solve_is_differentiated_at_the_nlps_own_solution() -> None:
+    # IPOPT at tol 1e-4 stops at its barrier problem's solution, which the inactive bounds'
+    # multipliers hold off the NLP's; the derivative taken there was 8e-5 off (measured),
+    # and is taken at the NLP's solution polished from it (judo.interesso.sensitivity.polish).
+    p, step, loose = 0.5, 1e-4, {**FIXED, "solver_options": {"tol": 1e-4}}
+    dop, v = problems.bounded_lq(p, **loose)
+    dop.optimize()
+    times = np.linspace(0, 1, 13)
+    ends = []
+    for q in (p - step, p + step):
+        other, w = problems.bounded_lq(q, **FIXED)  # the references: solves to tol 1e-12
+        other.optimize()
+        ends.append((other.dyn_value(w["x"])(times), other.dyn_value(w["u"])(times)))
+    for k, name in enumerate(("x", "u")):
+        difference = (ends[1][k] - ends[0][k]) / (2 * step)
+        # Measured: within 7.4e-10, the central difference's own error (step^2).
+        assert dop.sensitivity(v[name], v["a"])(times) == pytest.approx(difference, abs=1e-8)
+
+
 def test_an_active_control_bound_moves_the_arcs_and_the_final_time() -> None:
     p = 2.0
     dop, v = problems.minimum_time(p)  # u* = p then -p, switching at tf/2 = 1 / sqrt(p)
@@ -107,21 +126,11 @@ def test_an_array_of_variables_gives_an_array() -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason=(
-        "on the final mesh the states' own floors lead to (24 intervals, degrees 7-10; issue 32, "
-        "assessment.scales), psi's and beta's sensitivities at the last interval's midpoint are "
-        "1.04e-5 and 1.24e-5 of their largest from Richardson's extrapolation of the central "
-        "differences, which agree with each other to 8e-8 and 1e-6: over the 1e-5 asked for "
-        "(within 1.4e-7 on the other states); on the mesh before, within 6e-8 and 3e-6"
-    ),
-)
 def test_the_shuttles_trajectory_against_central_differences() -> None:
     space_shuttle = load("space_shuttle")
     dop, v = space_shuttle.build(altitude_parameter=True)
     dop.optimize()
-    h0, mesh = v["h0"], dop.summary().mesh
+    h0 = v["h0"]
     # At the intervals' midpoints: the controls are discontinuous at the mesh boundaries,
     # which move with the final time, so a difference across one measures the jump.
     edges = dop.dyn_value(v["alpha"]).edges
@@ -130,12 +139,13 @@ def test_the_shuttles_trajectory_against_central_differences() -> None:
     sensitivity = {name: dop.sensitivity(v[name], h0)(times) for name in names}
     sensitivity["theta(tf)"] = dop.value_sensitivity(final(v["theta"]), h0)
     sensitivity["tf"] = dop.value_sensitivity(final(v["t"]), h0)
+    # The dual is IPOPT's multiplier at its own point (tol 1e-8): 2.7e-6 off (measured).
     assert sensitivity["theta(tf)"] == pytest.approx(dop.dual(h0), rel=1e-5)
+    problems.exact_solves(dop)  # the references: re-solves on this mesh, to IPOPT's tol 1e-13
 
     def solved(value: float) -> dict[str, np.ndarray]:
         dop.set_value(h0, value)
         dop.optimize()
-        assert dop.summary().mesh == mesh  # the same mesh, so the same NLP
         values = {name: dop.dyn_value(v[name])(times) for name in names}
         values["theta(tf)"] = np.array(dop.value(final(v["theta"])))
         values["tf"] = np.array(dop.phase_final(v["t"]))
@@ -146,12 +156,14 @@ def test_the_shuttles_trajectory_against_central_differences() -> None:
         return {name: (high[name] - low[name]) / (2 * step) for name in names + ("theta(tf)", "tf")}
 
     # Richardson's extrapolation of two central differences (error step^4): the one of
-    # 100 ft alone is off by its step^2 term, 2e-5 of alpha's largest (measured).
+    # 100 ft alone is off by its step^2 term, up to 1e-5 of gamma's largest (measured).
     near, far = central(100.0), central(200.0)
     for name, derivative in sensitivity.items():
         reference = (4 * near[name] - far[name]) / 3
         scale = float(np.max(np.abs(reference)))
-        # Measured: within 6e-8 of each state's largest, 3e-6 of beta's.
+        # Measured: within 4.5e-9 of each state's largest, 3.5e-7 of beta's (at the last
+        # interval, where the objective hardly depends on it; 3.5e-2 before the solver's
+        # point was polished into the NLP's solution, judo.interesso.sensitivity.polish).
         assert derivative == pytest.approx(reference, abs=1e-5 * scale), name
 
 
@@ -252,6 +264,33 @@ def test_a_switch_on_a_free_mesh_boundary_moves_with_the_parameter() -> None:
     assert dop.sensitivity(v["x"], distance)(before) == pytest.approx(np.zeros(6), abs=1e-6)
     moved = 1 - dtf / 2 - (tf - after) * dtf
     assert dop.sensitivity(v["x"], distance)(after) == pytest.approx(moved, abs=1e-6)
+
+
+@pytest.mark.parametrize(
+    "unit, options",
+    [(1.0, {"scaling": False}), (1e3, {}), (1e-3, {}), (1e3, {"scaling": False})],
+    ids=["unscaled", "x in 1e-3", "x in 1e3", "x in 1e-3 unscaled"],
+)
+def test_the_active_bounds_do_not_depend_on_the_nlps_scaling(unit: float, options: dict) -> None:
+    # The same bang-bang problem with the NLP's variables and rows scaled otherwise: without
+    # scaling, or its position in other units (which judo's scaling follows). Its final
+    # time's derivative was 0.9428 scaled and 0.9567 unscaled when the weak bounds beside
+    # the switch were chosen by thresholds on IPOPT's multipliers, which scale with the NLP.
+    p = 1.0
+    switch = math.sqrt(p + 0.125)
+    tf, dtf = 2 * switch - 0.5, 1 / switch
+    after = switch + np.linspace(0.1, 0.95, 6) * (tf - switch)
+    finals = []
+    for scale, settings in ((1.0, {}), (unit, options)):
+        dop, v = problems.bang_bang(p, unit=scale, **settings)
+        dop.optimize()
+        distance = v["distance"]
+        finals.append(dop.value_sensitivity(final(v["t"]), distance))
+        moved = 1 - dtf / 2 - (tf - after) * dtf  # dx*/dp after the switch (in units of 1)
+        assert dop.sensitivity(v["x"], distance)(after) / scale == pytest.approx(moved, abs=1e-6)
+    # Measured: each within 7e-14 of the closed form's (0.9428090415820635); before, 0.9567
+    # unscaled and with x in 1e-3.
+    assert finals == pytest.approx([dtf, dtf], rel=1e-9)
 
 
 @pytest.mark.parametrize(

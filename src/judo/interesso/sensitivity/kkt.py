@@ -56,7 +56,7 @@ import scipy.sparse.linalg
 
 from judo.interface.errors import UnsupportedError
 
-__all__ = ["KKT", "Point", "Sides", "classify"]
+__all__ = ["KKT", "Point", "Sides", "classified", "classify", "factorised", "refined"]
 
 NEAR = 1e-4  # a bound this close to its value (relative to max(1, |bound|)) may be active
 STRONG = 1e-3  # of the largest multiplier: a bound with a multiplier this large is held
@@ -144,6 +144,25 @@ def classify(
     return Sides(fixed | strong, signal & ~strong & ~fixed, on_upper, slack)
 
 
+def classified(point: Point) -> tuple[Sides, Sides]:
+    """The bounds of ``point``'s columns and rows classified (see :func:`classify`), against
+    the largest of its multipliers.
+
+    >>> import numpy as np
+    >>> from judo.interesso.sensitivity.kkt import Point, classified
+    >>> point = Point(np.array([1.0]), np.zeros(0), np.array([2.0]), np.zeros(1), np.ones(1),
+    ...               np.zeros(0), np.zeros(0), np.zeros(0))
+    >>> classified(point)[0].held.tolist()  # on its upper bound, with a multiplier
+    [True]
+    """
+    multipliers = np.abs(np.concatenate([point.lam_g, point.lam_z]))
+    scale = float(multipliers.max()) if multipliers.size else 0.0
+    return (
+        classify(point.z, point.lbz, point.ubz, point.lam_z, scale),
+        classify(point.g, point.lbg, point.ubg, point.lam_g, scale),
+    )
+
+
 @dataclass
 class KKT:
     """The KKT system of a solution: its derivatives and its bounds classified; factorised
@@ -159,14 +178,13 @@ class KKT:
     @classmethod
     def at(cls, point: Point, hessian: Any, jacobian: Any) -> KKT:
         """The KKT system at ``point``, given its Lagrangian's Hessian and the Jacobian."""
-        multipliers = np.abs(np.concatenate([point.lam_g, point.lam_z]))
-        scale = float(multipliers.max()) if multipliers.size else 0.0
+        columns, rows = classified(point)
         return cls(
             scipy.sparse.csc_matrix(hessian),
             scipy.sparse.csc_matrix(jacobian),
             point,
-            classify(point.z, point.lbz, point.ubz, point.lam_z, scale),
-            classify(point.g, point.lbg, point.ubg, point.lam_g, scale),
+            columns,
+            rows,
         )
 
     def direction(self, column: int) -> np.ndarray:
@@ -209,7 +227,7 @@ class KKT:
                 self.jacobian[held_rows][:, held_columns] @ held[held_columns],
             ]
         )
-        solved = _refined(matrix, factor, rhs)
+        solved = refined(matrix, factor, rhs)
         dz = held
         dz[free] = solved[: int(free.sum())]
         dlam_g = np.zeros(held_rows.size)
@@ -221,24 +239,43 @@ class KKT:
         return dz, dlam_g, dlam_z
 
     def _factor(self, held_columns: np.ndarray, held_rows: np.ndarray) -> tuple[Any, Any]:
-        """The matrix ``[H_FF J_AF^T; J_AF 0]`` of an active set and its regularised
-        factorisation (SuperLU), made once per active set."""
+        """The matrix of an active set and its factorisation (see :func:`factorised`), made
+        once per active set."""
         key = _key(held_columns, held_rows)
         if key not in self._factors:
-            free = ~held_columns
-            h = self.hessian[free][:, free]
-            j = self.jacobian[held_rows][:, free]
-            zeros = scipy.sparse.csc_matrix((j.shape[0], j.shape[0]))
-            matrix = scipy.sparse.bmat([[h, j.T], [j, zeros]], format="csc")
-            shift = scipy.sparse.diags(np.r_[np.zeros(h.shape[0]), np.full(j.shape[0], DELTA)])
-            try:
-                factor = scipy.sparse.linalg.splu(
-                    (matrix - shift).tocsc(), diag_pivot_thresh=PIVOTING
-                )
-            except RuntimeError as error:  # "Factor is exactly singular"
-                raise UnsupportedError(_SINGULAR) from error
-            self._factors = {key: (matrix, factor)}  # the last active set's only
+            factors = factorised(self.hessian, self.jacobian, held_columns, held_rows)
+            self._factors = {key: factors}  # the last active set's only
         return self._factors[key]
+
+
+def factorised(
+    hessian: scipy.sparse.csc_matrix,
+    jacobian: scipy.sparse.csc_matrix,
+    held_columns: np.ndarray,
+    held_rows: np.ndarray,
+) -> tuple[Any, Any]:
+    """The matrix ``[H_FF J_AF^T; J_AF 0]`` of an active set and the SuperLU factorisation of
+    its regularised form (``-DELTA`` on the multipliers' diagonal), for :func:`refined`.
+
+    >>> import numpy as np, scipy.sparse
+    >>> from judo.interesso.sensitivity.kkt import factorised, refined
+    >>> hessian = scipy.sparse.csc_matrix(np.diag([2.0, 2.0]))  # min z0^2 + z1^2, z0 + z1 = 1
+    >>> jacobian = scipy.sparse.csc_matrix(np.ones((1, 2)))
+    >>> matrix, factor = factorised(hessian, jacobian, np.zeros(2, bool), np.ones(1, bool))
+    >>> np.round(refined(matrix, factor, np.array([0.0, 0.0, 1.0])), 12).tolist()
+    [0.5, 0.5, -1.0]
+    """
+    free = ~held_columns
+    h = hessian[free][:, free]
+    j = jacobian[held_rows][:, free]
+    zeros = scipy.sparse.csc_matrix((j.shape[0], j.shape[0]))
+    matrix = scipy.sparse.bmat([[h, j.T], [j, zeros]], format="csc")
+    shift = scipy.sparse.diags(np.r_[np.zeros(h.shape[0]), np.full(j.shape[0], DELTA)])
+    try:
+        factor = scipy.sparse.linalg.splu((matrix - shift).tocsc(), diag_pivot_thresh=PIVOTING)
+    except RuntimeError as error:  # "Factor is exactly singular"
+        raise UnsupportedError(_SINGULAR) from error
+    return matrix, factor
 
 
 def _key(held_columns: np.ndarray, held_rows: np.ndarray) -> bytes:
@@ -262,7 +299,7 @@ def _changes(
     return crosses, flips
 
 
-def _refined(matrix: Any, factor: Any, rhs: np.ndarray) -> np.ndarray:
+def refined(matrix: Any, factor: Any, rhs: np.ndarray) -> np.ndarray:
     """A solution of ``matrix x = rhs`` from a factorisation of a regularised matrix, by
     iterative refinement to rounding (raises if its residual is over :data:`RESIDUAL`)."""
     solution = factor.solve(rhs)

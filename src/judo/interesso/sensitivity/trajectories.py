@@ -31,7 +31,8 @@ import numpy as np
 import scipy.sparse
 
 from judo.interesso.points import barycentric_weights
-from judo.interesso.sensitivity.kkt import KKT, Point
+from judo.interesso.sensitivity.kkt import KKT, Point, classified
+from judo.interesso.sensitivity.polish import Derivatives, polish
 from judo.interesso.solvers.functions import nlp_functions
 from judo.interesso.transcription.mapping import NLP, PhaseMap, Transcription
 from judo.interesso.transcription.solution import PiecewisePolynomial
@@ -41,16 +42,25 @@ from judo.interface.sensitivity import Sensitivities, SolutionDerivative
 __all__ = ["KKTSensitivities", "attach", "objective_is_users", "solution_derivative"]
 
 
-def lagrangian_derivatives(nlp: NLP, function: Any) -> tuple[Any, Any]:
-    """The Hessian of the Lagrangian ``(z, lam_g) -> H`` (whole) and the Jacobian
-    ``z -> J``, from the solver ``function`` when it is CasADi's ``nlpsol`` (which has them
-    built), else made from the NLP."""
+def lagrangian_derivatives(nlp: NLP, function: Any) -> Derivatives:
+    """The Hessian of the Lagrangian (whole), the constraints' Jacobian and the Lagrangian's
+    gradient with the constraints' values, from the solver ``function`` when it is CasADi's
+    ``nlpsol`` (which has them built), else made from the NLP."""
     try:
         hess = function.get_function("nlp_hess_l")
         jac = function.get_function("nlp_jac_g")
+        grad = function.get_function("nlp_grad")
     except (AttributeError, RuntimeError):
         functions = nlp_functions(nlp)
-        return (lambda z, lam_g: functions.hess_lag(z, 1.0, lam_g)), functions.jac_g
+
+        def gradient_of(z: np.ndarray, lam_g: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+            return functions.grad_f(z) + functions.jac_g(z).T @ lam_g, functions.g(z)
+
+        return Derivatives(
+            lambda z, lam_g: scipy.sparse.csc_matrix(functions.hess_lag(z, 1.0, lam_g)),
+            lambda z: scipy.sparse.csc_matrix(functions.jac_g(z)),
+            gradient_of,
+        )
     empty = np.zeros(0)
 
     def hessian(z: np.ndarray, lam_g: np.ndarray) -> scipy.sparse.csc_matrix:
@@ -60,7 +70,11 @@ def lagrangian_derivatives(nlp: NLP, function: Any) -> tuple[Any, Any]:
     def jacobian(z: np.ndarray) -> scipy.sparse.csc_matrix:
         return scipy.sparse.csc_matrix(jac(z, empty)[1].sparse())
 
-    return hessian, jacobian
+    def gradient(z: np.ndarray, lam_g: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        _, g, lagrangian, _ = grad(z, empty, 1.0, lam_g)
+        return np.asarray(lagrangian, dtype=float).ravel(), np.asarray(g, dtype=float).ravel()
+
+    return Derivatives(hessian, jacobian, gradient)
 
 
 class KKTSensitivities(Sensitivities):
@@ -96,11 +110,24 @@ class KKTSensitivities(Sensitivities):
         self._derivatives: dict[int, SolutionDerivative] = {}
 
     def kkt(self) -> KKT:
-        """The KKT system at the solution, built and factorised on first use."""
+        """The KKT system at the NLP's exact solution nearest the solver's point
+        (:mod:`judo.interesso.sensitivity.polish`), or at the solver's point where that
+        polish fails; built and factorised on first use."""
         if self._kkt is None:
-            hessian, jacobian = lagrangian_derivatives(self.nlp, self.function)
+            derivatives = lagrangian_derivatives(self.nlp, self.function)
             point = self.point
-            self._kkt = KKT.at(point, hessian(point.z, point.lam_g), jacobian(point.z))
+            columns, rows = classified(point)
+            exact = polish(point, derivatives, columns, rows)
+            if exact is None:
+                hessian, jacobian = (
+                    derivatives.hessian(point.z, point.lam_g),
+                    derivatives.jacobian(point.z),
+                )
+                self._kkt = KKT(hessian, jacobian, point, columns, rows)
+            else:
+                self._kkt = KKT(
+                    exact.hessian, exact.jacobian, exact.point, exact.columns, exact.rows
+                )
         return self._kkt
 
     def derivative(self, parameter: int) -> SolutionDerivative:
@@ -108,9 +135,10 @@ class KKTSensitivities(Sensitivities):
         if parameter not in self.columns:
             raise UnsupportedError(f"variable {parameter} is not a parameter of this solve")
         if parameter not in self._derivatives:
-            dz = self.kkt().direction(self.columns[parameter])
+            kkt = self.kkt()
+            dz = kkt.direction(self.columns[parameter])
             self._derivatives[parameter] = solution_derivative(
-                self.transcription, self.point.z, dz, parameter
+                self.transcription, kkt.point.z, dz, parameter
             )
         return self._derivatives[parameter]
 
