@@ -56,7 +56,7 @@ import scipy.sparse.linalg
 
 from judo.interface.errors import UnsupportedError
 
-__all__ = ["KKT", "Point", "Sides", "classified", "classify", "factorised", "refined"]
+__all__ = ["KKT", "Point", "Sides", "classified", "classify", "factorised", "kkt_matrix", "refined"]
 
 NEAR = 1e-4  # a bound this close to its value (relative to max(1, |bound|)) may be active
 STRONG = 1e-3  # of the largest multiplier: a bound with a multiplier this large is held
@@ -173,6 +173,9 @@ class KKT:
     point: Point
     columns: Sides
     rows: Sides
+    # A factorisation of a nearby matrix for an active set (the polish's, a Newton step
+    # away): tried first, with iterative refinement on this system's own matrix.
+    nearby: dict[bytes, Any] = field(default_factory=dict, repr=False)
     _factors: dict[bytes, tuple[Any, Any]] = field(default_factory=dict, repr=False)
 
     @classmethod
@@ -186,6 +189,10 @@ class KKT:
             columns,
             rows,
         )
+
+    def offer(self, held_columns: np.ndarray, held_rows: np.ndarray, factor: Any) -> None:
+        """Offer the factorisation of a nearby matrix for an active set (see ``nearby``)."""
+        self.nearby[_key(held_columns, held_rows)] = factor
 
     def direction(self, column: int) -> np.ndarray:
         """``dz*/dp`` for the parameter in ``column``, the weak bounds decided for an
@@ -217,7 +224,6 @@ class KKT:
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(dz, dlam_g, dlam_z)`` with the given bounds held (the others' multipliers'
         derivatives are zero)."""
-        matrix, factor = self._factor(held_columns, held_rows)
         held = np.zeros(held_columns.size)
         held[column] = 1.0
         free = ~held_columns
@@ -227,7 +233,13 @@ class KKT:
                 self.jacobian[held_rows][:, held_columns] @ held[held_columns],
             ]
         )
-        solved = refined(matrix, factor, rhs)
+        try:
+            solved = refined(*self._factor(held_columns, held_rows), rhs)
+        except UnsupportedError:
+            if self.nearby.pop(_key(held_columns, held_rows), None) is None:
+                raise
+            self._factors = {}  # the nearby factorisation did not serve: make this one's
+            solved = refined(*self._factor(held_columns, held_rows), rhs)
         dz = held
         dz[free] = solved[: int(free.sum())]
         dlam_g = np.zeros(held_rows.size)
@@ -243,7 +255,11 @@ class KKT:
         once per active set."""
         key = _key(held_columns, held_rows)
         if key not in self._factors:
-            factors = factorised(self.hessian, self.jacobian, held_columns, held_rows)
+            if key in self.nearby:
+                matrix = kkt_matrix(self.hessian, self.jacobian, held_columns, held_rows)
+                factors = (matrix, self.nearby[key])
+            else:
+                factors = factorised(self.hessian, self.jacobian, held_columns, held_rows)
             self._factors = {key: factors}  # the last active set's only
         return self._factors[key]
 
@@ -265,17 +281,37 @@ def factorised(
     >>> np.round(refined(matrix, factor, np.array([0.0, 0.0, 1.0])), 12).tolist()
     [0.5, 0.5, -1.0]
     """
-    free = ~held_columns
-    h = hessian[free][:, free]
-    j = jacobian[held_rows][:, free]
-    zeros = scipy.sparse.csc_matrix((j.shape[0], j.shape[0]))
-    matrix = scipy.sparse.bmat([[h, j.T], [j, zeros]], format="csc")
-    shift = scipy.sparse.diags(np.r_[np.zeros(h.shape[0]), np.full(j.shape[0], DELTA)])
+    matrix = kkt_matrix(hessian, jacobian, held_columns, held_rows)
+    count = int(held_rows.sum())
+    shift = scipy.sparse.diags(np.r_[np.zeros(matrix.shape[0] - count), np.full(count, DELTA)])
     try:
         factor = scipy.sparse.linalg.splu((matrix - shift).tocsc(), diag_pivot_thresh=PIVOTING)
     except RuntimeError as error:  # "Factor is exactly singular"
         raise UnsupportedError(_SINGULAR) from error
     return matrix, factor
+
+
+def kkt_matrix(
+    hessian: scipy.sparse.csc_matrix,
+    jacobian: scipy.sparse.csc_matrix,
+    held_columns: np.ndarray,
+    held_rows: np.ndarray,
+) -> scipy.sparse.csc_matrix:
+    """The matrix ``[H_FF J_AF^T; J_AF 0]`` of an active set (``F`` the columns not held,
+    ``A`` the rows held).
+
+    >>> import numpy as np, scipy.sparse
+    >>> from judo.interesso.sensitivity.kkt import kkt_matrix
+    >>> eye = scipy.sparse.csc_matrix(np.eye(2))
+    >>> kkt_matrix(eye, eye, np.array([False, True]), np.array([True, False])).toarray()
+    array([[1., 1.],
+           [1., 0.]])
+    """
+    free = ~held_columns
+    h = hessian[free][:, free]
+    j = jacobian[held_rows][:, free]
+    zeros = scipy.sparse.csc_matrix((j.shape[0], j.shape[0]))
+    return scipy.sparse.bmat([[h, j.T], [j, zeros]], format="csc")
 
 
 def _key(held_columns: np.ndarray, held_rows: np.ndarray) -> bytes:

@@ -114,6 +114,7 @@ class Polished:
     rows: Sides
     hessian: Matrix
     jacobian: Matrix
+    factor: Any  # the last factorisation of the held set's KKT matrix, a step or more away
 
 
 @dataclass
@@ -140,16 +141,16 @@ def polish(point: Point, derivatives: Derivatives, columns: Sides, rows: Sides) 
             return None
         if solved is None:
             return None
-        if not _corrected(solved, active):
-            return _polished(solved, derivatives, active)
+        if not _corrected(solved[0], active):
+            return _polished(*solved, derivatives, active)
     return None
 
 
-def _newton(point: Point, derivatives: Derivatives, active: _ActiveSet) -> Point | None:
+def _newton(point: Point, derivatives: Derivatives, active: _ActiveSet) -> tuple[Point, Any] | None:
     """Newton's method on the first-order conditions with ``active`` held, from ``point``:
-    the solution (its ``lam_z`` the held columns' multipliers), or None if it does not
-    converge. A factorisation serves the following steps too (the chord method) while each
-    halves the residual."""
+    the solution (its ``lam_z`` the held columns' multipliers) and the last factorisation,
+    or None if it does not converge. A factorisation serves the following steps too (the
+    chord method) while each halves the residual."""
     targets = np.where(active.row_upper, point.ubg, point.lbg)[active.rows]
     z = np.where(active.columns, np.where(active.column_upper, point.ubz, point.lbz), point.z)
     lam_g = np.where(active.rows, point.lam_g, 0.0)
@@ -185,7 +186,8 @@ def _newton(point: Point, derivatives: Derivatives, active: _ActiveSet) -> Point
     if not norm <= ACCEPTED:
         return None
     lam_z = np.where(active.columns, -gradient, 0.0)  # stationarity: gradient + lam_z = 0
-    return Point(z, lam_g, lam_z, point.lbz, point.ubz, point.lbg, point.ubg, g)
+    solution = Point(z, lam_g, lam_z, point.lbz, point.ubz, point.lbg, point.ubg, g)
+    return solution, None if factors is None else factors[1]
 
 
 def _corrected(solved: Point, active: _ActiveSet) -> bool:
@@ -211,14 +213,15 @@ def _corrected(solved: Point, active: _ActiveSet) -> bool:
     return changed
 
 
-def _polished(solved: Point, derivatives: Derivatives, active: _ActiveSet) -> Polished:
-    """The solution with its sides and its derivatives."""
+def _polished(solved: Point, factor: Any, derivatives: Derivatives, active: _ActiveSet) -> Polished:
+    """The solution with its sides, its derivatives and the last factorisation."""
     return Polished(
         solved,
         _settled(solved.z, solved.lbz, solved.ubz, active.columns, active.column_upper),
         _settled(solved.g, solved.lbg, solved.ubg, active.rows, active.row_upper),
         derivatives.hessian(solved.z, solved.lam_g),
         derivatives.jacobian(solved.z),
+        factor,
     )
 
 

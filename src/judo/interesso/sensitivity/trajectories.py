@@ -128,6 +128,8 @@ class KKTSensitivities(Sensitivities):
                 self._kkt = KKT(
                     exact.hessian, exact.jacobian, exact.point, exact.columns, exact.rows
                 )
+                if exact.factor is not None:
+                    self._kkt.offer(exact.columns.held, exact.rows.held, exact.factor)
         return self._kkt
 
     def derivative(self, parameter: int) -> SolutionDerivative:
