@@ -12,19 +12,30 @@ where ``B`` are the columns held at a bound (``dz_B`` is 1 in the parameter's co
 elsewhere), ``F`` the others, ``A`` the rows held at a bound, ``H`` the Hessian of the
 Lagrangian and ``J`` the constraints' Jacobian at the solution.
 
-Which bounds are held: fixed ones always; a bound within :data:`NEAR` of its value, or whose
-multiplier is larger than its slack, is *strongly* active when its multiplier is at least
-:data:`STRONG` times the largest, and *weak* otherwise. An interior point solve ends a bound
-whose multiplier vanishes at the optimum with slack and multiplier both of the order of the
-root of its barrier parameter, so no threshold tells a weakly active bound from an inactive
-one beside it: measured, the bang-bang minimum time's control at its switch (slack 1.5e-5,
-multiplier 6e-7) must be held, and the cart-pole's cart position at the node after its start
-(slack 1e-5, multiplier 1e-4) must not (held, every derivative was 2 % off). The weak ones
-are decided for the direction of an increasing parameter, as an active-set method would: a
-released one that the derivative would take through its bound within :data:`RANGE` of the
-parameter's value is held, and a held one whose multiplier would change sign within it is
-released, until neither happens. The derivative is then the right-sided one, where the active
-set changes at the parameter's value.
+Which bounds are held. The system is built at the NLP's exact solution
+(:mod:`judo.interesso.sensitivity.polish`), where each bound is on its value with a
+multiplier (held) or off it with none; every finite bound is then decided for the direction
+of an increasing parameter, as an active-set method would: a released one that the derivative
+would take through its bound within :data:`RANGE` of the parameter's value is held, and a
+held one whose multiplier would change sign within it is released, until neither happens.
+The derivative is then the right-sided one, where the active set changes at the parameter's
+value (a bound touched with a zero multiplier). Each of those tests compares numbers of the
+same units (a slack with a motion, a multiplier with its change), so the choice does not
+depend on how the NLP scales its variables and rows.
+
+At the solver's own point (:func:`classify`, what the polish starts from, and what the
+derivative falls back to where the polish fails) a bound within :data:`NEAR` of its value, or
+whose multiplier is larger than its slack, is *strongly* active when its multiplier is at
+least :data:`STRONG` times the largest, and *weak* otherwise, in the NLP's units. An interior
+point solve ends a bound whose multiplier vanishes at the optimum with slack and multiplier
+both of the order of the root of its barrier parameter, so those thresholds do not tell a
+weakly active bound from an inactive one beside it, nor the same one at another scaling:
+measured, the bang-bang minimum time's controls beside its switch (slacks 2e-6 to 6e-6,
+multipliers 4e-4 to 8e-4) must be held, and the cart-pole's cart position at the node after
+its start (slack 1e-5, multiplier 1e-4) must not (held, every derivative was 2 % off); and
+the bang-bang's final time moved 1.5 % with its position unscaled, because releasing the
+controls beside the switch left the KKT matrix singular and the direction that decided them
+arbitrary. The exact solution decides both.
 
 With dependent active constraints (the minimum time's control at a bound at every node, whose
 two end conditions then fix the one free time twice, consistently) the matrix is singular

@@ -6,8 +6,9 @@ parameter ``mu``, not at the NLP's: every bound it does not hold keeps a multipl
 curvature they meet. Where the objective hardly cares about a variable, that is a large
 error, and the derivative taken there inherits it: measured on the shuttle (IPOPT's ``tol``
 1e-8, ``mu`` about 5e-10, no bound active), the bank angle at its last interval was 4.7e-5
-rad off the NLP's solution, and its derivative by the initial altitude 3.5 % off (0.06 % at
-``tol`` 1e-12), while the other states' were within 2e-5.
+rad off the NLP's solution, and its derivative by the initial altitude there 3.5 % off
+(the azimuth's 5.8e-4, the others' within 6e-5 of their largest); at ``tol`` 1e-12 (``mu``
+6e-14) still 5e-6 off.
 
 So the derivative is taken at the exact solution nearest the solver's point: Newton's method
 on the first-order conditions with an active set held (the held bounds on their bound, the
@@ -18,7 +19,9 @@ until neither happens. The active set found so is that of the NLP's solution its
 same whatever the variables' and rows' scales (each test compares quantities of the same
 units), so the weakly active bounds are no longer told apart by thresholds on the solver's
 multipliers. Newton's steps reuse the factorisation of the KKT matrix of their active set
-(a new one only when a step does not halve the residual), which the derivative needs anyway.
+(the chord method; a new one only when such a step does not halve the residual), and the last
+one serves the derivative's solve too (:attr:`judo.interesso.sensitivity.kkt.KKT.nearby`),
+so a polished sensitivity costs one factorisation, as one at the solver's point did.
 
 >>> import casadi
 >>> import numpy as np
@@ -45,7 +48,7 @@ import casadi
 import numpy as np
 import scipy.sparse
 
-from judo.interesso.sensitivity.kkt import Point, Sides, factorised, refined
+from judo.interesso.sensitivity.kkt import Point, Sides, factorised
 from judo.interface.errors import UnsupportedError
 
 __all__ = ["Derivatives", "Polished", "polish"]
@@ -175,7 +178,7 @@ def _newton(point: Point, derivatives: Derivatives, active: _ActiveSet) -> tuple
             )
             made += 1
         last = norm
-        step = refined(*factors, -residual)
+        step = factors[1].solve(-residual)  # a Newton step needs no refinement to rounding
         z, lam_g = z.copy(), lam_g.copy()
         z[free] += step[: int(free.sum())]
         lam_g[active.rows] += step[int(free.sum()) :]
