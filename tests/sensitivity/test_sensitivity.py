@@ -231,7 +231,11 @@ def _touching(p: float):  # noqa: ANN202
     return dop, x, u, target
 
 
-@pytest.mark.parametrize("p, slope", [(-1.0, 1.0), (-0.01, 1.0), (0.01, 0.0), (1.0, 0.0)])
+# Within 1e-3 of the change, IPOPT's point is about as far from its bound as from the change
+# (4e-4, the root of its barrier parameter): at 1e-3 the slope at its point was -0.25.
+@pytest.mark.parametrize(
+    "p, slope", [(-1.0, 1.0), (-0.01, 1.0), (-1e-3, 1.0), (1e-3, 0.0), (0.01, 0.0), (1.0, 0.0)]
+)
 def test_a_control_bound_held_or_not_by_the_parameter(p: float, slope: float) -> None:
     dop, x, u, target = _touching(p)
     times = np.linspace(0, 1, 5)
@@ -239,14 +243,14 @@ def test_a_control_bound_held_or_not_by_the_parameter(p: float, slope: float) ->
     assert dop.sensitivity(x, target)(times) == pytest.approx(slope * times, abs=1e-6)
 
 
-def test_where_the_active_set_changes_the_derivative_is_one_sided() -> None:
-    # At p = 0 the bound is active with a zero multiplier; IPOPT's point sits 4e-4 inside
-    # it (the root of its barrier parameter), and the derivative is that side's.
+def test_where_the_active_set_changes_the_derivative_is_right_sided() -> None:
+    # At p = 0 the bound is active with a zero multiplier (IPOPT's point sits 4e-4 inside it,
+    # the root of its barrier parameter): for p > 0, u* = 0, so the right-sided slope is 0
+    # (the solver's point gave the left-sided 1).
     dop, x, u, target = _touching(0.0)
     times = np.linspace(0, 1, 5)
-    slope = dop.sensitivity(u, target)(0.5)
-    assert slope == pytest.approx(0.0, abs=1e-6) or slope == pytest.approx(1.0, abs=1e-6)
-    assert dop.sensitivity(x, target)(times) == pytest.approx(slope * times, abs=1e-6)
+    assert dop.sensitivity(u, target)(times) == pytest.approx(np.zeros(5), abs=1e-6)
+    assert dop.sensitivity(x, target)(times) == pytest.approx(np.zeros(5), abs=1e-6)
 
 
 def test_a_switch_on_a_free_mesh_boundary_moves_with_the_parameter() -> None:
