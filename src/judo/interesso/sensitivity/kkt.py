@@ -202,7 +202,8 @@ class KKT:
         )
 
     def offer(self, held_columns: np.ndarray, held_rows: np.ndarray, factor: Any) -> None:
-        """Offer the factorisation of a nearby matrix for an active set (see ``nearby``)."""
+        """Offer the factorisation of a nearby matrix for an active set (see ``nearby``): the
+        polish's (:mod:`judo.interesso.sensitivity.polish`), a Newton step from the solution."""
         self.nearby[_key(held_columns, held_rows)] = factor
 
     def direction(self, column: int) -> np.ndarray:

@@ -110,7 +110,7 @@ class Derivatives:
 class Polished:
     """The NLP's solution found by :func:`polish`: the point, its bounds' classification (the
     held ones on their bound; every other finite bound ``weak``, for the direction's
-    decisions) and the derivatives evaluated there."""
+    decisions) and the derivatives evaluated there (see the module's example)."""
 
     point: Point
     columns: Sides
@@ -133,7 +133,8 @@ class _ActiveSet:
 def polish(point: Point, derivatives: Derivatives, columns: Sides, rows: Sides) -> Polished | None:
     """The exact solution nearest ``point`` (see the module's docstring), starting from the
     bounds ``columns`` and ``rows`` hold or weakly hold; None if Newton's method does not
-    converge or the active set does not settle (the caller keeps the solver's point)."""
+    converge or the active set does not settle (the caller keeps the solver's point); see
+    the module's example."""
     active = _ActiveSet(
         columns.held | columns.weak, columns.upper.copy(), rows.held | rows.weak, rows.upper.copy()
     )
