@@ -203,9 +203,9 @@ def _corrected(solved: Point, active: _ActiveSet) -> bool:
         (solved.z, solved.lbz, solved.ubz, solved.lam_z, active.columns, active.column_upper),
         (solved.g, solved.lbg, solved.ubg, solved.lam_g, active.rows, active.row_upper),
     ):
-        margin = ROUNDING * np.maximum(1.0, np.maximum(np.abs(lower), np.abs(upper)))
         with np.errstate(invalid="ignore"):
-            above, below = values > upper + margin, values < lower - margin
+            above = values > upper + ROUNDING * np.maximum(1.0, np.abs(upper))
+            below = values < lower - ROUNDING * np.maximum(1.0, np.abs(lower))
         signed = np.where(on_upper, multipliers, -multipliers)
         wrong = held & (lower != upper) & (signed < -ROUNDING * largest)
         leaves = ~held & (above | below)
