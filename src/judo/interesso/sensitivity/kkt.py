@@ -12,19 +12,30 @@ where ``B`` are the columns held at a bound (``dz_B`` is 1 in the parameter's co
 elsewhere), ``F`` the others, ``A`` the rows held at a bound, ``H`` the Hessian of the
 Lagrangian and ``J`` the constraints' Jacobian at the solution.
 
-Which bounds are held: fixed ones always; a bound within :data:`NEAR` of its value, or whose
-multiplier is larger than its slack, is *strongly* active when its multiplier is at least
-:data:`STRONG` times the largest, and *weak* otherwise. An interior point solve ends a bound
-whose multiplier vanishes at the optimum with slack and multiplier both of the order of the
-root of its barrier parameter, so no threshold tells a weakly active bound from an inactive
-one beside it: measured, the bang-bang minimum time's control at its switch (slack 1.5e-5,
-multiplier 6e-7) must be held, and the cart-pole's cart position at the node after its start
-(slack 1e-5, multiplier 1e-4) must not (held, every derivative was 2 % off). The weak ones
-are decided for the direction of an increasing parameter, as an active-set method would: a
-released one that the derivative would take through its bound within :data:`RANGE` of the
-parameter's value is held, and a held one whose multiplier would change sign within it is
-released, until neither happens. The derivative is then the right-sided one, where the active
-set changes at the parameter's value.
+Which bounds are held. The system is built at the NLP's exact solution
+(:mod:`judo.interesso.sensitivity.polish`), where each bound is on its value with a
+multiplier (held) or off it with none; every finite bound is then decided for the direction
+of an increasing parameter, as an active-set method would: a released one that the derivative
+would take through its bound within :data:`RANGE` of the parameter's value is held, and a
+held one whose multiplier would change sign within it is released, until neither happens.
+The derivative is then the right-sided one, where the active set changes at the parameter's
+value (a bound touched with a zero multiplier). Each of those tests compares numbers of the
+same units (a slack with a motion, a multiplier with its change), so the choice does not
+depend on how the NLP scales its variables and rows.
+
+At the solver's own point (:func:`classify`, what the polish starts from, and what the
+derivative falls back to where the polish fails) a bound within :data:`NEAR` of its value, or
+whose multiplier is larger than its slack, is *strongly* active when its multiplier is at
+least :data:`STRONG` times the largest, and *weak* otherwise, in the NLP's units. An interior
+point solve ends a bound whose multiplier vanishes at the optimum with slack and multiplier
+both of the order of the root of its barrier parameter, so those thresholds do not tell a
+weakly active bound from an inactive one beside it, nor the same one at another scaling:
+measured, the bang-bang minimum time's controls beside its switch (slacks 2e-6 to 6e-6,
+multipliers 4e-4 to 8e-4) must be held, and the cart-pole's cart position at the node after
+its start (slack 1e-5, multiplier 1e-4) must not (held, every derivative was 2 % off); and
+the bang-bang's final time moved 1.5 % with its position unscaled, because releasing the
+controls beside the switch left the KKT matrix singular and the direction that decided them
+arbitrary. The exact solution decides both.
 
 With dependent active constraints (the minimum time's control at a bound at every node, whose
 two end conditions then fix the one free time twice, consistently) the matrix is singular
@@ -56,7 +67,7 @@ import scipy.sparse.linalg
 
 from judo.interface.errors import UnsupportedError
 
-__all__ = ["KKT", "Point", "Sides", "classify"]
+__all__ = ["KKT", "Point", "Sides", "classified", "classify", "factorised", "kkt_matrix", "refined"]
 
 NEAR = 1e-4  # a bound this close to its value (relative to max(1, |bound|)) may be active
 STRONG = 1e-3  # of the largest multiplier: a bound with a multiplier this large is held
@@ -144,6 +155,25 @@ def classify(
     return Sides(fixed | strong, signal & ~strong & ~fixed, on_upper, slack)
 
 
+def classified(point: Point) -> tuple[Sides, Sides]:
+    """The bounds of ``point``'s columns and rows classified (see :func:`classify`), against
+    the largest of its multipliers.
+
+    >>> import numpy as np
+    >>> from judo.interesso.sensitivity.kkt import Point, classified
+    >>> point = Point(np.array([1.0]), np.zeros(0), np.array([2.0]), np.zeros(1), np.ones(1),
+    ...               np.zeros(0), np.zeros(0), np.zeros(0))
+    >>> classified(point)[0].held.tolist()  # on its upper bound, with a multiplier
+    [True]
+    """
+    multipliers = np.abs(np.concatenate([point.lam_g, point.lam_z]))
+    scale = float(multipliers.max()) if multipliers.size else 0.0
+    return (
+        classify(point.z, point.lbz, point.ubz, point.lam_z, scale),
+        classify(point.g, point.lbg, point.ubg, point.lam_g, scale),
+    )
+
+
 @dataclass
 class KKT:
     """The KKT system of a solution: its derivatives and its bounds classified; factorised
@@ -154,20 +184,27 @@ class KKT:
     point: Point
     columns: Sides
     rows: Sides
+    # A factorisation of a nearby matrix for an active set (the polish's, a Newton step
+    # away): tried first, with iterative refinement on this system's own matrix.
+    nearby: dict[bytes, Any] = field(default_factory=dict, repr=False)
     _factors: dict[bytes, tuple[Any, Any]] = field(default_factory=dict, repr=False)
 
     @classmethod
     def at(cls, point: Point, hessian: Any, jacobian: Any) -> KKT:
         """The KKT system at ``point``, given its Lagrangian's Hessian and the Jacobian."""
-        multipliers = np.abs(np.concatenate([point.lam_g, point.lam_z]))
-        scale = float(multipliers.max()) if multipliers.size else 0.0
+        columns, rows = classified(point)
         return cls(
             scipy.sparse.csc_matrix(hessian),
             scipy.sparse.csc_matrix(jacobian),
             point,
-            classify(point.z, point.lbz, point.ubz, point.lam_z, scale),
-            classify(point.g, point.lbg, point.ubg, point.lam_g, scale),
+            columns,
+            rows,
         )
+
+    def offer(self, held_columns: np.ndarray, held_rows: np.ndarray, factor: Any) -> None:
+        """Offer the factorisation of a nearby matrix for an active set (see ``nearby``): the
+        polish's (:mod:`judo.interesso.sensitivity.polish`), a Newton step from the solution."""
+        self.nearby[_key(held_columns, held_rows)] = factor
 
     def direction(self, column: int) -> np.ndarray:
         """``dz*/dp`` for the parameter in ``column``, the weak bounds decided for an
@@ -199,7 +236,6 @@ class KKT:
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(dz, dlam_g, dlam_z)`` with the given bounds held (the others' multipliers'
         derivatives are zero)."""
-        matrix, factor = self._factor(held_columns, held_rows)
         held = np.zeros(held_columns.size)
         held[column] = 1.0
         free = ~held_columns
@@ -209,7 +245,13 @@ class KKT:
                 self.jacobian[held_rows][:, held_columns] @ held[held_columns],
             ]
         )
-        solved = _refined(matrix, factor, rhs)
+        try:
+            solved = refined(*self._factor(held_columns, held_rows), rhs)
+        except UnsupportedError:
+            if self.nearby.pop(_key(held_columns, held_rows), None) is None:
+                raise
+            self._factors = {}  # the nearby factorisation did not serve: make this one's
+            solved = refined(*self._factor(held_columns, held_rows), rhs)
         dz = held
         dz[free] = solved[: int(free.sum())]
         dlam_g = np.zeros(held_rows.size)
@@ -221,24 +263,67 @@ class KKT:
         return dz, dlam_g, dlam_z
 
     def _factor(self, held_columns: np.ndarray, held_rows: np.ndarray) -> tuple[Any, Any]:
-        """The matrix ``[H_FF J_AF^T; J_AF 0]`` of an active set and its regularised
-        factorisation (SuperLU), made once per active set."""
+        """The matrix of an active set and its factorisation (see :func:`factorised`), made
+        once per active set."""
         key = _key(held_columns, held_rows)
         if key not in self._factors:
-            free = ~held_columns
-            h = self.hessian[free][:, free]
-            j = self.jacobian[held_rows][:, free]
-            zeros = scipy.sparse.csc_matrix((j.shape[0], j.shape[0]))
-            matrix = scipy.sparse.bmat([[h, j.T], [j, zeros]], format="csc")
-            shift = scipy.sparse.diags(np.r_[np.zeros(h.shape[0]), np.full(j.shape[0], DELTA)])
-            try:
-                factor = scipy.sparse.linalg.splu(
-                    (matrix - shift).tocsc(), diag_pivot_thresh=PIVOTING
-                )
-            except RuntimeError as error:  # "Factor is exactly singular"
-                raise UnsupportedError(_SINGULAR) from error
-            self._factors = {key: (matrix, factor)}  # the last active set's only
+            if key in self.nearby:
+                matrix = kkt_matrix(self.hessian, self.jacobian, held_columns, held_rows)
+                factors = (matrix, self.nearby[key])
+            else:
+                factors = factorised(self.hessian, self.jacobian, held_columns, held_rows)
+            self._factors = {key: factors}  # the last active set's only
         return self._factors[key]
+
+
+def factorised(
+    hessian: scipy.sparse.csc_matrix,
+    jacobian: scipy.sparse.csc_matrix,
+    held_columns: np.ndarray,
+    held_rows: np.ndarray,
+) -> tuple[Any, Any]:
+    """The matrix ``[H_FF J_AF^T; J_AF 0]`` of an active set and the SuperLU factorisation of
+    its regularised form (``-DELTA`` on the multipliers' diagonal), for :func:`refined`.
+
+    >>> import numpy as np, scipy.sparse
+    >>> from judo.interesso.sensitivity.kkt import factorised, refined
+    >>> hessian = scipy.sparse.csc_matrix(np.diag([2.0, 2.0]))  # min z0^2 + z1^2, z0 + z1 = 1
+    >>> jacobian = scipy.sparse.csc_matrix(np.ones((1, 2)))
+    >>> matrix, factor = factorised(hessian, jacobian, np.zeros(2, bool), np.ones(1, bool))
+    >>> np.round(refined(matrix, factor, np.array([0.0, 0.0, 1.0])), 12).tolist()
+    [0.5, 0.5, -1.0]
+    """
+    matrix = kkt_matrix(hessian, jacobian, held_columns, held_rows)
+    count = int(held_rows.sum())
+    shift = scipy.sparse.diags(np.r_[np.zeros(matrix.shape[0] - count), np.full(count, DELTA)])
+    try:
+        factor = scipy.sparse.linalg.splu((matrix - shift).tocsc(), diag_pivot_thresh=PIVOTING)
+    except RuntimeError as error:  # "Factor is exactly singular"
+        raise UnsupportedError(_SINGULAR) from error
+    return matrix, factor
+
+
+def kkt_matrix(
+    hessian: scipy.sparse.csc_matrix,
+    jacobian: scipy.sparse.csc_matrix,
+    held_columns: np.ndarray,
+    held_rows: np.ndarray,
+) -> scipy.sparse.csc_matrix:
+    """The matrix ``[H_FF J_AF^T; J_AF 0]`` of an active set (``F`` the columns not held,
+    ``A`` the rows held).
+
+    >>> import numpy as np, scipy.sparse
+    >>> from judo.interesso.sensitivity.kkt import kkt_matrix
+    >>> eye = scipy.sparse.csc_matrix(np.eye(2))
+    >>> kkt_matrix(eye, eye, np.array([False, True]), np.array([True, False])).toarray()
+    array([[1., 1.],
+           [1., 0.]])
+    """
+    free = ~held_columns
+    h = hessian[free][:, free]
+    j = jacobian[held_rows][:, free]
+    zeros = scipy.sparse.csc_matrix((j.shape[0], j.shape[0]))
+    return scipy.sparse.bmat([[h, j.T], [j, zeros]], format="csc")
 
 
 def _key(held_columns: np.ndarray, held_rows: np.ndarray) -> bytes:
@@ -262,7 +347,7 @@ def _changes(
     return crosses, flips
 
 
-def _refined(matrix: Any, factor: Any, rhs: np.ndarray) -> np.ndarray:
+def refined(matrix: Any, factor: Any, rhs: np.ndarray) -> np.ndarray:
     """A solution of ``matrix x = rhs`` from a factorisation of a regularised matrix, by
     iterative refinement to rounding (raises if its residual is over :data:`RESIDUAL`)."""
     solution = factor.solve(rhs)
