@@ -205,17 +205,21 @@ ISOLATED = 100.0
 
 def _isolated(errors: np.ndarray, k: int) -> bool:
     """Whether interval ``k``, inside the phase, has a finite error ``ISOLATED`` times each
-    neighbour's.
+    neighbour's, and the neighbours' errors are known (nonzero: the switch refinement masks
+    the error of an interval holding a switch as 0, and the interval beside it is then not
+    isolated but next to the switch; taken as isolated there, min_fuel_double_integrator on
+    Lobatto(4) x 50 was split into pieces beside its switches and ended OTHER_LIMIT).
 
     >>> import numpy as np
     >>> from judo.interesso.refinement.ph import _isolated
     >>> errors = np.array([1e-9, 2e-5, 1e-7, 1e-6])
-    >>> [_isolated(errors, k) for k in range(4)]
-    [False, True, False, False]
+    >>> [_isolated(errors, k) for k in range(4)], _isolated(np.array([0.0, 2e-5, 1e-9]), 1)
+    ([False, True, False, False], False)
     """
     if not 0 < k < len(errors) - 1 or not math.isfinite(float(errors[k])):
         return False
-    return all(float(errors[k]) >= ISOLATED * float(errors[j]) for j in (k - 1, k + 1))
+    neighbours = [float(errors[j]) for j in (k - 1, k + 1)]
+    return all(e > 0 and float(errors[k]) >= ISOLATED * e for e in neighbours)
 
 
 def _isolated_pieces(error: float, tolerance: float) -> int:
