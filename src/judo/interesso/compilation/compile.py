@@ -19,8 +19,9 @@ import dataclasses
 import re
 import threading
 from collections import OrderedDict
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, TypeVar
 
 import casadi
 
@@ -162,17 +163,12 @@ def compile_phase(problem: Problem, phase: int, integrals: list[Integral]) -> Ph
         len(own),
         tuple(id(source) for source in sources),
     )
-    with _PHASES_LOCK:
-        kept = _PHASES.get(key)
-        if kept is not None:
-            _PHASES.move_to_end(key)
-    if kept is None:
+
+    def make() -> tuple[tuple[Any, ...], casadi.Function, casadi.Function]:
         function = _phase_function(problem, phase, sources, len(states), own)
-        kept = (sources, function, _packed(function))
-        with _PHASES_LOCK:
-            _PHASES[key] = kept
-            while len(_PHASES) > _PHASES_KEPT:
-                _PHASES.popitem(last=False)
+        return sources, function, _packed(function)
+
+    kept = _kept(_PHASES, key, make)
     return PhaseFunctions(kept[1], path, own, kept[2])
 
 
@@ -254,6 +250,27 @@ _PHASES_KEPT = 16
 # identities of the expressions (kept alive with the entry).
 _BOUNDARIES: OrderedDict[tuple[Any, ...], tuple[tuple[Any, ...], casadi.Function]] = OrderedDict()
 _PHASES_LOCK = threading.Lock()  # solves may run in threads (judo.batch)
+
+
+_Kept = TypeVar("_Kept")
+
+
+def _kept(
+    cache: OrderedDict[tuple[Any, ...], _Kept], key: tuple[Any, ...], make: Callable[[], _Kept]
+) -> _Kept:
+    """``cache[key]``, made by ``make()`` if absent; the ``_PHASES_KEPT`` most recently used
+    entries are kept (``_PHASES`` and ``_BOUNDARIES``)."""
+    with _PHASES_LOCK:
+        kept = cache.get(key)
+        if kept is not None:
+            cache.move_to_end(key)
+            return kept
+    kept = make()  # outside the lock: building a CasADi function takes a while
+    with _PHASES_LOCK:
+        cache[key] = kept
+        while len(cache) > _PHASES_KEPT:
+            cache.popitem(last=False)
+    return kept
 
 
 def function_name(prefix: str, name: str, index: int) -> str:
@@ -389,16 +406,11 @@ def compile_boundary(problem: Problem, integrals: list[Integral]) -> BoundaryFun
         tuple(sorted(fractions.items())),
         tuple(id(source) for source in sources),
     )
-    with _PHASES_LOCK:
-        kept = _BOUNDARIES.get(key)
-        if kept is not None:
-            _BOUNDARIES.move_to_end(key)
-    if kept is None:
-        kept = (sources, _boundary_function(problem, integrals, fractions, positions))
-        with _PHASES_LOCK:
-            _BOUNDARIES[key] = kept
-            while len(_BOUNDARIES) > _PHASES_KEPT:
-                _BOUNDARIES.popitem(last=False)
+    kept = _kept(
+        _BOUNDARIES,
+        key,
+        lambda: (sources, _boundary_function(problem, integrals, fractions, positions)),
+    )
     return BoundaryFunctions(kept[1], positions, list(integrals), _points_of(fractions))
 
 
