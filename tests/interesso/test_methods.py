@@ -1,11 +1,13 @@
 """Tests of the transcription methods behind one base: collocation and integrated residuals."""
 
 import math
+from types import SimpleNamespace
 
 import pytest
 
 from judo import InvalidOption, TerminationStatus
 from judo.interesso import Collocation, IntegratedResiduals, Optimizer
+from judo.interesso.methods.scheme import OneSolve
 from tests.interesso.test_optimizer import lqr
 
 
@@ -126,3 +128,22 @@ def test_integrated_residuals_keep_control_bounds_where_they_evaluate_the_dynami
     rule = Grid(mesh).gauss_rule(method.points)
     samples = dop.dyn_value(u)(phase_final(t) * rule.tau)
     assert np.all(np.abs(samples) <= 1 + 1e-7), np.abs(samples).max()
+
+
+@pytest.mark.parametrize(
+    "status, solves",
+    [
+        (TerminationStatus.SLOW_PROGRESS, 2),  # solved again with the default barrier
+        (TerminationStatus.TIME_LIMIT, 1),  # the time it was given is spent: not again
+        (TerminationStatus.INTERRUPTED, 1),
+    ],
+)
+def test_a_failed_warm_solve_is_solved_again_unless_its_time_ran_out(status, solves) -> None:
+    calls = []
+
+    def solve(problem, method, warm=False):
+        calls.append(warm)
+        return SimpleNamespace(status=status if warm else TerminationStatus.LOCALLY_SOLVED)
+
+    OneSolve().solve_on_mesh(None, None, solve, warm=True)
+    assert len(calls) == solves, calls

@@ -89,6 +89,10 @@ def test_options_put_judos_settings_under_the_users() -> None:
     assert ipopt.options({}) == {}
     assert ipopt.options({}, adaptive=True) == {"mu_strategy": "adaptive"}
     assert ipopt.options({}, warm=True) == {"mu_init": 1e-6}
+    # at a nearby mesh's solution, MUMPS without its matching; the user's own choice wins
+    assert ipopt.near_linear_options({}) == {"mumps_permuting_scaling": 0}
+    assert ipopt.near_linear_options({"linear_solver": "ma27"}) == {}
+    assert ipopt.near_linear_options({"mumps_permuting_scaling": 7}) == {}
     assert ipopt.options({"tol": 1e-5}, 1e-8) == {"tol": 1e-5}
     assert ipopt.options({}, verbose=True)["print_level"] == 5
     plugin = CasadiPlugin("sqpmethod")

@@ -102,7 +102,9 @@ class OneSolve(Scheme):
     ) -> Any:
         solved = solve(problem, method, warm=warm)
         status = solved.status
-        if not warm or status.is_success or status is TerminationStatus.INTERRUPTED:
+        # Not after the wall-time limit either: the time it allowed is spent (a check's budget).
+        spent = (TerminationStatus.INTERRUPTED, TerminationStatus.TIME_LIMIT)
+        if not warm or status.is_success or status in spent:
             return solved
         LOG.info("the warm-started solve ended %s; solving again with the default barrier", status)
         return solve(problem, method)

@@ -141,6 +141,17 @@ class NLPSolver(ABC):
         """
         return {}
 
+    def near_linear_options(self, user: Mapping[str, Any]) -> dict[str, Any]:
+        """The linear solver's options for a warm solve whose start is a solution of the same
+        NLP on a nearby mesh (a refinement's, the certificate's check; with or without its
+        multipliers), leaving out what the ``user`` sets; none by default.
+
+        >>> from judo.interesso.solvers import solver
+        >>> solver("sqpmethod").near_linear_options({})
+        {}
+        """
+        return {}
+
     def dual_options(self, user: Mapping[str, Any]) -> dict[str, Any]:
         """Options for a solve that starts from given multipliers (``NLP.lam_z0`` and
         ``lam_g0``, a dual warm start), leaving out what the ``user`` sets; none by default.
