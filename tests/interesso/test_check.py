@@ -9,6 +9,7 @@ cubic's.
 from __future__ import annotations
 
 import math
+from types import SimpleNamespace
 
 import pytest
 
@@ -224,7 +225,7 @@ def test_a_check_out_of_its_budget_is_made_on_the_other_point_family(monkeypatch
     import judo.interesso.refinement.check as check
 
     budgets = iter([{"max_wall_time": 1e-9}])
-    monkeypatch.setattr(check, "_budget", lambda loop, solved: next(budgets, {}))
+    monkeypatch.setattr(check, "_budget", lambda loop, solved, state: next(budgets, {}))
     dop = problem("brachistochrone").build(Optimizer())
     dop.optimize()
     notes = dop.summary().notes
@@ -232,3 +233,18 @@ def test_a_check_out_of_its_budget_is_made_on_the_other_point_family(monkeypatch
     assert any("TIME_LIMIT; on Gauss points on the solve's meshes instead" in n for n in notes)
     assert any("the solve stands" in note for note in notes), notes
     assert math.isclose(dop.objective_value(), problem("brachistochrone").optimum, rel_tol=1e-6)
+
+
+def test_a_start_near_a_solution_runs_mumps_without_its_matching_for_plain_solves() -> None:
+    from judo.interesso import Collocation, IntegratedResiduals
+    from judo.interesso.refinement.context import Loop
+    from judo.interesso.solvers.ipopt import Ipopt
+
+    def near(method, options=None):
+        settings = SimpleNamespace(nlp_solver=Ipopt(), options=options or {})
+        loop = SimpleNamespace(solver=SimpleNamespace(settings=settings))
+        return Loop.near_options(loop, SimpleNamespace(method=method))
+
+    assert near(Collocation()) == {"mumps_permuting_scaling": 0}
+    assert near(IntegratedResiduals("alternating")) == {}  # its residual step is another NLP
+    assert near(Collocation(), {"mumps_permuting_scaling": 7}) == {}  # the user's choice

@@ -27,6 +27,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
@@ -49,18 +50,20 @@ __all__ = ["Check", "Hamiltonian", "halved"]
 OUT_OF_BUDGET = (TerminationStatus.TIME_LIMIT, TerminationStatus.ITERATION_LIMIT)
 
 
-def _budget(loop: Loop, solved: MeshSolve) -> dict[str, float]:
+def _budget(loop: Loop, solved: MeshSolve, state: LoopState) -> dict[str, Any]:
     """IPOPT's wall-time limit for a check: ten times what the solve it checks cost, and 10 s
-    more (or the user's limit, if smaller). A check's first iteration on goddard_three_phase at
-    RadauIIA(3) x 50 took 45 s against 0.2 s for the whole solve it checked; IPOPT stops at
-    the first iteration past the limit. Other NLP solvers get no limit."""
+    more (or the user's limit, if smaller), with the options of a start near the solution
+    (``Loop.near_options``: MUMPS without its matching). A check's first iteration on
+    goddard_three_phase at RadauIIA(3) x 50 took 45 s against 0.2 s for the whole solve it
+    checked; IPOPT stops at the first iteration past the limit. Other NLP solvers get no
+    limit."""
     if not isinstance(loop.solver.settings.nlp_solver, Ipopt):
         return {}
     budget = 10.0 * (solved.cost.build + solved.cost.solve) + 10.0
     user = loop.solver.settings.options.get("max_wall_time")
     if isinstance(user, (int, float)):
         budget = min(budget, float(user))
-    return {"max_wall_time": budget}
+    return {**loop.near_options(state), "max_wall_time": budget}  # it starts at a met solution
 
 
 def halved(mesh: Mesh) -> Mesh:
@@ -110,7 +113,7 @@ class Check:
         )
         intervals = sum(mesh.intervals for mesh in checked.meshes)
         progress.step(f"refinement {state.iteration} check: {intervals} intervals")
-        budget = _budget(loop, solved)
+        budget = _budget(loop, solved, state)
         again, cost = _check_solve(checked, loop, budget, solved)
         kinks = any(mesh.kink_pins for mesh in checked.meshes)
         fixed = "fixed but at kinks" if kinks else "fixed"
@@ -163,7 +166,7 @@ class Check:
 
 
 def _check_solve(
-    checked: LoopState, loop: Loop, budget: dict[str, float], duals: MeshSolve | None = None
+    checked: LoopState, loop: Loop, budget: dict[str, Any], duals: MeshSolve | None = None
 ) -> tuple[MeshSolve, Cost]:
     """The check's solve on the halved meshes, from the solution and the multipliers of the
     solve ``duals``, carried (with the NLP solver's ``near_options`` and ``dual_options``);
@@ -193,7 +196,7 @@ def _objective_change(again: MeshSolve, objective: float | None) -> float:
 
 
 def _on_other_family(
-    solved: MeshSolve, state: LoopState, loop: Loop, budget: dict[str, float]
+    solved: MeshSolve, state: LoopState, loop: Loop, budget: dict[str, Any]
 ) -> tuple[type[Points], MeshSolve, Cost]:
     """The check made on the other point family, on the solve's own meshes without their
     pins: the family, its solve and what it cost."""

@@ -14,6 +14,7 @@ from typing import Any
 
 from judo.interesso.mesh import Mesh
 from judo.interesso.methods.base import Method
+from judo.interesso.methods.scheme import OneSolve
 from judo.interesso.points import Points
 from judo.interesso.refinement.ph import Refinement
 from judo.interesso.refinement.state import LoopState
@@ -77,6 +78,18 @@ class Loop:
             state.start if start is None else start, on, state.warm if warm is None else warm
         )
         return solved, on.cost
+
+    def near_options(self, state: LoopState) -> dict[str, Any]:
+        """The NLP solver's options for a solve of ``state`` that starts near a solution of
+        the same NLP on other meshes (its ``near_linear_options``): for a method of one plain
+        solve a mesh, not for the residual methods, whose steps' NLPs are not the one solved
+        at their start (with them, the alternating method's residual step converged to a final
+        time 25 tolerances off, where without them it ended short and its collocation step's
+        exact solve stood: tests/interesso/test_costates.py)."""
+        if not isinstance(state.method.scheme, OneSolve):
+            return {}
+        settings = self.solver.settings
+        return settings.nlp_solver.near_linear_options(settings.options)
 
     def step(self, state: LoopState) -> None:
         """Show the refinement iteration about to be solved on the progress line."""

@@ -11,6 +11,7 @@ import dataclasses
 import logging
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -64,7 +65,10 @@ def refine(
         loop.step(state)
         # A warm start carries the multipliers of the solve it starts from, too.
         duals = _start_of(state, entries, loop)
-        solved, spent = loop.solve(state, reuse=reuse if iteration == 0 else None, duals=duals)
+        near = _near_options(state, entries, loop)
+        solved, spent = loop.solve(
+            state, reuse=reuse if iteration == 0 else None, duals=duals, options=near
+        )
         cost += spent
         for policy in settle:
             decision = policy.after(solved, state, loop, entries)
@@ -125,6 +129,21 @@ def _start_of(state: LoopState, entries: Sequence[Entry], loop: Loop) -> MeshSol
         variable.start is trajectories.get(variable.index) for variable in dynamic
     )
     return solved if same and solved.lam_g is not None else None
+
+
+def _near_options(state: LoopState, entries: Sequence[Entry], loop: Loop) -> dict[str, Any]:
+    """The NLP solver's options for a warm start at a solution near the new mesh's
+    (``Loop.near_options``): where the solve it starts from was within ``FAR`` tolerances. A
+    far one keeps the solver's own (alp_rider's refinements from meshes at errors 1.3 and
+    1.1 took 163 and 1051 iterations with them, 82 and 609 without)."""
+    if not state.warm or not entries:
+        return {}
+    accuracy = entries[-1].solved.solution.accuracy
+    if accuracy is None or accuracy.tolerance is None:
+        return {}
+    if not accuracy.max_error <= FAR * accuracy.tolerance:
+        return {}
+    return loop.near_options(state)
 
 
 # A change of the objective since the mesh before by more than this many tolerances counts

@@ -142,9 +142,10 @@ class NLPSolver(ABC):
         return {}
 
     def near_linear_options(self, user: Mapping[str, Any]) -> dict[str, Any]:
-        """The linear solver's options for a warm solve whose start is a solution of the same
-        NLP on a nearby mesh (a refinement's, the certificate's check; with or without its
-        multipliers), leaving out what the ``user`` sets; none by default.
+        """The linear solver's options for a warm solve that starts near a solution of the same
+        NLP on another mesh (the certificate's check, a refinement from a solve near its
+        tolerance; with or without its multipliers), leaving out what the ``user`` sets; none
+        by default.
 
         >>> from judo.interesso.solvers import solver
         >>> solver("sqpmethod").near_linear_options({})

@@ -1,7 +1,7 @@
 """IPOPT through CasADi: the default backend, its options and its table of statuses.
 
 IPOPT takes judo's NLP tolerance as its ``tol``, starts a warm solve with a small barrier
-(``mu_init``), at a solution on a nearby mesh without MUMPS' matching
+(``mu_init``), near a solution on another mesh without MUMPS' matching
 (:data:`MUMPS_WARM_PERMUTING_SCALING`), has an adaptive barrier update (``mu_strategy``) for
 the rescue, and stops an iterate 1e10 times its scale as diverging when the variables are
 scaled (``diverging_iterates_tol``), and orders MUMPS' pivots by QAMD (``mumps_pivot_order``
@@ -103,20 +103,20 @@ MUMPS_QAMD = 6
 # it took IPOPT from 359 to 1393 iterations.
 MUMPS_ROW_COLUMN_SCALING = 8
 # MUMPS' permutation and scaling of the KKT matrix before its analysis (ICNTL(6)) in a solve
-# that starts at a solution of the same NLP on a nearby mesh (a refinement's, the certificate's
-# check): 0, none, instead of IPOPT's default 7 (MUMPS' automatic choice, a maximum weighted
-# matching). Near a solution with a small barrier the matrix's diagonal spans many orders (the
-# barrier terms of active and inactive bounds); the matching then paired pivots so that MUMPS'
-# workspace grew (its INFO(1) -9, reallocations) and each factorisation took seconds: on
-# goddard_three_phase at Gauss(4) x 50 the check's warm solve on 300 intervals took 14 s for 6
-# IPOPT iterations, 0.19 s without the matching (``mumps_scaling`` 8 alone: 0.82 s), and the
-# row went from OTHER_LIMIT after 704 s (every check out of its budget) to met in 12.5 s.
-# Library (python -m judo.problems --fast): 1504 iterations to 1493, no row more. A cold
-# solve keeps the matching: without it the hanging chain took 1131 iterations, not 359; so do
-# the integrated residual methods' residual steps (their NLP is not the one solved at their
-# start): without it the alternating method's residual step on a free-time problem
-# (tests/interesso/test_costates.py) converged to a final time 25 tolerances off, where it
-# had ended short and the collocation step's exact solve stood.
+# that starts near a solution of the same NLP on another mesh (the certificate's check; a
+# refinement from a solve within 100 tolerances, refinement/driver.py): 0, none, instead of
+# IPOPT's default 7 (MUMPS' automatic choice, a maximum weighted matching). Near a solution
+# with a small barrier the matrix's diagonal spans many orders (the barrier terms of active and
+# inactive bounds); the matching then paired pivots so that MUMPS' workspace grew (its INFO(1)
+# -9, reallocations) and each factorisation took seconds: on goddard_three_phase at Gauss(4) x
+# 50 the check's warm solve on 300 intervals took 14 s for 6 IPOPT iterations, 0.19 s without
+# the matching (``mumps_scaling`` 8 alone: 0.82 s), and the row went from OTHER_LIMIT after
+# 704 s (every check out of its budget) to met in 12.5 s. Elsewhere the matching stays: without
+# it the hanging chain's cold solve took 1131 iterations, not 359; alp_rider's refinements
+# from meshes whose errors were 1.3 and 1.1 took 163 and 1051, not 82 and 609; and the
+# alternating integrated residuals' residual step (its NLP is not the one solved at its
+# start) on a free-time problem (tests/interesso/test_costates.py) converged to a final time
+# 25 tolerances off, where it had ended short and the collocation step's exact solve stood.
 MUMPS_WARM_PERMUTING_SCALING = 0
 MANY_STATES = 8
 

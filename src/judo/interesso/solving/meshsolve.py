@@ -231,17 +231,10 @@ class MeshSolver:
         return tolerance.tighter()
 
     def _options(
-        self,
-        tolerance: Tolerance,
-        extra: Mapping[str, Any] | None,
-        warm: bool,
-        dual: bool,
-        plain: bool = True,
+        self, tolerance: Tolerance, extra: Mapping[str, Any] | None, warm: bool, dual: bool
     ) -> dict[str, Any]:
         """A solve's options: the solver's for the tolerance and the user's, ``extra``, a start
-        from carried multipliers' (``dual``: ``near_options``, ``dual_options``), a warm one's
-        and, warm and ``plain`` (no method's step data: the NLP solved at its start, on another
-        mesh), ``near_linear_options``."""
+        from carried multipliers' (``dual``: ``near_options``, ``dual_options``), a warm one's."""
         nlp_solver = self.settings.nlp_solver
         options = {**self.nlp_options(tolerance), **(extra or {})}
         if dual:
@@ -250,8 +243,6 @@ class MeshSolver:
             options = {**options, **near}
         if warm:
             options = {**nlp_solver.options({}, warm=True), **options}
-            if plain:
-                options = {**nlp_solver.near_linear_options(self.settings.options), **options}
         return options
 
     def solve(
@@ -289,7 +280,7 @@ class MeshSolver:
         transcribed = time.perf_counter()
         settings = self.settings
         structure = settings.nlp_solver.problem_options(settings.options, problem)
-        options = {**structure, **self._options(tolerance, extra_options, warm, dual, plain)}
+        options = {**structure, **self._options(tolerance, extra_options, warm, dual)}
         result = solve_nlp(
             nlp, settings.solver, options, settings.expand, settings.verbose, function
         )
