@@ -248,3 +248,15 @@ def test_a_start_near_a_solution_runs_mumps_without_its_matching_for_plain_solve
     assert near(Collocation()) == {"mumps_permuting_scaling": 0}
     assert near(IntegratedResiduals("alternating")) == {}  # its residual step is another NLP
     assert near(Collocation(), {"mumps_permuting_scaling": 7}) == {}  # the user's choice
+
+
+def test_gauss_costates_do_not_measure_h_on_a_phase_held_by_a_path_equality() -> None:
+    # goddard_three_phase's singular arc holds its states on the singular surface by a path
+    # equality. On Gauss(3) x 10 its Gauss costates gave an H that varied by all of its terms
+    # where the solve was right (7.6e-9 off Betts' 18550.872), and the refinement went on to
+    # OTHER_LIMIT; RadauIIA's give a constant H there (within 4e-8 of its terms).
+    from judo.problems import problem
+    from judo.problems._runner import solve_row
+
+    row = solve_row(problem("goddard_three_phase"), "gauss", 3, 10)
+    assert row.verdict == "PASS" and row.status == "LOCALLY_SOLVED", row

@@ -68,6 +68,7 @@ from typing import Any
 import numpy as np
 
 from judo.interesso.assessment.accuracy import PhaseAccuracy, _evaluate, polynomials_at
+from judo.interesso.points import Gauss
 from judo.interesso.solving.meshsolve import MeshSolve
 from judo.interesso.switching.junctions import switches_of
 from judo.interesso.switching.kinks import argument_values, node_trajectory
@@ -75,7 +76,8 @@ from judo.interesso.switching.switch_mesh import NEAR
 from judo.interesso.transcription.mapping import PhaseMap, Transcription
 from judo.interface.calls import Lookup
 from judo.interface.expressions import walk
-from judo.interface.problem import Problem
+from judo.interface.problem import ConstraintKind, Problem
+from judo.interface.sets import EqualTo
 from judo.interface.solution import Solution
 
 __all__ = ["Arcs", "arcs_of", "deviations", "per_interval", "with_hamiltonian"]
@@ -114,7 +116,7 @@ def deviations(problem: Problem, solved: MeshSolve) -> dict[int, np.ndarray]:
     measured = [
         position
         for position, phase_map in enumerate(transcription.phases)
-        if _measured(phase_map, solution.costates)
+        if _measured(phase_map, solution.costates) and not _held(problem, solved, position)
     ]
     times = _switch_times(problem, solution) if measured else {}
     found = {}
@@ -276,6 +278,26 @@ def _measured(phase_map: PhaseMap, costates: dict) -> bool:
         return False
     function = functions.function
     return not any(function.which_depends(function.name_in(2), function.name_out(), 1, False))
+
+
+def _held(problem: Problem, solved: MeshSolve, position: int) -> bool:
+    """Whether the phase at ``position`` was solved on Gauss points with a path equality
+    (its states held on a surface, such as goddard_three_phase's singular arc): there the
+    Gauss costates do not give a constant H where the solve is right. On that arc, its
+    objective 7.3e-9 off, H rippled by 2e-3 of its terms in every interval on 20 intervals of
+    Gauss(4) and 8.5e-4 on 50, falling only as the intervals' width, and on Gauss(3) x 10 by
+    all of its terms, so that the refinement went on without end (OTHER_LIMIT after 207 and
+    905 iterations); RadauIIA's on the same arc stay within 4e-8 of its terms. The check on halved meshes
+    still measures such a solve's objective."""
+    if solved.family is not Gauss:
+        return False
+    index = problem.phases[position].index
+    return any(
+        constraint.kind is ConstraintKind.PATH
+        and constraint.phase == index
+        and isinstance(constraint.set, EqualTo)
+        for constraint in problem.constraints
+    )
 
 
 def _integral_weights(problem: Problem, solved: MeshSolve) -> np.ndarray | None:
