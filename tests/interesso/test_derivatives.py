@@ -90,3 +90,19 @@ def test_a_linear_part_that_is_not_linear_is_refused() -> None:
     nlp.linear = (linear * linear, rest)
     with pytest.raises(ValueError, match="not linear"):
         _derivative_options(nlp)
+
+
+@pytest.mark.parametrize("order", [(0, 1, 2), (1, 0, 2), (1, 2, 0)])
+def test_block_hessian_in_any_order_of_the_blocks_is_the_whole_hessian(order) -> None:  # noqa: ANN001
+    # The globals first (no permutation), between the locals, and last.
+    from judo.interesso.solvers.functions import block_hessian
+
+    d, x, y = casadi.MX.sym("d", 2), casadi.MX.sym("x", 3), casadi.MX.sym("y", 2)
+    kinds = [(d, False), (x, True), (y, True)]
+    blocks = [kinds[k] for k in order]
+    z = casadi.vertcat(*[symbol for symbol, _ in blocks])
+    lagrangian = d[0] * casadi.sumsqr(x) + d[1] * casadi.sin(y[0]) * x[2] + d[0] * d[1] * y[1]
+    ours = casadi.Function("ours", [z], [block_hessian(lagrangian, z, blocks)])
+    whole = casadi.Function("whole", [z], [casadi.hessian(lagrangian, z)[0]])
+    point = np.random.default_rng(2).normal(size=z.numel())
+    assert np.allclose(ours(point).full(), whole(point).full(), rtol=1e-14, atol=1e-14)

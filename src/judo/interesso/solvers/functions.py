@@ -173,6 +173,12 @@ def block_hessian(
     ww = casadi.jacobian(gradient, w, {"symmetric": True})
     wd = casadi.jacobian(gradient, d)
     dd = casadi.hessian(lagrangian, d)[0]
+    kinds = [local for n, local in sizes if n]
+    # The globals before the locals (a phase's times and the statics come first): the
+    # blocks are in z's order already, and CasADi's indexing of the whole Hessian by a
+    # permutation (a tenth of the Hessian's build on a small mesh) is not needed.
+    if kinds == sorted(kinds):
+        return casadi.blockcat([[dd, wd.T], [wd, ww]])
     whole = casadi.blockcat([[ww, wd], [wd.T, dd]])  # in the order (w, d)
     # Each variable's place in (w, d), in z's order.
     starts = np.cumsum([0] + [n for n, _ in sizes])
