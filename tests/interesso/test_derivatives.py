@@ -106,3 +106,32 @@ def test_block_hessian_in_any_order_of_the_blocks_is_the_whole_hessian(order) ->
     whole = casadi.Function("whole", [z], [casadi.hessian(lagrangian, z)[0]])
     point = np.random.default_rng(2).normal(size=z.numel())
     assert np.allclose(ours(point).full(), whole(point).full(), rtol=1e-14, atol=1e-14)
+
+
+@pytest.mark.parametrize("family", [Radau, Lobatto, Gauss])
+def test_the_written_down_linear_jacobian_is_casadis_bitwise(family) -> None:  # noqa: ANN001
+    # transcription.linear writes kron(A, I) for the defects' Zx A^T; CasADi's own Jacobian
+    # of the same rows has the same pattern and the same values, exactly.
+    nlp, _ = transcribe(
+        model(), [Mesh((0.0, 0.3, 0.55, 1.0), (3, 5, 4))], scaling=True, family=family
+    )
+    assert nlp.linear_jacobian is not None and nlp.linear_jacobian[0] is nlp.linear[0]
+    ours = nlp.linear_jacobian[1]
+    theirs = casadi.evalf(casadi.jacobian(nlp.linear[0], nlp.z))
+    assert ours.sparsity() == theirs.sparsity()
+    assert np.array_equal(np.array(ours.nonzeros()), np.array(theirs.nonzeros()))
+
+
+def test_rows_taken_apart_fall_back_to_casadis_linear_jacobian() -> None:
+    # A copy of the NLP with other linear rows (a receding horizon keeps a subset) does not
+    # take the transcription's Jacobian, which belongs to the rows it was written for.
+    import dataclasses
+
+    nlp, _ = transcribe(model(), [Mesh.uniform(3, 4)], scaling=True)
+    rows = list(range(0, nlp.g.numel(), 2))
+    linear = (nlp.linear[0][rows], nlp.linear[1][rows])
+    kept = dataclasses.replace(nlp, g=nlp.g[rows], linear=linear)
+    jacobian = _derivative_options(kept)["jac_g"](nlp.z0, np.zeros(0))[1]
+    theirs = casadi.Function("J", [nlp.z], [casadi.jacobian(nlp.g[rows], nlp.z)])(nlp.z0)
+    assert jacobian.shape == (len(rows), nlp.z.numel())
+    assert np.allclose(jacobian.full(), theirs.full(), rtol=1e-12, atol=1e-12)

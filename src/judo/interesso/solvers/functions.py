@@ -116,14 +116,7 @@ def derivative_options(nlp: NLP) -> dict[str, casadi.Function]:
         return {}
     linear, rest = nlp.linear
     z, p = nlp.z, casadi.MX.sym("p", 0, 1)
-    linear_jacobian = casadi.jacobian(linear, z)
-    if casadi.depends_on(linear_jacobian, z):
-        raise ValueError(
-            "a method's add_constraint(..., linear=...) part is not linear in the NLP's "
-            "variables: pass it in the expression instead"
-        )
-    constant = casadi.Function("linear_jacobian", [z], [linear_jacobian])
-    jacobian = casadi.jacobian(rest, z) + constant(np.zeros(z.numel()))
+    jacobian = casadi.jacobian(rest, z) + _linear_jacobian(nlp)
     lam_f, lam_g = casadi.MX.sym("lam_f"), casadi.MX.sym("lam_g", nlp.g.numel())
     lagrangian = lam_f * casadi.densify(nlp.f) + casadi.dot(lam_g, rest)
     hessian = casadi.triu(block_hessian(lagrangian, z, nlp.blocks))
@@ -139,6 +132,22 @@ def derivative_options(nlp: NLP) -> dict[str, casadi.Function]:
             ["triu_hess_gamma_x_x"],
         ),
     }
+
+
+def _linear_jacobian(nlp: NLP) -> casadi.DM:
+    """The constant Jacobian of ``nlp``'s linear rows: the transcription's, when it wrote it
+    down for these rows (``NLP.linear_jacobian``), else CasADi's, checked to be constant."""
+    assert nlp.linear is not None
+    linear, z = nlp.linear[0], nlp.z
+    if nlp.linear_jacobian is not None and nlp.linear_jacobian[0] is linear:
+        return nlp.linear_jacobian[1]
+    jacobian = casadi.jacobian(linear, z)
+    if casadi.depends_on(jacobian, z):
+        raise ValueError(
+            "a method's add_constraint(..., linear=...) part is not linear in the NLP's "
+            "variables: pass it in the expression instead"
+        )
+    return casadi.Function("linear_jacobian", [z], [jacobian])(np.zeros(z.numel()))
 
 
 def block_hessian(

@@ -10,6 +10,7 @@ import casadi
 import numpy as np
 
 from judo.interesso.methods.discretisation import Discretisation, PhaseLimits
+from judo.interesso.transcription.linear import Factors, product_factors
 from judo.interesso.transcription.mapping import PhaseMap, _Bounds
 from judo.interesso.transcription.rows import ConstraintRows, Label, RowBlock, constraint_label
 from judo.interesso.transcription.starts import evaluate_guess, variable_scale
@@ -48,6 +49,8 @@ class NLPBlocks:
         self.bounds = _Bounds()
         self.constraints: list[casadi.MX] = []  # each block of rows less its linear part
         self.linear: dict[int, casadi.MX] = {}  # a block's linear part, by block
+        # Each linear part as a product (transcription.linear.product_factors), by block.
+        self.linear_factors: dict[int, Factors | None] = {}
         self.constraint_bounds = _Bounds()
         self.rows = 0
         self.maps: list[PhaseMap] = []
@@ -128,6 +131,7 @@ class NLPBlocks:
         # constant (see NLP.linear).
         if linear is not None:
             self.linear[len(self.constraints)] = casadi.vec(linear)
+            self.linear_factors[len(self.constraints)] = product_factors(linear)
         self.constraints.append(casadi.vec(expression))
         self.constraint_bounds.add(lower, upper)
         rows = slice(self.rows, self.rows + expression.numel())

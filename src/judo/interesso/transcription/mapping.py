@@ -64,6 +64,9 @@ class NLP:
     # Multipliers to start from (a dual warm start), of z's bounds and of g, or None.
     lam_z0: np.ndarray | None = None
     lam_g0: np.ndarray | None = None
+    # The linear rows (linear[0], the same object) with their constant Jacobian, when the
+    # transcription wrote it down (judo.interesso.transcription.linear); else CasADi's.
+    linear_jacobian: tuple[casadi.MX, casadi.DM] | None = None
 
 
 @dataclass

@@ -37,6 +37,7 @@ from judo.interesso.methods.discretisation import (
 from judo.interesso.points import Points, Radau
 from judo.interesso.transcription.ends import ends, state_end, values_at
 from judo.interesso.transcription.grid import Grid
+from judo.interesso.transcription.linear import linear_jacobian
 from judo.interesso.transcription.mapping import NLP, PhaseMap, Transcription
 from judo.interesso.transcription.phase_rows import PhaseRows, bound_scales
 from judo.interesso.transcription.rows import Label, constraint_label
@@ -365,13 +366,14 @@ class _Builder(PhaseRows):
             block + self.linear[k] if k in self.linear else block
             for k, block in enumerate(self.constraints)
         ]
-        linear = None
+        linear, constant = None, None
         if self.linear:
             parts = [
                 self.linear.get(k, casadi.MX(block.numel(), 1))
                 for k, block in enumerate(self.constraints)
             ]
             linear = (casadi.vertcat(*parts), casadi.vertcat(*self.constraints))
+            constant = self._linear_jacobian(linear[0])
         return NLP(
             casadi.vertcat(*self.variables),
             objective,
@@ -383,7 +385,19 @@ class _Builder(PhaseRows):
             z0,
             linear=linear,
             blocks=list(zip(self.variables, self.local)),
+            linear_jacobian=constant,
         )
+
+    def _linear_jacobian(self, linear: casadi.MX) -> tuple[casadi.MX, casadi.DM] | None:
+        """The linear rows ``linear`` with their constant Jacobian, when every linear part is
+        a product of a variable block and a constant (:mod:`~judo.interesso.transcription.linear`);
+        else None (CasADi differentiates them)."""
+        factors = [self.linear_factors.get(k) for k in range(len(self.constraints))]
+        if any(k in self.linear and factors[k] is None for k in range(len(factors))):
+            return None
+        counts = [block.numel() for block in self.constraints]
+        jacobian = linear_jacobian(list(zip(counts, factors)), self.variables)
+        return None if jacobian is None else (linear, jacobian)
 
     def transcription(self) -> Transcription:
         return Transcription(
