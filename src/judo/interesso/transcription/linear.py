@@ -28,20 +28,19 @@ import numpy as np
 
 __all__ = ["linear_jacobian", "product_factors"]
 
-Factors = tuple[casadi.MX, np.ndarray, np.ndarray, np.ndarray, int]  # see product_factors
+Factors = tuple[casadi.MX, casadi.DM, int]  # see product_factors
 
 
 def product_factors(linear: casadi.MX) -> Factors | None:
     """``linear`` as ``X @ M`` with ``M`` a constant and X a dense symbol (or a symbol
-    reshaped): the symbol, M's stored entries (rows, columns, values: CasADi's pattern, its
-    stored zeros kept) and X's row count; None when ``linear`` is not such a product (see the
-    module's example).
+    reshaped): the symbol, M (a DM, its stored zeros structural as in CasADi's pattern) and
+    X's row count; None when ``linear`` is not such a product (see the module's example).
 
     >>> import casadi
     >>> from judo.interesso.transcription.linear import product_factors
     >>> x = casadi.MX.sym("x", 2, 2)
     >>> product = casadi.mtimes(x, casadi.DM([[1.0, 2.0], [0.0, 3.0]]))
-    >>> product_factors(x + 1) is None, product_factors(product)[4]  # x has 2 rows
+    >>> product_factors(x + 1) is None, product_factors(product)[2]  # x has 2 rows
     (True, 2)
     """
     if not linear.is_op(casadi.OP_MTIMES) or linear.n_dep() != 3:
@@ -54,10 +53,7 @@ def product_factors(linear: casadi.MX) -> Factors | None:
         return None
     if not left.sparsity().is_dense():
         return None
-    constant = casadi.evalf(matrix)
-    rows, columns = constant.sparsity().get_triplet()
-    values = np.array(constant.nonzeros(), dtype=float)
-    return symbol, np.array(rows, dtype=int), np.array(columns, dtype=int), values, left.size1()
+    return symbol, matrix.to_DM(), left.size1()
 
 
 def linear_jacobian(
@@ -67,28 +63,30 @@ def linear_jacobian(
     row count and its linear part's :func:`product_factors`, or None where it has none);
     None when a block's part is not a product of one of ``variables`` and a constant.
 
-    ``vec(X M)`` is ``kron(M^T, I) vec(X)``: M's entry ``(j, i)`` is the Jacobian's at
-    ``(i r + k, j r + k)`` for each of X's ``r`` rows k (see the module's example).
+    ``vec(X M)`` is ``kron(M^T, I) vec(X)``, with X's rows for I (see the module's example).
+    The matrices stay CasADi's: a Python list of the entries through SWIG cost more than
+    CasADi's own differentiation on the shuttle's meshes.
     """
-    offsets = np.cumsum([0] + [symbol.numel() for symbol in variables])
-    entries: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
-    first_row = 0
-    for count, factors in blocks:
-        if factors is not None:
-            symbol, m_rows, m_columns, values, r = factors
-            found = [k for k, v in enumerate(variables) if casadi.is_equal(v, symbol, 0)]
-            if len(found) != 1:
-                return None
-            k = np.arange(r)
-            rows = first_row + (m_columns[:, None] * r + k[None, :]).ravel()
-            columns = offsets[found[0]] + (m_rows[:, None] * r + k[None, :]).ravel()
-            entries.append((rows, columns, np.repeat(values, r)))
-        first_row += count
-    if not entries:
+    sizes = [symbol.numel() for symbol in variables]
+    offsets = np.cumsum([0] + sizes)
+    # An MX's hash is its node's: a symbol's handles share it (casadi.is_equal, the same
+    # test, costs 40 us a call through SWIG).
+    place = {hash(symbol): k for k, symbol in enumerate(variables)}
+    if len(place) != len(variables):
         return None
-    rows, columns, values = (np.concatenate(part) for part in zip(*entries))
-    order = np.lexsort((rows, columns))  # column-major, as CasADi's compressed columns
-    pattern = casadi.Sparsity.triplet(
-        first_row, int(offsets[-1]), rows[order].tolist(), columns[order].tolist()
-    )
-    return casadi.DM(pattern, values[order].tolist())
+    width = int(offsets[-1])
+    parts: list[casadi.DM] = []
+    for count, factors in blocks:
+        if factors is None:
+            parts.append(casadi.DM(count, width))
+            continue
+        symbol, matrix, rows = factors
+        found = place.get(hash(symbol))
+        if found is None:
+            return None
+        before, after = int(offsets[found]), width - int(offsets[found + 1])
+        block = casadi.kron(matrix.T, casadi.DM.eye(rows))
+        parts.append(casadi.horzcat(casadi.DM(count, before), block, casadi.DM(count, after)))
+    if all(factors is None for _, factors in blocks):
+        return None
+    return casadi.vertcat(*parts)
