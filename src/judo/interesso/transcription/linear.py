@@ -4,9 +4,10 @@ products that make them instead of differentiated by CasADi on every mesh.
 Collocation's linear part of a phase's defects is ``Zx A^T``: the state node values (one NLP
 symbol) times the transposed differentiation matrix. In ``vec(Zx)`` (column-major) its
 Jacobian is ``kron(A, I)``, with A's pattern. CasADi's ``jacobian`` of the stacked linear
-rows, and the evaluation of that constant, cost 0.8 ms per mesh on the brachistochrone's 324
-variables and 3.6 ms on the space shuttle's 647; a part that is not such a product leaves the
-Jacobian to CasADi (``product_factors`` gives None).
+rows, and the evaluation of that constant, cost 0.7 ms per mesh on the brachistochrone's 324
+variables, 1.0 ms on the space shuttle's 647 and 3.2 ms on its 2567; written down, 0.1, 0.16
+and 0.5 ms. A part that is not such a product leaves the Jacobian to CasADi
+(``product_factors`` gives None).
 
 >>> import casadi
 >>> import numpy as np
