@@ -201,25 +201,36 @@ class PHRefinement(Refinement):
 # An interval whose error is this many times each neighbour's holds a local singularity
 # (a state constraint's junction, a kink of the control) more likely than a smooth stretch.
 ISOLATED = 100.0
+# An error beside a masked switch interval from which the interval holds the jump itself (see
+# _isolated). Chosen between the cases measured in the sweep: split at once,
+# min_fuel_double_integrator on Lobatto(4) x 50 (4.1e-2 beside its switches) ended
+# OTHER_LIMIT; never split beside a switch, moon_lander on Lobatto(3) and (4) x 20 (1.6e-4 and
+# 3.2e-3) and rayleigh_mixed on Radau(3) x 20 (4e-6 to 1e-5) did. So all four pass. The random
+# families (1000, seed 0): 1000 met with it, as without.
+SWITCH_SIZED = 1e-2
 
 
 def _isolated(errors: np.ndarray, k: int) -> bool:
     """Whether interval ``k``, inside the phase, has a finite error ``ISOLATED`` times each
-    neighbour's, and the neighbours' errors are known (nonzero: the switch refinement masks
-    the error of an interval holding a switch as 0, and the interval beside it is then not
-    isolated but next to the switch; taken as isolated there, min_fuel_double_integrator on
-    Lobatto(4) x 50 was split into pieces beside its switches and ended OTHER_LIMIT).
+    neighbour's. The switch refinement masks the error of an interval holding a switch as 0:
+    beside it, an interval whose error is ``SWITCH_SIZED`` or more holds the jump itself (the
+    switch found in the wrong neighbour) and is not isolated; a smaller one is (a junction's
+    or a kink's error beside the switch).
 
     >>> import numpy as np
     >>> from judo.interesso.refinement.ph import _isolated
     >>> errors = np.array([1e-9, 2e-5, 1e-7, 1e-6])
-    >>> [_isolated(errors, k) for k in range(4)], _isolated(np.array([0.0, 2e-5, 1e-9]), 1)
-    ([False, True, False, False], False)
+    >>> [_isolated(errors, k) for k in range(4)]
+    [False, True, False, False]
+    >>> _isolated(np.array([0.0, 3.2e-3, 8e-9]), 1), _isolated(np.array([0.0, 4.1e-2, 3e-11]), 1)
+    (True, False)
     """
     if not 0 < k < len(errors) - 1 or not math.isfinite(float(errors[k])):
         return False
     neighbours = [float(errors[j]) for j in (k - 1, k + 1)]
-    return all(e > 0 and float(errors[k]) >= ISOLATED * e for e in neighbours)
+    if min(neighbours) == 0.0 and float(errors[k]) >= SWITCH_SIZED:
+        return False
+    return all(float(errors[k]) >= ISOLATED * e for e in neighbours)
 
 
 def _isolated_pieces(error: float, tolerance: float) -> int:
