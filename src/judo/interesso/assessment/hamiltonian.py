@@ -287,8 +287,8 @@ def _held(problem: Problem, solved: MeshSolve, position: int) -> bool:
     objective 7.3e-9 off, H rippled by 2e-3 of its terms in every interval on 20 intervals of
     Gauss(4) and 8.5e-4 on 50, falling only as the intervals' width, and on Gauss(3) x 10 by
     all of its terms, so that the refinement went on without end (OTHER_LIMIT after 207 and
-    905 iterations); RadauIIA's on the same arc stay within 4e-8 of its terms. The check on halved meshes
-    still measures such a solve's objective."""
+    905 iterations); RadauIIA's on the same arc stay within 4e-8 of its terms. The check on
+    halved meshes still measures such a solve's objective."""
     if solved.family is not Gauss:
         return False
     index = problem.phases[position].index
