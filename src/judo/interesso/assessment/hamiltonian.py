@@ -50,8 +50,9 @@ its terms on 44 to 158 intervals, the objective right to 6e-9) is whichever mult
 returned: counted, that right answer ended OTHER_LIMIT. Such a solve's objective stands on the
 check of :mod:`judo.interesso.refinement.check` (an independent mesh, no pins), and the switch
 refinement frees the boundary where it can. Before the arcs (at 9a573f2), phases at a bound or
-with path constraints were left out whole. Phases that depend on time explicitly and solves
-without costates or duals are not measured.
+with path constraints were left out whole. Phases that depend on time explicitly, phases
+solved on Gauss points with a path equality (whose Gauss costates give no constant H where the
+solve is right, :func:`_held`) and solves without costates or duals are not measured.
 
 >>> import numpy as np
 >>> from judo.interesso.assessment.hamiltonian import per_interval
