@@ -10,7 +10,12 @@ from judo.interesso.mesh import Mesh
 from judo.interesso.methods import Collocation
 from judo.interesso.refinement import PHRefinement
 from judo.interesso.switching.smoothing import SmoothedCollocation, smoothed
-from judo.interesso.switching.switch_mesh import mesh_with_switches, phase_taus, refine_at_switches
+from judo.interesso.switching.switch_mesh import (
+    at_free_boundaries,
+    mesh_with_switches,
+    phase_taus,
+    refine_at_switches,
+)
 from judo.interesso.switching.switches import Switch, chattering, find_switches
 from judo.interface.switches import VariableSource
 from judo.problems import problem
@@ -117,6 +122,25 @@ def test_mesh_moves_a_near_boundary_and_splits_otherwise() -> None:
     assert 0.24 in both.boundaries and 0.26 in both.boundaries
     # The phase's ends are never moved.
     assert mesh_with_switches(mesh, [1e-9, 0.01]).boundaries[0] == 0.0
+
+
+def test_the_nearest_switch_within_the_narrower_interval_goes_onto_a_free_boundary() -> None:
+    # The free boundary at 0.5 between intervals of widths 0.1 and 0.4 (the NLP put it there).
+    mesh = Mesh((0.0, 0.4, 0.5, 0.9, 1.0), (3, 3, 3, 3), free=(2,))
+
+    def kink(tau: float) -> Switch:
+        return Switch(tau, U, "kink", 1.0, 0.9)
+
+    # A kink estimated 0.09 before it, most of the narrower interval: the NLP's junction.
+    assert [s.time for s in at_free_boundaries([kink(0.41)], mesh, 0, 0.0, 1.0)] == [0.5]
+    # Farther than the narrower interval: another switch, left where it was found.
+    assert [s.time for s in at_free_boundaries([kink(0.62)], mesh, 0, 0.0, 1.0)] == [0.62]
+    # Two estimates beside one free boundary: only the nearer goes onto it.
+    moved = at_free_boundaries([kink(0.45), kink(0.52)], mesh, 0, 0.0, 1.0)
+    assert [s.time for s in moved] == [0.45, 0.5]
+    # Another phase's switch is not this mesh's.
+    other = Switch(0.49, U, "kink", 1.0, 0.9, phase=1)
+    assert at_free_boundaries([other], mesh, 0, 0.0, 1.0)[0].time == 0.49
 
 
 def test_refinement_cuts_at_a_switch_instead_of_raising_its_interval() -> None:

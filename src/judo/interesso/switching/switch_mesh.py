@@ -127,40 +127,54 @@ def phase_taus(
 
 
 # A switch found within this fraction of the narrower neighbouring interval of a free
-# boundary is the one the boundary was freed for: the NLP put it there.
-SNAP = 0.02
+# boundary (the nearest such switch) is the one the boundary was freed for: the NLP put it
+# there. The estimate from the solution's polynomials is off by about as much whatever the
+# intervals' widths, so that a fraction well below one missed it once the intervals about the
+# switch were narrow: on heat_bounded_boundary (30 states) the kink's free boundary came back
+# at 0.216912 and its estimate at 0.216437 (0.93 of the narrower interval), and with 0.02 the
+# next boundary went to the estimate and the switch's interval was masked again; on four
+# refinements the estimate wandered between 0.21644 and 0.21677 (the kink is at about 0.2169)
+# and the loop stalled at 6.4e-6 (OTHER_LIMIT). With 1: met (9.6e-7) in 9 solves.
+SNAP = 1.0
 
 
 def at_free_boundaries(
     switches: Sequence[Switch], mesh: Mesh, phase: int, t0: float, tf: float
 ) -> list[Switch]:
-    """``switches`` with each of ``phase`` near a free boundary of ``mesh`` (the mesh solved,
-    its free boundaries where the NLP put them) moved onto it: the NLP's junction is kept, not
-    the estimate from the solution's polynomials (measured on rayleigh_mixed: the estimate of
-    a kink of a path constraint, continued from the inactive side, fell 5e-4 to 8e-4 before
-    the free boundary, and a boundary cut there and freed again came back, the error
-    alternating between 6.4e-6 and 1.2e-4 on the same mesh).
+    """``switches`` with the nearest of ``phase`` to each free boundary of ``mesh`` (the mesh
+    solved, its free boundaries where the NLP put them) moved onto it, if within ``SNAP`` of
+    the narrower interval beside it: the NLP's junction is kept, not the estimate from the
+    solution's polynomials (measured on rayleigh_mixed: the estimate of a kink of a path
+    constraint, continued from the inactive side, fell 5e-4 to 8e-4 before the free boundary,
+    and a boundary cut there and freed again came back, the error alternating between 6.4e-6
+    and 1.2e-4 on the same mesh). One switch a boundary and one boundary a switch: another
+    switch beside it stays where it was found.
 
     >>> from judo.interesso.mesh import Mesh
     >>> from judo.interesso.switching.switch_mesh import at_free_boundaries
     >>> from judo.interface.switches import Switch, VariableSource
     >>> mesh = Mesh((0.0, 0.5, 1.0), (3, 3), free=(1,))
-    >>> kink = Switch(0.998, VariableSource(0, "u"), "kink", 1.0, 0.9)
+    >>> kink = Switch(0.9, VariableSource(0, "u"), "kink", 1.0, 0.9)
     >>> [s.time for s in at_free_boundaries([kink], mesh, 0, 0.0, 2.0)]
     [1.0]
     """
     if not tf > t0 or not mesh.free:
         return list(switches)
     edges = mesh.boundaries
-    moved = []
-    for switch in switches:
-        tau = (switch.time - t0) / (tf - t0)
-        for b in mesh.free if switch.phase == phase else ():
-            narrower = min(edges[b] - edges[b - 1], edges[b + 1] - edges[b])
-            if abs(tau - edges[b]) <= SNAP * narrower:
-                switch = dataclasses.replace(switch, time=t0 + (tf - t0) * edges[b])
-                break
-        moved.append(switch)
+    moved = list(switches)
+    taus = [(switch.time - t0) / (tf - t0) for switch in switches]
+    taken: set[int] = set()
+    for b in mesh.free:
+        narrower = min(edges[b] - edges[b - 1], edges[b + 1] - edges[b])
+        near = [
+            (abs(tau - edges[b]), i)
+            for i, (switch, tau) in enumerate(zip(switches, taus))
+            if switch.phase == phase and i not in taken and abs(tau - edges[b]) <= SNAP * narrower
+        ]
+        if near:
+            _, i = min(near)
+            taken.add(i)
+            moved[i] = dataclasses.replace(moved[i], time=t0 + (tf - t0) * edges[b])
     return moved
 
 
