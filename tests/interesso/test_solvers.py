@@ -10,6 +10,8 @@ from scipy.optimize import OptimizeResult
 from judo import DynModel, InvalidOption, TerminationStatus, derivative, final, initial, integral
 from judo.interesso import Optimizer
 from judo.interesso.assessment.tolerance import Tolerance
+from judo.interesso.refinement import PHRefinement
+from judo.interesso.refinement.ph import MANY_STATES
 from judo.interesso.solvers import (
     IPOPT_STATUS,
     SOLVERS,
@@ -248,6 +250,14 @@ def test_many_state_phases_get_mumps_row_column_scaling() -> None:
     assert Ipopt().problem_options({}, dop.problem) == {"mumps_scaling": 8}
     assert CasadiPlugin("sqpmethod").problem_options({}, dop.problem) == {}
     assert ScipyTrustConstr().problem_options({}, dop.problem) == {}
+
+
+def test_one_many_states_threshold_for_the_degree_cap_and_the_mumps_scaling() -> None:
+    # PHRefinement's degree cap and IPOPT's scaling start at the same number of states.
+    assert PHRefinement().many_states == MANY_STATES
+    assert PHRefinement().for_states(MANY_STATES).max_degree < PHRefinement().max_degree
+    assert PHRefinement().for_states(MANY_STATES - 1).max_degree == PHRefinement().max_degree
+    assert states_options({}, MANY_STATES) and not states_options({}, MANY_STATES - 1)
 
 
 @pytest.mark.parametrize(

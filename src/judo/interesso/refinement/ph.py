@@ -20,7 +20,13 @@ import numpy as np
 from judo.interesso.mesh import Mesh
 from judo.interface.errors import InvalidOption
 
-__all__ = ["Refinement", "PHRefinement"]
+__all__ = ["MANY_STATES", "Refinement", "PHRefinement"]
+
+# The number of states from which a phase counts as many-state: its KKT system's dense blocks
+# grow like states x degree (see PHRefinement). The one constant for both rules that read it,
+# PHRefinement's degree cap (``many_states``) and IPOPT's MUMPS scaling
+# (:func:`judo.interesso.solvers.ipopt.states_options`).
+MANY_STATES = 8
 
 
 class Refinement(ABC):
@@ -109,7 +115,7 @@ class PHRefinement(Refinement):
 
     min_degree: int = 3
     max_degree: int = 10
-    many_states: int = 8
+    many_states: int = MANY_STATES
     many_states_degree: int = 5
 
     def __post_init__(self) -> None:

@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING, Any
 
 import casadi
 
+from judo.interesso.refinement.ph import MANY_STATES
 from judo.interesso.solvers.functions import derivative_options
 from judo.interesso.solvers.nlpsol import CasadiNlpsol
 from judo.interface.status import TerminationStatus
@@ -90,8 +91,9 @@ SCALED_DIVERGING = 1e10
 # under QAMD linearly (0.68 s), with the same iterates (benchmarks/big_start.py, issue 28).
 MUMPS_QAMD = 6
 # MUMPS' scaling of the KKT matrix on an NLP with a many-state phase (at least MANY_STATES
-# states, PHRefinement's ``many_states``): 8, its simultaneous row and column iterative
-# scaling, instead of IPOPT's default 77 (MUMPS' automatic choice). On a graded mesh the stiff
+# states, the one constant of refinement/ph.py, PHRefinement's default ``many_states``): 8,
+# its simultaneous row and column iterative scaling, instead of IPOPT's default 77 (MUMPS'
+# automatic choice). On a graded mesh the stiff
 # states' collocation rows differ by orders of magnitude between short and long intervals;
 # under the default scaling MUMPS then reported a wrong inertia and IPOPT regularised the
 # Hessian, one more factorisation each time, with a step almost nil. Measured on
@@ -101,7 +103,6 @@ MUMPS_QAMD = 6
 # 65 to 50 iterations and half the time. Not on every NLP: on the hanging chain (one state)
 # it took IPOPT from 359 to 1393 iterations.
 MUMPS_ROW_COLUMN_SCALING = 8
-MANY_STATES = 8
 
 
 class Ipopt(CasadiNlpsol):
@@ -236,7 +237,8 @@ class Ipopt(CasadiNlpsol):
 def states_options(user: Mapping[str, Any], states: int) -> dict[str, Any]:
     """IPOPT's options for an NLP whose largest phase has ``states`` states: MUMPS' row and
     column scaling (``mumps_scaling`` 8, :data:`MUMPS_ROW_COLUMN_SCALING`) from
-    :data:`MANY_STATES` states on, when MUMPS is the linear solver, unless the ``user`` sets it.
+    :data:`~judo.interesso.refinement.ph.MANY_STATES` states on, when MUMPS is the linear
+    solver, unless the ``user`` sets it.
 
     >>> from judo.interesso.solvers.ipopt import states_options
     >>> states_options({}, 30), states_options({}, 4), states_options({"mumps_scaling": 77}, 30)
