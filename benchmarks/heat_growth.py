@@ -30,6 +30,12 @@ figure), per iteration both divided by IPOPT's iterations.
     python benchmarks/heat_growth.py --states 30 --wall 60
     python benchmarks/heat_growth.py --states 30 --ipopt '{"mumps_scaling": 77}'
     python benchmarks/heat_growth.py --kkt 30 100 4 --ipopt '{"mumps_scaling": 77}'
+    python benchmarks/heat_growth.py --barrier
+
+``--barrier`` solves the many-state problems of ``references/_many_states.py`` (8 to 16 states,
+bounded controls) and the heat problem with 10 and 30 states with judo's defaults and with
+IPOPT's monotone barrier (``mu_strategy`` monotone: the defaults before the many-state rule),
+one fresh process a row, and prints status, accuracy, iterations and times.
 
 ``--kkt STATES INTERVALS DEGREE`` solves fixed meshes only, cold, at IPOPT's default tol:
 uniform and the expert's ``ends`` grading with the same variables (and both again with
@@ -223,6 +229,61 @@ def kkt_row(
     }
 
 
+def barrier_row(name: str, size: int, ipopt: dict) -> dict:
+    """judo's default solve of a many-state problem (``name``: one of
+    ``_many_states.BUILDERS``, or ``"heat"`` with ``size`` states), with more IPOPT options
+    ``ipopt``."""
+    import _heat_expert as expert
+    import _many_states
+
+    from judo import interesso
+    from judo.problems.stiff import heat_bounded_boundary
+
+    expert.warmup()
+    build = heat_bounded_boundary if name == "heat" else _many_states.BUILDERS[name]
+    start, cpu = time.perf_counter(), time.process_time()
+    optimizer = interesso.Optimizer(solver_options={"max_wall_time": 60.0, **ipopt})
+    dop = build(optimizer, size)
+    dop.optimize()
+    elapsed, cpu = time.perf_counter() - start, time.process_time() - cpu
+    summary = dop.summary()
+    accuracy = summary.accuracy
+    return {
+        "problem": f"{name} {size}",
+        "ipopt": ipopt,
+        "states": len(dop.problem.states(0)),
+        "status": summary.status.name,
+        "met": bool(accuracy is not None and accuracy.met),
+        "accuracy": None if accuracy is None else float(accuracy.max_error),
+        "objective": float(summary.objective),
+        "iterations": int(summary.iterations),
+        "meshes": len(summary.refinement),
+        "t": elapsed,
+        "cpu": cpu,
+    }
+
+
+def barrier(timeout: float) -> None:
+    """The many-state rows, the defaults against IPOPT's monotone barrier, interleaved."""
+    import _many_states
+
+    print("| problem | states | barrier | status | accuracy | meshes | it | s (cpu) | J |")
+    print("|---|---:|---|---|---|---:|---:|---|---|")
+    for name, size in [*_many_states.CASES, ("heat", 10), ("heat", 30)]:
+        for label, ipopt in (("default", {}), ("monotone", {"mu_strategy": "monotone"})):
+            row = in_process("barrier", [name, size, ipopt], timeout)
+            if row is None:
+                print(f"| {name} {size} | | {label} | not finished in {timeout:.0f} s | | | | | |")
+                continue
+            met = " met" if row["met"] else " NOT met"
+            print(
+                f"| {row['problem']} | {row['states']} | {label} | {row['status']} | "
+                f"{row['accuracy']:.1e}{met} | {row['meshes']} | {row['iterations']} | "
+                f"{row['t']:.2f} ({row['cpu']:.2f}) | {row['objective']:.10g} |",
+                flush=True,
+            )
+
+
 def in_process(kind: str, arguments: list, timeout: float) -> dict | None:
     """Run one row in a fresh process; None if it did not finish within ``timeout``."""
     command = [sys.executable, __file__, "--one", kind, json.dumps(arguments)]
@@ -335,13 +396,27 @@ def main() -> None:
         metavar=("STATES", "INTERVALS", "DEGREE"),
         help="fixed meshes only: uniform against graded, IPOPT's regularised iterations",
     )
+    parser.add_argument(
+        "--barrier",
+        action="store_true",
+        help="many-state problems: the defaults against IPOPT's monotone barrier",
+    )
     parser.add_argument("--one", nargs=2, metavar=("KIND", "ARGUMENTS"), help=argparse.SUPPRESS)
     arguments = parser.parse_args()
     if arguments.one:
         kind, values = arguments.one[0], json.loads(arguments.one[1])
-        kinds = {"expert": expert_row, "judo": judo_row, "fixed": fixed_row, "kkt": kkt_row}
+        kinds = {
+            "expert": expert_row,
+            "judo": judo_row,
+            "fixed": fixed_row,
+            "kkt": kkt_row,
+            "barrier": barrier_row,
+        }
         row = kinds[kind](*values)
         print("ROW " + json.dumps(row), flush=True)
+        return
+    if arguments.barrier:
+        barrier(arguments.timeout)
         return
     if arguments.kkt:
         states, intervals, degree = arguments.kkt

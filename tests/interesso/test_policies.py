@@ -17,6 +17,16 @@ from judo.problems.stiff import heat_bounded_boundary
 HEAT_10_STATES = 0.121126533308
 
 
+def test_the_stiff_many_state_problem_meets_its_tolerance_with_the_defaults() -> None:
+    # IPOPT's adaptive barrier and MUMPS' row and column scaling on its 10-state phase.
+    dop = heat_bounded_boundary(Optimizer(), states=10)
+    dop.optimize()
+    summary = dop.summary()
+    assert dop.termination_status() is TerminationStatus.LOCALLY_SOLVED, str(summary)
+    assert summary.accuracy is not None and summary.accuracy.met, str(summary)
+    assert abs(dop.objective_value() - HEAT_10_STATES) < 1e-6 * HEAT_10_STATES
+
+
 def test_refined_intervals_whose_error_did_not_fall_are_counted() -> None:
     before = Mesh.uniform(4, 3)
     mesh = Mesh((0.0, 0.125, 0.25, 0.5, 0.75, 1.0), (3, 3, 4, 3, 3))
@@ -36,8 +46,11 @@ def test_a_stiff_problem_tightens_the_tol_at_its_floor_and_meets_the_tolerance()
     # Observed: 23 of 32 intervals over the tolerance floored on the fourth mesh (79
     # intervals), tol 1e-10 from the fifth solve on, 9.3e-7 met after 6 solves and 60
     # iterations, J 1.8e-8 off. Before, the error stalled at 3e-6 to 6e-6 for three more
-    # meshes, then Stall tightened the tol: 9 solves, 101 iterations.
-    dop = heat_bounded_boundary(Optimizer(), states=10)
+    # meshes, then Stall tightened the tol: 9 solves, 101 iterations. Under IPOPT's monotone
+    # barrier: the default's adaptive one on a phase of 10 states met the tolerance at tol
+    # 1e-8 (40 iterations) without the floor showing.
+    optimizer = Optimizer(solver_options={"mu_strategy": "monotone"})
+    dop = heat_bounded_boundary(optimizer, states=10)
     dop.optimize()
     summary = dop.summary()
     assert dop.termination_status() is TerminationStatus.LOCALLY_SOLVED, str(summary)

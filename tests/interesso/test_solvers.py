@@ -241,13 +241,16 @@ def chain(optimizer: Optimizer, states: int) -> DynModel:
     return dop
 
 
-def test_many_state_phases_get_mumps_row_column_scaling() -> None:
-    assert states_options({}, 8) == {"mumps_scaling": 8}
+def test_many_state_phases_get_mumps_row_column_scaling_and_the_adaptive_barrier() -> None:
+    both = {"mu_strategy": "adaptive", "mumps_scaling": 8}
+    assert states_options({}, 8) == both
     assert states_options({}, 7) == {}
-    assert states_options({"mumps_scaling": 77}, 30) == {}
-    assert states_options({"linear_solver": "ma27"}, 30) == {}
+    # What the user sets is the user's; MUMPS' scaling only with MUMPS.
+    assert states_options({"mumps_scaling": 77}, 30) == {"mu_strategy": "adaptive"}
+    assert states_options({"mu_strategy": "monotone"}, 30) == {"mumps_scaling": 8}
+    assert states_options({"linear_solver": "ma27"}, 30) == {"mu_strategy": "adaptive"}
     dop = chain(Optimizer(), 8)
-    assert Ipopt().problem_options({}, dop.problem) == {"mumps_scaling": 8}
+    assert Ipopt().problem_options({}, dop.problem) == both
     assert CasadiPlugin("sqpmethod").problem_options({}, dop.problem) == {}
     assert ScipyTrustConstr().problem_options({}, dop.problem) == {}
 

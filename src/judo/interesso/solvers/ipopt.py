@@ -30,7 +30,14 @@ if TYPE_CHECKING:
     from judo.interesso.transcription.mapping import NLP
     from judo.interface.problem import Problem
 
-__all__ = ["DUAL_OPTIONS", "IPOPT_STATUS", "NEAR_OPTIONS", "Ipopt", "states_options"]
+__all__ = [
+    "DUAL_OPTIONS",
+    "IPOPT_STATUS",
+    "MANY_STATES_BARRIER",
+    "NEAR_OPTIONS",
+    "Ipopt",
+    "states_options",
+]
 
 # IPOPT's return codes, as CasADi reports them, to MathOptInterface's statuses (as Ipopt.jl).
 IPOPT_STATUS: dict[str, TerminationStatus] = {
@@ -103,6 +110,20 @@ MUMPS_QAMD = 6
 # 65 to 50 iterations and half the time. Not on every NLP: on the hanging chain (one state)
 # it took IPOPT from 359 to 1393 iterations.
 MUMPS_ROW_COLUMN_SCALING = 8
+# IPOPT's barrier on an NLP with a many-state phase: the adaptive update (Nocedal, Waechter and
+# Waltz's), not the monotone one (Fiacco-McCormick). Each iteration there costs a factorisation
+# whose fronts grow like the states times the degree, so that iterations are what to save; a
+# refined mesh's warm start (the solution interpolated, its multipliers carried, a barrier of
+# 1e-9) is then solved in one to five iterations where the monotone update took five to
+# twenty. Measured on heat_bounded_boundary: 30 states 92 iterations to 30 (the same met
+# tolerance, J 2.7e-8 from the independent value), 10 states 58 to 40; on six more many-state
+# problems of a scratch set (first-order lags of 8 and 16 states, masses on cubic springs of
+# 8 and 12 states in free time, coupled van der Pol oscillators of 8 and 12 states, bounded
+# controls) 234 iterations against 309 monotone, all six met, where monotone left both oscillator
+# rows at OTHER_LIMIT (2.1e-6 and 6.3e-6 not met). Not for every NLP: with it everywhere the
+# library's --fast rows took 2873 iterations instead of 1504 (space_shuttle 81 to 336,
+# hanging_chain 359 to 1372, energy_limited_min_time 11 to 145), all 42 PASS.
+MANY_STATES_BARRIER: dict[str, Any] = {"mu_strategy": "adaptive"}
 
 
 class Ipopt(CasadiNlpsol):
@@ -235,19 +256,24 @@ class Ipopt(CasadiNlpsol):
 
 
 def states_options(user: Mapping[str, Any], states: int) -> dict[str, Any]:
-    """IPOPT's options for an NLP whose largest phase has ``states`` states: MUMPS' row and
-    column scaling (``mumps_scaling`` 8, :data:`MUMPS_ROW_COLUMN_SCALING`) from
-    :data:`~judo.interesso.refinement.ph.MANY_STATES` states on, when MUMPS is the linear
-    solver, unless the ``user`` sets it.
+    """IPOPT's options for an NLP whose largest phase has ``states`` states, from
+    :data:`~judo.interesso.refinement.ph.MANY_STATES` states on: IPOPT's adaptive barrier
+    (:data:`MANY_STATES_BARRIER`) and, when MUMPS is the linear solver, its row and column
+    scaling (``mumps_scaling`` 8, :data:`MUMPS_ROW_COLUMN_SCALING`); each unless the ``user``
+    sets it.
 
     >>> from judo.interesso.solvers.ipopt import states_options
-    >>> states_options({}, 30), states_options({}, 4), states_options({"mumps_scaling": 77}, 30)
-    ({'mumps_scaling': 8}, {}, {})
+    >>> states_options({}, 30)
+    {'mu_strategy': 'adaptive', 'mumps_scaling': 8}
+    >>> states_options({}, 4), states_options({"mumps_scaling": 77, "mu_strategy": "monotone"}, 30)
+    ({}, {})
     """
-    mumps = user.get("linear_solver", "mumps") == "mumps"
-    if states < MANY_STATES or not mumps or "mumps_scaling" in user:
+    if states < MANY_STATES:
         return {}
-    return {"mumps_scaling": MUMPS_ROW_COLUMN_SCALING}
+    options = dict(MANY_STATES_BARRIER)
+    if user.get("linear_solver", "mumps") == "mumps":
+        options["mumps_scaling"] = MUMPS_ROW_COLUMN_SCALING
+    return {key: value for key, value in options.items() if key not in user}
 
 
 def _rejected(text: str) -> str:
