@@ -9,9 +9,6 @@ barrier, to measure the many-state rule of ``solvers/ipopt.py`` (``MANY_STATES_B
   by ``|f| <= 1``, from rest to rest with the last at 0.5, in free time: min tf + int f^2 / 10;
 - ``oscillators``: ``count`` van der Pol oscillators coupled to their neighbours (0.3), each
   with a control ``|u_i| <= 0.75``, over [0, 5]: min int sum (x_i^2 + y_i^2 + u_i^2).
-
-    >>> from judo.interface.testing import MockOptimizer
-    >>> springs(MockOptimizer, 2).optimize()
 """
 
 from __future__ import annotations
