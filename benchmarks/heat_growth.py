@@ -16,7 +16,10 @@ row runs in a fresh process, IPOPT and MUMPS loaded before the clock:
   capped at ``--wall`` seconds, the whole solve at ``--timeout``;
 - ``fixed``: the per-iteration cost of judo's largest refined mesh solved as a fixed mesh,
   against a uniform RadauIIA(4) mesh with the same number of nodes (so the same variables),
-  ``--iterations`` IPOPT iterations each.
+  each solved to IPOPT's convergence, cold (``--iterations N`` caps IPOPT at N iterations; a
+  capped solve ends at ITERATION_LIMIT, which the loop's rescue answers with more solves, on
+  another point family or a finer mesh, so that a row would then mix meshes: with 8, the
+  default until heat4, each row took 40 iterations, five solves of 8).
 
 ``--ipopt '{"mumps_scaling": 77}'`` adds IPOPT options to judo's rows (the default: none), to
 measure an option's effect against the defaults (77, IPOPT's own choice of MUMPS' scaling:
@@ -165,7 +168,7 @@ def fixed_row(
     edges = np.asarray(boundaries) / boundaries[-1]
     edges[0], edges[-1] = 0.0, 1.0
     mesh = Mesh(tuple(edges), tuple(degrees))
-    options = {"max_iter": iterations, **(ipopt or {})}
+    options = {**({"max_iter": iterations} if iterations > 0 else {}), **(ipopt or {})}
     optimizer = interesso.Optimizer(mesh=mesh, tolerance=None, solver_options=options)
     dop = heat_bounded_boundary(optimizer, states=states)
     cpu = time.process_time()
@@ -178,6 +181,8 @@ def fixed_row(
         "degrees": f"{min(degrees)}-{max(degrees)}",
         "variables": int(summary.variables),
         "iterations": int(summary.iterations),
+        "status": summary.status.name,
+        "notes": len(summary.notes),
         "solve": float(summary.solve_time),
         "cpu": cpu,
     }
@@ -385,7 +390,9 @@ def main() -> None:
     parser.add_argument("--converged", type=int, nargs=2, default=[200, 400])
     parser.add_argument("--wall", type=float, default=120.0, help="judo's IPOPT wall limit")
     parser.add_argument("--timeout", type=float, default=900.0, help="per row, seconds")
-    parser.add_argument("--iterations", type=int, default=8, help="of the fixed-mesh rows")
+    parser.add_argument(
+        "--iterations", type=int, default=0, help="cap of the fixed-mesh rows (0: none)"
+    )
     parser.add_argument(
         "--ipopt", type=json.loads, default={}, help="more IPOPT options for judo (JSON)"
     )
