@@ -141,6 +141,18 @@ class NLPSolver(ABC):
         """
         return {}
 
+    def near_linear_options(self, user: Mapping[str, Any]) -> dict[str, Any]:
+        """The linear solver's options for a warm solve that starts near a solution of the same
+        NLP on another mesh (the certificate's check, a refinement from a solve near its
+        tolerance; with or without its multipliers), leaving out what the ``user`` sets; none
+        by default.
+
+        >>> from judo.interesso.solvers import solver
+        >>> solver("sqpmethod").near_linear_options({})
+        {}
+        """
+        return {}
+
     def dual_options(self, user: Mapping[str, Any]) -> dict[str, Any]:
         """Options for a solve that starts from given multipliers (``NLP.lam_z0`` and
         ``lam_g0``, a dual warm start), leaving out what the ``user`` sets; none by default.

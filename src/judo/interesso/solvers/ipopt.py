@@ -1,10 +1,11 @@
 """IPOPT through CasADi: the default backend, its options and its table of statuses.
 
 IPOPT takes judo's NLP tolerance as its ``tol``, starts a warm solve with a small barrier
-(``mu_init``), has an adaptive barrier update (``mu_strategy``) for the rescue, and stops an
-iterate 1e10 times its scale as diverging when the variables are scaled
-(``diverging_iterates_tol``), and orders MUMPS' pivots by QAMD (``mumps_pivot_order`` 6,
-:data:`MUMPS_QAMD`), made for a matrix with a few dense rows such as a free time's. It is
+(``mu_init``), near a solution on another mesh without MUMPS' matching
+(:data:`MUMPS_WARM_PERMUTING_SCALING`), has an adaptive barrier update (``mu_strategy``) for
+the rescue, and stops an iterate 1e10 times its scale as diverging when the variables are
+scaled (``diverging_iterates_tol``), and orders MUMPS' pivots by QAMD (``mumps_pivot_order``
+6, :data:`MUMPS_QAMD`), made for a matrix with a few dense rows such as a free time's. It is
 given the Jacobian and Hessian split into the NLP's linear part and the rest
 (:func:`~judo.interesso.solvers.functions.derivative_options`).
 
@@ -124,6 +125,22 @@ MUMPS_ROW_COLUMN_SCALING = 8
 # library's --fast rows took 2873 iterations instead of 1504 (space_shuttle 81 to 336,
 # hanging_chain 359 to 1372, energy_limited_min_time 11 to 145), all 42 PASS.
 MANY_STATES_BARRIER: dict[str, Any] = {"mu_strategy": "adaptive"}
+# MUMPS' permutation and scaling of the KKT matrix before its analysis (ICNTL(6)) in a solve
+# that starts near a solution of the same NLP on another mesh (the certificate's check; a
+# refinement from a solve within 100 tolerances, refinement/driver.py): 0, none, instead of
+# IPOPT's default 7 (MUMPS' automatic choice, a maximum weighted matching). Near a solution
+# with a small barrier the matrix's diagonal spans many orders (the barrier terms of active and
+# inactive bounds); the matching then paired pivots so that MUMPS' workspace grew (its INFO(1)
+# -9, reallocations) and each factorisation took seconds: on goddard_three_phase at Gauss(4) x
+# 50 the check's warm solve on 300 intervals took 14 s for 6 IPOPT iterations, 0.19 s without
+# the matching (``mumps_scaling`` 8 alone: 0.82 s), and the row went from OTHER_LIMIT after
+# 704 s (every check out of its budget) to met in 12.5 s. Elsewhere the matching stays: without
+# it the hanging chain's cold solve took 1131 iterations, not 359; alp_rider's refinements
+# from meshes whose errors were 1.3 and 1.1 took 163 and 1051, not 82 and 609; and the
+# alternating integrated residuals' residual step (its NLP is not the one solved at its
+# start) on a free-time problem (tests/interesso/test_costates.py) converged to a final time
+# 25 tolerances off, where it had ended short and the collocation step's exact solve stood.
+MUMPS_WARM_PERMUTING_SCALING = 0
 
 
 class Ipopt(CasadiNlpsol):
@@ -180,6 +197,18 @@ class Ipopt(CasadiNlpsol):
         {'bound_push': 1e-08, 'bound_frac': 1e-08}
         """
         return {key: value for key, value in NEAR_OPTIONS.items() if key not in user}
+
+    def near_linear_options(self, user: Mapping[str, Any]) -> dict[str, Any]:
+        """MUMPS without its matching (:data:`MUMPS_WARM_PERMUTING_SCALING`), unless the ``user``
+        sets it or another linear solver.
+
+        >>> from judo.interesso.solvers.ipopt import Ipopt
+        >>> Ipopt().near_linear_options({}), Ipopt().near_linear_options({"linear_solver": "ma27"})
+        ({'mumps_permuting_scaling': 0}, {})
+        """
+        if user.get("linear_solver", "mumps") != "mumps" or "mumps_permuting_scaling" in user:
+            return {}
+        return {"mumps_permuting_scaling": MUMPS_WARM_PERMUTING_SCALING}
 
     def dual_options(self, user: Mapping[str, Any]) -> dict[str, Any]:
         """:data:`DUAL_OPTIONS`, but those the ``user`` sets.
