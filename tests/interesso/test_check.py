@@ -240,14 +240,18 @@ def test_a_start_near_a_solution_runs_mumps_without_its_matching_for_plain_solve
     from judo.interesso.refinement.context import Loop
     from judo.interesso.solvers.ipopt import Ipopt
 
-    def near(method, options=None):
+    def near(method, options=None, states=2):
         settings = SimpleNamespace(nlp_solver=Ipopt(), options=options or {})
-        loop = SimpleNamespace(solver=SimpleNamespace(settings=settings))
+        problem = SimpleNamespace(
+            phases=[SimpleNamespace(index=0)], states=lambda _: list(range(states))
+        )
+        loop = SimpleNamespace(solver=SimpleNamespace(settings=settings), problem=problem)
         return Loop.near_options(loop, SimpleNamespace(method=method))
 
     assert near(Collocation()) == {"mumps_permuting_scaling": 0}
     assert near(IntegratedResiduals("alternating")) == {}  # its residual step is another NLP
     assert near(Collocation(), {"mumps_permuting_scaling": 7}) == {}  # the user's choice
+    assert near(Collocation(), states=8) == {}  # many states: MUMPS' row and column scaling
 
 
 def test_gauss_costates_do_not_measure_h_on_a_phase_held_by_a_path_equality() -> None:

@@ -16,7 +16,7 @@ from judo.interesso.mesh import Mesh
 from judo.interesso.methods.base import Method
 from judo.interesso.methods.scheme import OneSolve
 from judo.interesso.points import Points
-from judo.interesso.refinement.ph import Refinement
+from judo.interesso.refinement.ph import MANY_STATES, Refinement
 from judo.interesso.refinement.state import LoopState
 from judo.interesso.solving import progress
 from judo.interesso.solving.meshsolve import Built, Cost, MeshSolve, MeshSolver
@@ -85,8 +85,15 @@ class Loop:
         solve a mesh, not for the residual methods, whose steps' NLPs are not the one solved
         at their start (with them, the alternating method's residual step converged to a final
         time 25 tolerances off, where without them it ended short and its collocation step's
-        exact solve stood: tests/interesso/test_costates.py)."""
+        exact solve stood: tests/interesso/test_costates.py), nor for a problem with a
+        many-state phase."""
         if not isinstance(state.method.scheme, OneSolve):
+            return {}
+        # Nor on a many-state phase, where MUMPS scales rows and columns (solvers/ipopt.py,
+        # states_options): there the matching pays (heat_bounded_boundary at 30 states: 8.75 s
+        # of CPU with it, 16.1 s without, the check 4.1 s against 10.5 s).
+        states = max((len(self.problem.states(p.index)) for p in self.problem.phases), default=0)
+        if states >= MANY_STATES:
             return {}
         settings = self.solver.settings
         return settings.nlp_solver.near_linear_options(settings.options)
