@@ -139,7 +139,10 @@ MANY_STATES_BARRIER: dict[str, Any] = {"mu_strategy": "adaptive"}
 # from meshes whose errors were 1.3 and 1.1 took 163 and 1051, not 82 and 609; and the
 # alternating integrated residuals' residual step (its NLP is not the one solved at its
 # start) on a free-time problem (tests/interesso/test_costates.py) converged to a final time
-# 25 tolerances off, where it had ended short and the collocation step's exact solve stood.
+# 25 tolerances off, where it had ended short and the collocation step's exact solve stood;
+# and so does a problem with a many-state phase, whose rows and columns MUMPS scales
+# (states_options): heat_bounded_boundary at 30 states took 16.1 s of CPU without the
+# matching, 8.75 s with it. The rule is refinement/context.py's Loop.near_options.
 MUMPS_WARM_PERMUTING_SCALING = 0
 
 
