@@ -225,7 +225,7 @@ def test_a_check_out_of_its_budget_is_made_on_the_other_point_family(monkeypatch
     import judo.interesso.refinement.check as check
 
     budgets = iter([{"max_wall_time": 1e-9}])
-    monkeypatch.setattr(check, "_budget", lambda loop, solved, state: next(budgets, {}))
+    monkeypatch.setattr(check, "_budget", lambda loop, solved: next(budgets, {}))
     dop = problem("brachistochrone").build(Optimizer())
     dop.optimize()
     notes = dop.summary().notes
@@ -242,9 +242,7 @@ def test_a_start_near_a_solution_runs_mumps_without_its_matching_for_plain_solve
 
     def near(method, options=None, states=2):
         settings = SimpleNamespace(nlp_solver=Ipopt(), options=options or {})
-        problem = SimpleNamespace(
-            phases=[SimpleNamespace(index=0)], states=lambda _: list(range(states))
-        )
+        problem = SimpleNamespace(most_states=lambda: states)
         loop = SimpleNamespace(solver=SimpleNamespace(settings=settings), problem=problem)
         return Loop.near_options(loop, SimpleNamespace(method=method))
 

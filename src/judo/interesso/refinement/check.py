@@ -50,20 +50,18 @@ __all__ = ["Check", "Hamiltonian", "halved"]
 OUT_OF_BUDGET = (TerminationStatus.TIME_LIMIT, TerminationStatus.ITERATION_LIMIT)
 
 
-def _budget(loop: Loop, solved: MeshSolve, state: LoopState) -> dict[str, Any]:
+def _budget(loop: Loop, solved: MeshSolve) -> dict[str, float]:
     """IPOPT's wall-time limit for a check: ten times what the solve it checks cost, and 10 s
-    more (or the user's limit, if smaller), with the options of a start near the solution
-    (``Loop.near_options``: MUMPS without its matching). A check's first iteration on
-    goddard_three_phase at RadauIIA(3) x 50 took 45 s against 0.2 s for the whole solve it
-    checked; IPOPT stops at the first iteration past the limit. Other NLP solvers get no
-    limit."""
+    more (or the user's limit, if smaller). A check's first iteration on goddard_three_phase at
+    RadauIIA(3) x 50 took 45 s against 0.2 s for the whole solve it checked; IPOPT stops at
+    the first iteration past the limit. Other NLP solvers get no limit."""
     if not isinstance(loop.solver.settings.nlp_solver, Ipopt):
         return {}
     budget = 10.0 * (solved.cost.build + solved.cost.solve) + 10.0
     user = loop.solver.settings.options.get("max_wall_time")
     if isinstance(user, (int, float)):
         budget = min(budget, float(user))
-    return {**loop.near_options(state), "max_wall_time": budget}  # it starts at a met solution
+    return {"max_wall_time": budget}
 
 
 def halved(mesh: Mesh) -> Mesh:
@@ -113,8 +111,10 @@ class Check:
         )
         intervals = sum(mesh.intervals for mesh in checked.meshes)
         progress.step(f"refinement {state.iteration} check: {intervals} intervals")
-        budget = _budget(loop, solved, state)
-        again, cost = _check_solve(checked, loop, budget, solved)
+        budget = _budget(loop, solved)
+        # Its warm solves start at a met solution: with the options of a near start.
+        near = {**loop.near_options(state), **budget}
+        again, cost = _check_solve(checked, loop, budget, near, solved)
         kinks = any(mesh.kink_pins for mesh in checked.meshes)
         fixed = "fixed but at kinks" if kinks else "fixed"
         note = (
@@ -123,7 +123,7 @@ class Check:
         )
         other = None
         if again.status in OUT_OF_BUDGET:
-            other, again, spent = _on_other_family(solved, state, loop, budget)
+            other, again, spent = _on_other_family(solved, state, loop, near)
             cost += spent
             note += (
                 f"; on {other.__name__} points on the solve's meshes instead (no pins, the "
@@ -166,13 +166,18 @@ class Check:
 
 
 def _check_solve(
-    checked: LoopState, loop: Loop, budget: dict[str, Any], duals: MeshSolve | None = None
+    checked: LoopState,
+    loop: Loop,
+    budget: dict[str, float],
+    near: dict[str, Any],
+    duals: MeshSolve | None = None,
 ) -> tuple[MeshSolve, Cost]:
     """The check's solve on the halved meshes, from the solution and the multipliers of the
-    solve ``duals``, carried (with the NLP solver's ``near_options`` and ``dual_options``);
-    again from other starts, with the solver's own options, if that one fails within its
-    budget; and what they cost."""
-    again, cost = loop.solve(checked, reuse=loop.check_reuse, options=budget, duals=duals)
+    solve ``duals``, carried (with the NLP solver's ``near_options`` and ``dual_options``, and
+    the options ``near``: the ``budget`` and ``Loop.near_options``); again from other starts,
+    with the solver's own options and the ``budget``, if that one fails within it; and what
+    they cost."""
+    again, cost = loop.solve(checked, reuse=loop.check_reuse, options=near, duals=duals)
     # A warm start at a point that is already optimal can stall IPOPT (SLOW_PROGRESS on a
     # Zermelo problem in a time unit of 4e-3, from the solution's guesses with a small
     # barrier or its own): then from the user's guesses, as the first solve was. Not
@@ -196,7 +201,7 @@ def _objective_change(again: MeshSolve, objective: float | None) -> float:
 
 
 def _on_other_family(
-    solved: MeshSolve, state: LoopState, loop: Loop, budget: dict[str, Any]
+    solved: MeshSolve, state: LoopState, loop: Loop, near: dict[str, Any]
 ) -> tuple[type[Points], MeshSolve, Cost]:
     """The check made on the other point family, on the solve's own meshes without their
     pins: the family, its solve and what it cost."""
@@ -210,7 +215,7 @@ def _on_other_family(
         start=warm_started(loop.problem, solved.solution),
         warm=True,
     )
-    again, spent = loop.solve(alternative, family=other, options=budget)
+    again, spent = loop.solve(alternative, family=other, options=near)
     return other, again, spent
 
 
