@@ -288,6 +288,15 @@ class Problem:
         """
         return [v.index for v in self.variables if v.phase == phase and v.index in self.dynamics]
 
+    def most_states(self) -> int:
+        """The number of states of the phase that has the most (0 without phases).
+
+        >>> from judo.interface import Problem
+        >>> Problem().most_states()
+        0
+        """
+        return max((len(self.states(phase.index)) for phase in self.phases), default=0)
+
     def controls(self, phase: int) -> list[int]:
         """The indices of the controls of a phase (dynamic variables not under ``derivative``).
 

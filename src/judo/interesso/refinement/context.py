@@ -92,8 +92,7 @@ class Loop:
         # Nor on a many-state phase, where MUMPS scales rows and columns (solvers/ipopt.py,
         # states_options): there the matching pays (heat_bounded_boundary at 30 states: 8.75 s
         # of CPU with it, 16.1 s without, the check 4.1 s against 10.5 s).
-        states = max((len(self.problem.states(p.index)) for p in self.problem.phases), default=0)
-        if states >= MANY_STATES:
+        if self.problem.most_states() >= MANY_STATES:
             return {}
         settings = self.solver.settings
         return settings.nlp_solver.near_linear_options(settings.options)

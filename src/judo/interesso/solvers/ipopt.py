@@ -230,8 +230,7 @@ class Ipopt(CasadiNlpsol):
         >>> Ipopt().problem_options({}, Problem())
         {}
         """
-        states = max((len(problem.states(phase.index)) for phase in problem.phases), default=0)
-        return states_options(user, states)
+        return states_options(user, problem.most_states())
 
     def tolerance_given(self, user: Mapping[str, Any]) -> bool:
         """Whether the user sets IPOPT's ``tol``."""
