@@ -29,7 +29,7 @@ from judo.interesso.solving import meshsolve
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from problems import PROBLEMS  # noqa: E402
+from problems import PROBLEMS, chosen  # noqa: E402
 
 PARTS = ("transcribe", "derivatives", "nlpsol create", "IPOPT", "read and assess", "rest")
 
@@ -85,12 +85,7 @@ def main() -> None:
     parser.add_argument("problems", nargs="*", help=f"of {', '.join(PROBLEMS)} (the five)")
     parser.add_argument("--repeats", type=int, default=5)
     arguments = parser.parse_args()
-    names = arguments.problems or list(PROBLEMS)
-    unknown = set(names) - set(PROBLEMS)
-    if unknown:
-        parser.error(
-            f"no problem {', '.join(sorted(unknown))}; the problems: {', '.join(PROBLEMS)}"
-        )
+    names = chosen(parser, arguments.problems)
     for name in names:  # untimed: imports and the compile caches
         PROBLEMS[name].judo_build(interesso.Optimizer()).optimize()
     print("| problem | total ms | " + " | ".join(PARTS) + " |")

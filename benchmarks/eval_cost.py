@@ -30,7 +30,7 @@ from judo.interesso.solving import meshsolve
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from problems import PROBLEMS  # noqa: E402
+from problems import PROBLEMS, chosen  # noqa: E402
 
 
 def meshes_of(name: str) -> list[Any]:
@@ -101,12 +101,7 @@ def main() -> None:
     parser.add_argument("problems", nargs="*", help=f"of {', '.join(PROBLEMS)} (the five)")
     parser.add_argument("--batches", type=int, default=10)
     arguments = parser.parse_args()
-    names = arguments.problems or list(PROBLEMS)
-    unknown = set(names) - set(PROBLEMS)
-    if unknown:
-        parser.error(
-            f"no problem {', '.join(sorted(unknown))}; the problems: {', '.join(PROBLEMS)}"
-        )
+    names = chosen(parser, arguments.problems)
     print(
         "| problem | variables | derivatives built ms | Jacobian MX us | SX us | expand ms "
         "| Hessian MX us | SX us | expand ms | largest difference |"

@@ -54,6 +54,7 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE / "references"))
@@ -112,6 +113,20 @@ def cheapest(states: int, value: float, candidates: list[int], timeout: float) -
     return min(found, key=lambda row: row["cpu"]) if found else None
 
 
+def _outcome(summary: Any) -> dict:
+    """A default solve's status, whether its tolerance is met, its accuracy, objective, NLP
+    iterations and meshes, from its ``summary``."""
+    accuracy = summary.accuracy
+    return {
+        "status": summary.status.name,
+        "met": bool(accuracy is not None and accuracy.met),
+        "accuracy": None if accuracy is None else float(accuracy.max_error),
+        "objective": float(summary.objective),
+        "iterations": int(summary.iterations),
+        "meshes": len(summary.refinement),
+    }
+
+
 def judo_row(states: int, wall: float, ipopt: dict | None = None) -> dict:
     """judo's default solve, each NLP solve capped at ``wall`` seconds (``ipopt``: more IPOPT
     options)."""
@@ -127,17 +142,11 @@ def judo_row(states: int, wall: float, ipopt: dict | None = None) -> dict:
     dop.optimize()
     elapsed, cpu = time.perf_counter() - start, time.process_time() - cpu
     summary = dop.summary()
-    accuracy = summary.accuracy
     largest = max(summary.refinement, key=lambda step: step.nodes)
     record = largest.meshes["t"]
     return {
         "states": states,
-        "status": summary.status.name,
-        "met": bool(accuracy is not None and accuracy.met),
-        "accuracy": None if accuracy is None else float(accuracy.max_error),
-        "objective": float(summary.objective),
-        "iterations": int(summary.iterations),
-        "meshes": len(summary.refinement),
+        **_outcome(summary),
         "final": summary.mesh.get("t", ""),
         "t": elapsed,
         "cpu": cpu,
@@ -251,18 +260,11 @@ def barrier_row(name: str, size: int, ipopt: dict) -> dict:
     dop = build(optimizer, size)
     dop.optimize()
     elapsed, cpu = time.perf_counter() - start, time.process_time() - cpu
-    summary = dop.summary()
-    accuracy = summary.accuracy
     return {
         "problem": f"{name} {size}",
         "ipopt": ipopt,
         "states": len(dop.problem.states(0)),
-        "status": summary.status.name,
-        "met": bool(accuracy is not None and accuracy.met),
-        "accuracy": None if accuracy is None else float(accuracy.max_error),
-        "objective": float(summary.objective),
-        "iterations": int(summary.iterations),
-        "meshes": len(summary.refinement),
+        **_outcome(dop.summary()),
         "t": elapsed,
         "cpu": cpu,
     }

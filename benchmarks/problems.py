@@ -16,6 +16,7 @@ bounds; controls are constant.
 
 from __future__ import annotations
 
+import argparse
 import math
 import sys
 from collections.abc import Callable
@@ -346,3 +347,17 @@ BRACHISTOCHRONE = _literature(
 
 PROBLEMS = {p.name: p for p in (CART_POLE, SPACE_SHUTTLE, BRYSON_DENHAM, HYPERSENSITIVE,
                                 BRACHISTOCHRONE)}  # fmt: skip
+
+
+def chosen(parser: argparse.ArgumentParser, names: list[str]) -> list[str]:
+    """The problems ``names`` from the command line, all of :data:`PROBLEMS` if none; an
+    unknown name is ``parser``'s error (it exits).
+
+    >>> chosen(argparse.ArgumentParser(), ["cart_pole"])
+    ['cart_pole']
+    """
+    unknown = set(names) - set(PROBLEMS)
+    if unknown:
+        known = ", ".join(PROBLEMS)
+        parser.error(f"no problem {', '.join(sorted(unknown))}; the problems: {known}")
+    return names or list(PROBLEMS)

@@ -31,7 +31,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import cart_pole  # noqa: E402
 import space_shuttle  # noqa: E402, F401  (growth.py reads it here)
-from problems import PROBLEMS  # noqa: E402
+from problems import PROBLEMS, chosen  # noqa: E402
 
 EVALUATIONS = ("nlp_f", "nlp_g", "nlp_grad_f", "nlp_jac_g", "nlp_hess_l")
 
@@ -93,12 +93,9 @@ def main() -> None:
     parser.add_argument("--expand", action="store_true", help="the NLP expanded to SX")
     arguments = parser.parse_args()
     options = {"expand": True} if arguments.expand else {}
+    names = chosen(parser, arguments.problems)
     profile("(untimed: imports and caches)", lambda o: cart_pole.build(o)[0])
-    unknown = set(arguments.problems) - set(PROBLEMS)
-    if unknown:
-        known = ", ".join(PROBLEMS)
-        parser.error(f"no problem {', '.join(sorted(unknown))}; the problems: {known}")
-    for name in arguments.problems or list(PROBLEMS):
+    for name in names:
         profile(name, PROBLEMS[name].judo_build, **options)
 
 
