@@ -155,3 +155,45 @@ def test_the_gauss_rule_is_the_per_interval_rule(family: type) -> None:
         row += nodes.size
     assert row == rule.tau.size
     assert grid.assessment() is grid.assessment()  # made once per grid
+
+
+@pytest.mark.parametrize("family", FAMILIES)
+def test_the_defects_are_each_intervals_blocks_placed(family: type) -> None:
+    # The defect matrices built interval by interval from the family's own arrays, against
+    # the grid's (which places the intervals of one degree at once): the same entries.
+    degrees = tuple(max(family.minimum_degree, d) for d in (2, 5, 3, 5, 4, 2))
+    mesh = Mesh((0.0, 0.1, 0.25, 0.5, 0.6, 0.8, 1.0), degrees)
+    grid = Grid(mesh, family)
+    A, B = grid.defects
+    expected_a, expected_b = np.zeros(A.shape), np.zeros(B.shape)
+    row = 0
+    for k, points in enumerate(grid.intervals):
+        derivative = points.differentiation()
+        count = derivative.shape[0]
+        first = grid.state_slices[k][0]
+        expected_a[row : row + count, first : first + derivative.shape[1]] += derivative
+        columns = slice(*grid.collocation_slices[k])
+        expected_b[row : row + count, columns] += np.eye(count) * mesh.widths()[k] / 2.0
+        row += count
+        if not points.shares_state_ends:
+            support = points.state_nodes()
+            end = np.array(
+                [np.prod([(1.0 - s) / (n - s) for s in support if s != n]) for n in support]
+            )
+            expected_a[row, first : first + support.size] -= end
+            expected_a[row, grid.state_slices[k][1]] += 1.0
+            row += 1
+    assert row == A.shape[0]
+    assert np.allclose(A.toarray(), expected_a, rtol=1e-13, atol=1e-13)
+    assert np.array_equal(B.toarray(), expected_b)
+    assert np.all(A.data != 0.0) and np.all(B.data != 0.0)  # no stored zeros (CasADi's pattern)
+
+
+def test_the_gauss_rule_is_made_once_per_grid_and_counts() -> None:
+    grid = Grid(Mesh((0.0, 0.5, 1.0), (3, 4)))
+    first = grid.gauss_rule(lambda degree: 2 * degree + 3)
+    assert grid.gauss_rule(lambda n: n * 2 + 3) is first  # the same counts per degree
+    assert grid.assessment() is first
+    assert grid.gauss_rule(lambda degree: degree + 2) is not first
+    with pytest.raises(ValueError):
+        first.tau[0] = 0.5  # shared: read-only

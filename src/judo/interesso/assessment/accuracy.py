@@ -56,6 +56,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from judo.interesso.assessment.evaluation import RuleValues, evaluate_at, polynomials_at
 from judo.interesso.assessment.scales import state_floors
 from judo.interesso.transcription.grid import GaussRule
 from judo.interesso.transcription.phase_rows import TINY
@@ -102,6 +103,8 @@ class PhaseAccuracy:
     kinds: tuple[str, ...] = ()  # each other quantity's kind: "integral" or "path"
     integrals: dict = field(default_factory=dict)  # id(Integral) -> its value on the fine rule
     overshoot: dict = field(default_factory=dict)  # control name -> largest relative overshoot
+    # What was evaluated on the assessment's rule, for the Hamiltonian's check to read again.
+    evaluated: RuleValues | None = field(default=None, repr=False, compare=False)
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -175,14 +178,23 @@ def assess_phase(
     controls = phase_map.control_values(z)
     x, u_polynomial, u = polynomials_at(problem, phase_map, rule, states, controls)
     times = t0 + duration * rule.tau
-    dynamics, path, integrands = _evaluate(phase_map, x, u, times, statics)
+    sets = [(x, u, times)]
+    nodal = quadrature is None and bool(phase_map.functions.integrals)
+    if nodal:  # the integrands at the collocation nodes too, for the NLP's own quadrature
+        nodes = grid.collocation_count
+        grid_x = states[:, grid.collocation_index] if states.size else np.zeros((0, nodes))
+        sets.append((grid_x, controls, t0 + duration * grid.collocation_tau))
+    evaluated = evaluate_at(phase_map, statics, sets)
+    values = evaluated[0]
+    dynamics, path, integrands = values.dynamics, values.path, values.integrands
     errors = np.zeros((grid.mesh.intervals, len(names)))
     scale = None
     if names:
         errors, scale = _dynamics_errors(problem, phase_map, rule, states, x, dynamics, duration)
     others, kinds, columns = [], [], []
+    at_nodes = evaluated[1].integrands if nodal else None
     fine, nlp = _integral_errors(
-        phase_map, states, controls, integrands, rule, t0, duration, statics, quadrature
+        phase_map, states, controls, (integrands, at_nodes), rule, t0, duration, statics, quadrature
     )
     integral_values = {}
     for k, node in enumerate(phase_map.functions.integrals):
@@ -213,6 +225,7 @@ def assess_phase(
         tuple(kinds),
         integral_values,
         overshoot,
+        RuleValues(rule, np.array(z, dtype=float), times, u, values),
     )
 
 
@@ -270,54 +283,17 @@ def _control_overshoot(
     }
 
 
-def polynomials_at(
-    problem: Problem,
-    phase_map: PhaseMap,
-    rule: GaussRule,
-    states: np.ndarray,
-    controls: np.ndarray,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The phase's state and control polynomials at ``rule``'s points, from their node values:
-    ``(x, u as its polynomial, u clipped to its bounds)``. A control polynomial that leaves
-    its bounds between the nodes is applied clipped to them, as an actuator would: its
-    overshoot then counts through the dynamics, the integrals and the path constraints, in
-    their own units."""
-    count = rule.tau.size
-    x = (rule.state @ states.T).T if states.size else np.zeros((0, count))
-    u = (rule.control @ controls.T).T if controls.size else np.zeros((0, count))
-    return x, u, _clipped(problem, phase_map.controls, u)
-
-
-def _clipped(problem: Problem, indices: list[int], values: np.ndarray) -> np.ndarray:
-    lower = np.array([problem.variables[i].lower for i in indices]).reshape(-1, 1)
-    upper = np.array([problem.variables[i].upper for i in indices]).reshape(-1, 1)
-    return np.clip(values, lower, upper)
-
-
 def _phase_name(problem: Problem, phase_map: PhaseMap) -> str:
     for index in (*phase_map.states, *phase_map.controls):
         return problem.phases[problem.variables[index].phase].name  # type: ignore[index]
     return ""
 
 
-def _evaluate(
-    phase_map: PhaseMap, x: np.ndarray, u: np.ndarray, times: np.ndarray, statics: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The phase's dynamics, path functions and integrands at the given points."""
-    count = times.size
-    function = phase_map.functions.function  # type: ignore[union-attr]
-    parameters = np.tile(np.asarray(statics, dtype=float).reshape(-1, 1), (1, count))
-    # Given every input's columns ``count`` times over, CasADi evaluates the function on each
-    # column (the same values as its map); making a map per call cost a fifth more.
-    outputs = function(x, u, times.reshape(1, -1), parameters)
-    return tuple(np.asarray(value).reshape(-1, count) for value in outputs)  # type: ignore[return-value]
-
-
 def _integral_errors(
     phase_map: PhaseMap,
     states: np.ndarray,
     controls: np.ndarray,
-    integrands: np.ndarray,
+    integrands: tuple[np.ndarray, np.ndarray | None],
     rule: GaussRule,
     t0: float,
     duration: float,
@@ -325,23 +301,25 @@ def _integral_errors(
     quadrature: Callable[[int], int] | None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Each integral per interval (intervals x integrals): on the fine rule, and by the NLP's
-    own quadrature (at the collocation nodes, or ``quadrature(n)`` Gauss points)."""
+    own quadrature (at the collocation nodes, or ``quadrature(n)`` Gauss points).
+    ``integrands``: their values on the fine rule, and at the collocation nodes (None with a
+    ``quadrature``)."""
+    fine_values, values = integrands
     grid = phase_map.grid
     count = len(phase_map.functions.integrals)  # type: ignore[union-attr]
     fine = np.zeros((grid.mesh.intervals, count))
     nlp = np.zeros((grid.mesh.intervals, count))
     if not count:
         return fine, nlp
-    np.add.at(fine, rule.interval, (integrands * (duration * rule.weights)).T)
+    np.add.at(fine, rule.interval, (fine_values * (duration * rule.weights)).T)
     if quadrature is not None:
         coarse = grid.gauss_rule(quadrature)
         x = (coarse.state @ states.T).T if states.size else np.zeros((0, coarse.tau.size))
         u = (coarse.control @ controls.T).T if controls.size else np.zeros((0, coarse.tau.size))
-        values = _evaluate(phase_map, x, u, t0 + duration * coarse.tau, statics)[2]
-        np.add.at(nlp, coarse.interval, (values * (duration * coarse.weights)).T)
+        at_points = evaluate_at(phase_map, statics, [(x, u, t0 + duration * coarse.tau)])
+        np.add.at(nlp, coarse.interval, (at_points[0].integrands * (duration * coarse.weights)).T)
         return fine, nlp
-    x = states[:, grid.collocation_index] if states.size else np.zeros((0, grid.collocation_count))
-    values = _evaluate(phase_map, x, controls, t0 + duration * grid.collocation_tau, statics)[2]
+    assert values is not None
     widths = grid.mesh.widths()
     for k, points in enumerate(grid.intervals):
         columns = slice(*grid.collocation_slices[k])

@@ -68,7 +68,13 @@ from typing import Any
 
 import numpy as np
 
-from judo.interesso.assessment.accuracy import PhaseAccuracy, _evaluate, polynomials_at
+from judo.interesso.assessment.accuracy import PhaseAccuracy
+from judo.interesso.assessment.evaluation import (
+    PointValues,
+    RuleValues,
+    evaluate_at,
+    polynomials_at,
+)
 from judo.interesso.points import Gauss
 from judo.interesso.solving.meshsolve import MeshSolve
 from judo.interesso.switching.junctions import switches_of
@@ -356,13 +362,9 @@ def _phase_hamiltonian(
 ) -> tuple[np.ndarray, np.ndarray, Any]:
     """H and the size of its terms (``sum |w g| + sum |lambda f|``) on the phase's assessment
     points, and their rule."""
-    grid, z = phase_map.grid, solved.z
-    t0, tf = phase_map.times(z)
-    rule = grid.assessment()
-    states, controls = phase_map.state_values(z), phase_map.control_values(z)
-    x, _, u = polynomials_at(problem, phase_map, rule, states, controls)
-    times = t0 + (tf - t0) * rule.tau
-    dynamics, _, integrands = _evaluate(phase_map, x, u, times, statics)
+    rule = phase_map.grid.assessment()
+    times, values = _on_rule(problem, solved, phase_map, rule, statics)
+    dynamics, integrands = values.dynamics, values.integrands
     costates = np.array([solved.solution.costates[i](times) for i in phase_map.states])
     order = {id(node): k for k, node in enumerate(solved.transcription.integrals)}
     own = np.array([weights[order[id(node)]] for node in phase_map.functions.integrals])  # type: ignore[union-attr]
@@ -372,3 +374,20 @@ def _phase_hamiltonian(
         np.abs(costates * dynamics), axis=0
     )
     return hamiltonian, np.broadcast_to(sizes, hamiltonian.shape), rule
+
+
+def _on_rule(
+    problem: Problem, solved: MeshSolve, phase_map: PhaseMap, rule: Any, statics: np.ndarray
+) -> tuple[np.ndarray, PointValues]:
+    """The times of ``rule``'s points and the phase function there, on the solve's point: as
+    the assessment evaluated them when it did on this rule and point, else evaluated."""
+    for accuracy, assessed in zip(solved.accuracy, solved.transcription.phases):
+        evaluated: RuleValues | None = accuracy.evaluated
+        if assessed is phase_map and evaluated is not None and evaluated.matches(rule, solved.z):
+            return evaluated.times, evaluated.values
+    z = solved.z
+    t0, tf = phase_map.times(z)
+    states, controls = phase_map.state_values(z), phase_map.control_values(z)
+    x, _, u = polynomials_at(problem, phase_map, rule, states, controls)
+    times = t0 + (tf - t0) * rule.tau
+    return times, evaluate_at(phase_map, statics, [(x, u, times)])[0]

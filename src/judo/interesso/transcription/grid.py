@@ -194,24 +194,32 @@ class Grid:
         >>> A.shape, B.shape  # 2 x 2 collocation rows and 2 continuity rows
         ((6, 7), (6, 4))
         """
-        widths = self.mesh.widths()
-        state_blocks, dynamics_blocks, row = [], [], 0
-        for k, points in enumerate(self.intervals):
-            derivative = points.differentiation()
+        widths, degrees = self.mesh.widths(), np.asarray(self.mesh.degrees)
+        counts = np.array([points.differentiation().shape[0] for points in self.intervals])
+        continuity = 0 if self._shared_state else 1
+        rows = np.concatenate(([0], np.cumsum(counts + continuity)))
+        state_first = np.array([first for first, _ in self.state_slices])
+        control_first = np.array([first for first, _ in self.collocation_slices])
+        state: list[tuple[np.ndarray, ...]] = []
+        dynamics: list[tuple[np.ndarray, ...]] = []
+        # The intervals of one degree at once: their blocks are the degree's, placed.
+        for degree in sorted(set(self.mesh.degrees)):
+            members = np.flatnonzero(degrees == degree)
+            derivative, end = _reference_defects(self.family, degree)
             count = derivative.shape[0]
-            state_blocks.append((derivative, row, self.state_slices[k][0]))
-            dynamics_blocks.append(
-                (np.eye(count) * widths[k] / 2.0, row, self.collocation_slices[k][0])
-            )
-            row += count
-            if not self._shared_state:
-                end = interpolation_matrix(points.state_nodes(), np.array([1.0]))
-                state_blocks.append((-end, row, self.state_slices[k][0]))
-                state_blocks.append((np.ones((1, 1)), row, self.state_slices[k][1]))
-                row += 1
+            block_rows = rows[members][:, None] + np.arange(count)[None, :]
+            state.append(_block_entries(derivative, block_rows, state_first[members]))
+            diagonal = np.eye(count)[None, :, :] * (widths[members] / 2.0)[:, None, None]
+            dynamics.append(_block_entries(diagonal, block_rows, control_first[members]))
+            if continuity:
+                last = rows[members][:, None] + count
+                state.append(_block_entries(-end, last, state_first[members]))
+                next_first = state_first[members] + derivative.shape[1]
+                state.append(_block_entries(np.ones((1, 1)), last, next_first))
+        shape = int(rows[-1])
         return (
-            _stack(state_blocks, row, self.state_count),
-            _stack(dynamics_blocks, row, self.collocation_count),
+            _assemble_parts(state, (shape, self.state_count)),
+            _assemble_parts(dynamics, (shape, self.collocation_count)),
         )
 
     @cached_property
@@ -298,10 +306,7 @@ class Grid:
         Made once per grid and ``extra`` (the accuracy assessment and the check's Hamiltonian
         both read it); its arrays are shared: do not change them.
         """
-        rules = self.__dict__.setdefault("_assessment_rules", {})
-        if extra not in rules:
-            rules[extra] = self.gauss_rule(lambda degree: 2 * degree + extra)
-        return rules[extra]
+        return self.gauss_rule(lambda degree: 2 * degree + extra)
 
     def gauss_rule(self, points: Callable[[int], int]) -> GaussRule:
         """``points(n)`` Gauss points in each interval of degree n, and the matrices there.
@@ -310,15 +315,26 @@ class Grid:
         >>> from judo.interesso.mesh import Mesh
         >>> Grid(Mesh.uniform(2, 3)).gauss_rule(lambda n: n + 2).tau.size
         10
+
+        Made once per grid and count of points per degree: a method's residual rule, the
+        accuracy assessment's and the check's Hamiltonian's read the same one. Its arrays are
+        shared (read-only): do not change them.
         """
+        counts = tuple((degree, points(degree)) for degree in sorted(set(self.mesh.degrees)))
+        rules = self.__dict__.setdefault("_gauss_rules", {})
+        if counts not in rules:
+            rules[counts] = self._gauss_rule(dict(counts))
+        return rules[counts]
+
+    def _gauss_rule(self, points: dict[int, int]) -> GaussRule:
+        """The Gauss rule of ``points[n]`` points in each interval of degree n."""
         edges, widths = np.asarray(self.mesh.boundaries), self.mesh.widths()
         degrees = np.asarray(self.mesh.degrees)
         # The matrices are those of the reference interval [-1, 1], one set per degree: the
         # Lagrange basis is invariant under the affine map onto an interval, and d/dtau is
         # d/dx times 2 / width. The intervals of one degree are placed at once.
         rules = {
-            degree: _reference_rule(self.family, degree, points(degree))
-            for degree in sorted(set(self.mesh.degrees))
+            degree: _reference_rule(self.family, degree, count) for degree, count in points.items()
         }
         counts = np.array([rules[degree][0].size for degree in self.mesh.degrees])
         offsets = np.concatenate(([0], np.cumsum(counts)))
@@ -351,15 +367,12 @@ class Grid:
             "control": self.collocation_count,
         }
         matrices = {
-            name: _assemble(
-                [values for values, _, _ in parts],
-                [rows for _, rows, _ in parts],
-                [columns for _, _, columns in parts],
-                (tau.size, shapes[name]),
-            )
+            name: _assemble_parts(parts, (tau.size, shapes[name]))
             for name, parts in entries.items()
         }
         owners = np.repeat(np.arange(self.mesh.intervals), counts)
+        for array in (tau, weights, owners, *(m.data for m in matrices.values())):
+            array.flags.writeable = False  # shared by every reader of this grid's rule
         return GaussRule(tau, weights, owners, **matrices)
 
 
@@ -375,6 +388,22 @@ def _block_entries(
         np.broadcast_to(rows[:, :, None], shape),
         np.broadcast_to(columns, shape),
     )
+
+
+@cache
+def _reference_defects(family: type[Points], degree: int) -> tuple[np.ndarray, np.ndarray]:
+    """One interval's defect blocks of ``family(degree)`` on [-1, 1]: the state polynomial's
+    d/dx at the collocation nodes, and its value at the right end (a Gauss grid's continuity).
+
+    >>> from judo.interesso.transcription.grid import _reference_defects
+    >>> from judo.interesso.points import Radau
+    >>> [array.shape for array in _reference_defects(Radau, 3)]
+    [(3, 4), (1, 4)]
+    """
+    points = family(degree)
+    end = interpolation_matrix(points.state_nodes(), np.array([1.0]))
+    end.flags.writeable = False
+    return points.differentiation(), end
 
 
 @cache
@@ -430,6 +459,18 @@ def _stack(blocks: list[tuple[np.ndarray, int, int]], rows: int, cols: int) -> s
         row_index.append((np.asarray(block_rows)[:, None] + indices[0].ravel()[None, :]).ravel())
         col_index.append((np.asarray(block_cols)[:, None] + indices[1].ravel()[None, :]).ravel())
     return _assemble(values, row_index, col_index, (rows, cols))
+
+
+def _assemble_parts(
+    parts: list[tuple[np.ndarray, ...]], shape: tuple[int, int]
+) -> sparse.csr_matrix:
+    """The CSR matrix of :func:`_block_entries` parts (see :func:`_assemble`)."""
+    return _assemble(
+        [values for values, _, _ in parts],
+        [rows for _, rows, _ in parts],
+        [columns for _, _, columns in parts],
+        shape,
+    )
 
 
 def _assemble(
