@@ -12,7 +12,7 @@ from judo.interesso import Optimizer
 from judo.interesso.assessment.tolerance import Tolerance
 from judo.interesso.mesh import Mesh
 from judo.interesso.methods import Collocation
-from judo.interesso.points import RadauIIA
+from judo.interesso.points import Gauss, Lobatto, RadauIIA
 from judo.interesso.refinement import check
 from judo.interesso.refinement.check import halved
 from judo.interesso.solving import meshsolve
@@ -157,3 +157,36 @@ def test_a_warm_start_carries_the_multipliers_of_the_solve_it_comes_from() -> No
     assert _start_of(smoothed_state, entries, loop) is None
     penalised = [SimpleNamespace(solved=solved, method=smoothed)]
     assert _start_of(state, penalised, loop) is None
+
+
+@pytest.mark.parametrize("family", [RadauIIA, Lobatto, Gauss])
+def test_the_defects_multipliers_are_carried_as_the_entry_by_entry_loop(family) -> None:  # noqa: ANN001
+    # The vectorised sum of each entry's share against the loop over B's entries it replaced.
+    from judo.interesso.transcription import duals
+    from judo.interesso.transcription.transcribe import transcribe
+
+    problem = bryson_denham(Optimizer()).problem
+    old = transcribe(problem, [Mesh((0.0, 0.3, 0.6, 1.0), (3, 5, 4))], family=family)[1]
+    new = transcribe(problem, [Mesh((0.0, 0.2, 0.45, 0.7, 1.0), (4, 3, 6, 3))], family=family)[1]
+    before, after = old.phases[0], new.phases[0]
+    source = next(b for b in old.rows if b.start == before.defect_rows.start)
+    block = next(b for b in new.rows if b.start == after.defect_rows.start)
+    rows = before.defect_rows.stop - before.defect_rows.start
+    matrix = np.random.default_rng(5).normal(size=(2, rows // 2)).reshape(2, -1)
+    found = duals._defects_carried(old, source, matrix, new, block)
+    # The loop, as it was.
+    _, b_before = before.grid.defects
+    costates = -(b_before.T @ matrix.T).T / (before.x_scale[:, None] * before.grid.weights[None, :])
+    taus = before.grid.collocation_tau
+    order = np.argsort(taus, kind="stable")
+    at = after.grid.collocation_tau
+    interpolated = np.array([np.interp(at, taus[order], row[order]) for row in costates])
+    _, b_after = after.grid.defects
+    coupling = b_after.tocoo()
+    shares = np.bincount(coupling.col, minlength=at.size).astype(float)
+    target = -interpolated * after.x_scale[:, None] * after.grid.weights[None, :]
+    moved = np.zeros((matrix.shape[0], b_after.shape[0]))
+    for row, node, value in zip(coupling.row, coupling.col, coupling.data):
+        if value != 0:
+            moved[:, row] += target[:, node] / (value * shares[node])
+    assert np.array_equal(found, moved / after.x_scale[:, None])

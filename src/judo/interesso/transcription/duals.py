@@ -174,9 +174,10 @@ def _defects_carried(
     shares = np.bincount(coupling.col, minlength=at.size).astype(float)
     target = -interpolated * after.x_scale[:, None] * after.grid.weights[None, :]
     moved = np.zeros((matrix.shape[0], b_after.shape[0]))
-    for row, node, value in zip(coupling.row, coupling.col, coupling.data):
-        if value != 0:
-            moved[:, row] += target[:, node] / (value * shares[node])
+    kept = coupling.data != 0
+    rows, nodes, values = coupling.row[kept], coupling.col[kept], coupling.data[kept]
+    # Each entry's share added to its row, in the entries' order (as one loop over them).
+    np.add.at(moved.T, rows, (target[:, nodes] / (values * shares[nodes])).T)
     # Back in physical units, as the caller scales them again.
     return moved / after.x_scale[:, None]
 

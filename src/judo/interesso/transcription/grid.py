@@ -477,14 +477,26 @@ def _assemble(
     values: list[np.ndarray], rows: list[np.ndarray], cols: list[np.ndarray], shape: tuple[int, int]
 ) -> sparse.csr_matrix:
     """The CSR matrix of the entries ``values`` at ``(rows, cols)`` (parts of any shape, the
-    three alike), duplicates summed and zeros dropped (see :func:`_stack`)."""
-    data = (
-        np.concatenate([part.ravel() for part in values]),
-        (
-            np.concatenate([part.ravel() for part in rows]),
-            np.concatenate([part.ravel() for part in cols]),
-        ),
-    )
-    matrix = sparse.csr_matrix(data, shape=shape)  # duplicates summed
-    matrix.eliminate_zeros()
-    return matrix
+    three alike), duplicates summed and zeros dropped (see :func:`_stack`).
+
+    >>> import numpy as np
+    >>> from judo.interesso.transcription.grid import _assemble
+    >>> matrix = _assemble([np.array([2.0, 0.0, 1.0, 3.0])], [np.array([1, 0, 0, 1])],
+    ...                    [np.array([0, 1, 2, 0])], (2, 3))
+    >>> matrix.toarray().tolist(), matrix.nnz  # (1, 0) summed, the zero dropped
+    ([[0.0, 0.0, 1.0], [5.0, 0.0, 0.0]], 2)
+    """
+    data = np.concatenate([part.ravel() for part in values])
+    row = np.concatenate([part.ravel() for part in rows])
+    col = np.concatenate([part.ravel() for part in cols])
+    key = row.astype(np.int64) * shape[1] + col
+    if key.size > 1 and not np.all(key[1:] > key[:-1]):
+        matrix = sparse.csr_matrix((data, (row, col)), shape=shape)  # duplicates summed
+        matrix.eliminate_zeros()
+        return matrix
+    # Already in a CSR matrix's order, each entry once (the blocks of a mesh of one degree):
+    # the matrix from its rows' counts, at half the cost of SciPy's conversion of triplets.
+    kept = data != 0.0
+    pointers = np.zeros(shape[0] + 1, dtype=np.int32)
+    np.cumsum(np.bincount(row[kept], minlength=shape[0]), out=pointers[1:])
+    return sparse.csr_matrix((data[kept], col[kept].astype(np.int32), pointers), shape=shape)
