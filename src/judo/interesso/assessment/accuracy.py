@@ -56,7 +56,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from judo.interesso.assessment.evaluation import RuleValues, evaluate_at, polynomials_at
+from judo.interesso.assessment.evaluation import (
+    PointValues,
+    RuleValues,
+    evaluate_at,
+    polynomials_at,
+)
 from judo.interesso.assessment.scales import state_floors
 from judo.interesso.transcription.grid import GaussRule
 from judo.interesso.transcription.phase_rows import TINY
@@ -178,37 +183,25 @@ def assess_phase(
     controls = phase_map.control_values(z)
     x, u_polynomial, u = polynomials_at(problem, phase_map, rule, states, controls)
     times = t0 + duration * rule.tau
-    sets = [(x, u, times)]
     nodal = quadrature is None and bool(phase_map.functions.integrals)
-    if nodal:  # the integrands at the collocation nodes too, for the NLP's own quadrature
-        nodes = grid.collocation_count
-        grid_x = states[:, grid.collocation_index] if states.size else np.zeros((0, nodes))
-        sets.append((grid_x, controls, t0 + duration * grid.collocation_tau))
-    evaluated = evaluate_at(phase_map, statics, sets)
-    values = evaluated[0]
-    dynamics, path, integrands = values.dynamics, values.path, values.integrands
-    errors = np.zeros((grid.mesh.intervals, len(names)))
-    scale = None
+    node_times = t0 + duration * grid.collocation_tau if nodal else None
+    values, at_nodes = _evaluated(phase_map, (x, u, times), states, controls, node_times, statics)
+    errors, scale = np.zeros((grid.mesh.intervals, len(names))), None
     if names:
-        errors, scale = _dynamics_errors(problem, phase_map, rule, states, x, dynamics, duration)
-    others, kinds, columns = [], [], []
-    at_nodes = evaluated[1].integrands if nodal else None
+        errors, scale = _dynamics_errors(
+            problem, phase_map, rule, states, x, values.dynamics, duration
+        )
+    integrands = (values.integrands, at_nodes)
     fine, nlp = _integral_errors(
-        phase_map, states, controls, (integrands, at_nodes), rule, t0, duration, statics, quadrature
+        phase_map, states, controls, integrands, rule, t0, duration, statics, quadrature
     )
-    integral_values = {}
-    for k, node in enumerate(phase_map.functions.integrals):
-        total = abs(float(fine[:, k].sum()))
-        share = np.maximum(grid.mesh.widths(), 1e-300)
-        columns.append(np.abs(fine[:, k] - nlp[:, k]) / (share * max(1.0, total)))
-        others.append(f"integral({node.argument})")
-        kinds.append("integral")
-        integral_values[id(node)] = float(fine[:, k].sum())
+    columns, others, integral_values = _integral_columns(phase_map, fine, nlp)
+    kinds = ["integral"] * len(others)
     overshoot = _control_overshoot(problem, phase_map, controls, u_polynomial, rule)
     for row, position in enumerate(phase_map.functions.path):
         constraint = problem.constraints[position]
         columns.append(
-            _path_violation(constraint.set.bounds(), path[row], rule, grid.mesh.intervals)
+            _path_violation(constraint.set.bounds(), values.path[row], rule, grid.mesh.intervals)
         )
         others.append(f"constraint {constraint.name} between nodes")
         kinds.append("path")
@@ -227,6 +220,39 @@ def assess_phase(
         overshoot,
         RuleValues(rule, np.array(z, dtype=float), times, u, values),
     )
+
+
+def _evaluated(
+    phase_map: PhaseMap,
+    at: tuple[np.ndarray, np.ndarray, np.ndarray],
+    states: np.ndarray,
+    controls: np.ndarray,
+    node_times: np.ndarray | None,
+    statics: np.ndarray,
+) -> tuple[PointValues, np.ndarray | None]:
+    """The phase function at ``at`` (x, u, times), its integrands at the nodes' ``node_times``."""
+    grid = phase_map.grid
+    sets = [at]
+    if node_times is not None:
+        nodes = grid.collocation_count
+        grid_x = states[:, grid.collocation_index] if states.size else np.zeros((0, nodes))
+        sets.append((grid_x, controls, node_times))
+    evaluated = evaluate_at(phase_map, statics, sets)
+    return evaluated[0], evaluated[1].integrands if node_times is not None else None
+
+
+def _integral_columns(
+    phase_map: PhaseMap, fine: np.ndarray, nlp: np.ndarray
+) -> tuple[list[np.ndarray], list[str], dict[int, float]]:
+    """Each integral's error per interval, its name, and its fine value by the node's id."""
+    share = np.maximum(phase_map.grid.mesh.widths(), 1e-300)
+    columns, names, values = [], [], {}
+    for k, node in enumerate(phase_map.functions.integrals):  # type: ignore[union-attr]
+        total = abs(float(fine[:, k].sum()))
+        columns.append(np.abs(fine[:, k] - nlp[:, k]) / (share * max(1.0, total)))
+        names.append(f"integral({node.argument})")
+        values[id(node)] = float(fine[:, k].sum())
+    return columns, names, values
 
 
 def _dynamics_errors(

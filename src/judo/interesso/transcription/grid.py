@@ -218,8 +218,8 @@ class Grid:
                 state.append(_block_entries(np.ones((1, 1)), last, next_first))
         shape = int(rows[-1])
         return (
-            _assemble_parts(state, (shape, self.state_count)),
-            _assemble_parts(dynamics, (shape, self.collocation_count)),
+            _assemble(state, (shape, self.state_count)),
+            _assemble(dynamics, (shape, self.collocation_count)),
         )
 
     @cached_property
@@ -367,8 +367,7 @@ class Grid:
             "control": self.collocation_count,
         }
         matrices = {
-            name: _assemble_parts(parts, (tau.size, shapes[name]))
-            for name, parts in entries.items()
+            name: _assemble(parts, (tau.size, shapes[name])) for name, parts in entries.items()
         }
         owners = np.repeat(np.arange(self.mesh.intervals), counts)
         for array in (tau, weights, owners, *(m.data for m in matrices.values())):
@@ -458,37 +457,21 @@ def _stack(blocks: list[tuple[np.ndarray, int, int]], rows: int, cols: int) -> s
         values.append(np.asarray(arrays, dtype=float).ravel())
         row_index.append((np.asarray(block_rows)[:, None] + indices[0].ravel()[None, :]).ravel())
         col_index.append((np.asarray(block_cols)[:, None] + indices[1].ravel()[None, :]).ravel())
-    return _assemble(values, row_index, col_index, (rows, cols))
+    return _assemble(list(zip(values, row_index, col_index)), (rows, cols))
 
 
-def _assemble_parts(
-    parts: list[tuple[np.ndarray, ...]], shape: tuple[int, int]
-) -> sparse.csr_matrix:
-    """The CSR matrix of :func:`_block_entries` parts (see :func:`_assemble`)."""
-    return _assemble(
-        [values for values, _, _ in parts],
-        [rows for _, rows, _ in parts],
-        [columns for _, _, columns in parts],
-        shape,
-    )
-
-
-def _assemble(
-    values: list[np.ndarray], rows: list[np.ndarray], cols: list[np.ndarray], shape: tuple[int, int]
-) -> sparse.csr_matrix:
-    """The CSR matrix of the entries ``values`` at ``(rows, cols)`` (parts of any shape, the
-    three alike), duplicates summed and zeros dropped (see :func:`_stack`).
+def _assemble(parts: list[tuple[np.ndarray, ...]], shape: tuple[int, int]) -> sparse.csr_matrix:
+    """The CSR matrix of the entries ``values`` at ``(rows, cols)`` of each part (three arrays
+    of any one shape), duplicates summed and zeros dropped (see :func:`_stack`).
 
     >>> import numpy as np
     >>> from judo.interesso.transcription.grid import _assemble
-    >>> matrix = _assemble([np.array([2.0, 0.0, 1.0, 3.0])], [np.array([1, 0, 0, 1])],
-    ...                    [np.array([0, 1, 2, 0])], (2, 3))
-    >>> matrix.toarray().tolist(), matrix.nnz  # (1, 0) summed, the zero dropped
+    >>> part = (np.array([2.0, 0.0, 1.0, 3.0]), np.array([1, 0, 0, 1]), np.array([0, 1, 2, 0]))
+    >>> matrix = _assemble([part], (2, 3))  # (1, 0) summed, the zero dropped
+    >>> matrix.toarray().tolist(), matrix.nnz
     ([[0.0, 0.0, 1.0], [5.0, 0.0, 0.0]], 2)
     """
-    data = np.concatenate([part.ravel() for part in values])
-    row = np.concatenate([part.ravel() for part in rows])
-    col = np.concatenate([part.ravel() for part in cols])
+    data, row, col = (np.concatenate([part[k].ravel() for part in parts]) for k in range(3))
     key = row.astype(np.int64) * shape[1] + col
     if key.size > 1 and not np.all(key[1:] > key[:-1]):
         matrix = sparse.csr_matrix((data, (row, col)), shape=shape)  # duplicates summed
