@@ -246,12 +246,22 @@ def chain(optimizer: Optimizer, states: int) -> DynModel:
 
 
 def test_many_state_phases_get_mumps_row_column_scaling_and_the_adaptive_barrier() -> None:
-    both = {"mu_strategy": "adaptive", "mumps_scaling": 8}
+    both = {"mu_strategy": "adaptive", "mumps_scaling": 8, "mumps_pivtol": 1e-4}
     assert states_options({}, 8) == both
     assert states_options({}, 7) == {}
-    # What the user sets is the user's; MUMPS' scaling only with MUMPS.
-    assert states_options({"mumps_scaling": 77}, 30) == {"mu_strategy": "adaptive"}
-    assert states_options({"mu_strategy": "monotone"}, 30) == {"mumps_scaling": 8}
+    # What the user sets is the user's; MUMPS' scaling and pivot tolerance only with MUMPS.
+    assert states_options({"mumps_scaling": 77}, 30) == {
+        "mu_strategy": "adaptive",
+        "mumps_pivtol": 1e-4,
+    }
+    assert states_options({"mu_strategy": "monotone"}, 30) == {
+        "mumps_scaling": 8,
+        "mumps_pivtol": 1e-4,
+    }
+    assert states_options({"mumps_pivtol": 1e-6}, 30) == {
+        "mu_strategy": "adaptive",
+        "mumps_scaling": 8,
+    }
     assert states_options({"linear_solver": "ma27"}, 30) == {"mu_strategy": "adaptive"}
     dop = chain(Optimizer(), 8)
     assert Ipopt().problem_options({}, dop.problem) == both

@@ -111,6 +111,16 @@ MUMPS_QAMD = 6
 # 65 to 50 iterations and half the time. Not on every NLP: on the hanging chain (one state)
 # it took IPOPT from 359 to 1393 iterations.
 MUMPS_ROW_COLUMN_SCALING = 8
+# MUMPS' pivot tolerance on an NLP with a many-state phase: 1e-4, instead of IPOPT's default
+# 1e-6. With a hundred stiff states (eigenvalues to -4e4) the threshold pivoting at 1e-6 took
+# pivots small enough that MUMPS reported a wrong inertia on most iterations, and IPOPT
+# regularised the Hessian (one more factorisation each time, a step almost nil) on a convex
+# problem that needs none. Measured on heat_bounded_boundary, 100 states, cold, fixed meshes of
+# RadauIIA(4) (benchmarks/heat_growth.py --one kkt): 50 equal intervals, 45 iterations, 34 of
+# them regularised, against 11 and none; 100 intervals graded into both ends, 24 and 14 against
+# 11 and none. At 10 and 30 states the default solve's iterations are the same or fewer (40 to
+# 37; 30 and 30).
+MUMPS_MANY_STATES_PIVTOL = 1e-4
 # IPOPT's barrier on an NLP with a many-state phase: the adaptive update (Nocedal, Waechter and
 # Waltz's), not the monotone one (Fiacco-McCormick). Each iteration there costs a factorisation
 # whose fronts grow like the states times the degree, so that iterations are what to save; a
@@ -290,20 +300,22 @@ def states_options(user: Mapping[str, Any], states: int) -> dict[str, Any]:
     """IPOPT's options for an NLP whose largest phase has ``states`` states, from
     :data:`~judo.interesso.refinement.ph.MANY_STATES` states on: IPOPT's adaptive barrier
     (:data:`MANY_STATES_BARRIER`) and, when MUMPS is the linear solver, its row and column
-    scaling (``mumps_scaling`` 8, :data:`MUMPS_ROW_COLUMN_SCALING`); each unless the ``user``
-    sets it.
+    scaling (``mumps_scaling`` 8, :data:`MUMPS_ROW_COLUMN_SCALING`) and a larger pivot
+    tolerance (``mumps_pivtol`` 1e-4, :data:`MUMPS_MANY_STATES_PIVTOL`); each unless the
+    ``user`` sets it.
 
     >>> from judo.interesso.solvers.ipopt import states_options
     >>> states_options({}, 30)
-    {'mu_strategy': 'adaptive', 'mumps_scaling': 8}
+    {'mu_strategy': 'adaptive', 'mumps_scaling': 8, 'mumps_pivtol': 0.0001}
     >>> states_options({}, 4), states_options({"mumps_scaling": 77, "mu_strategy": "monotone"}, 30)
-    ({}, {})
+    ({}, {'mumps_pivtol': 0.0001})
     """
     if states < MANY_STATES:
         return {}
     options = dict(MANY_STATES_BARRIER)
     if user.get("linear_solver", "mumps") == "mumps":
         options["mumps_scaling"] = MUMPS_ROW_COLUMN_SCALING
+        options["mumps_pivtol"] = MUMPS_MANY_STATES_PIVTOL
     return {key: value for key, value in options.items() if key not in user}
 
 
