@@ -8,7 +8,7 @@ solver, the user's method and refinement strategy; and the one way the loop solv
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -22,7 +22,7 @@ from judo.interesso.solving import progress
 from judo.interesso.solving.meshsolve import Built, Cost, MeshSolve, MeshSolver
 from judo.interface.problem import Problem
 
-__all__ = ["Loop"]
+__all__ = ["Loop", "guarded_intervals"]
 
 
 @dataclass(frozen=True)
@@ -97,7 +97,42 @@ class Loop:
         settings = self.solver.settings
         return settings.nlp_solver.near_linear_options(settings.options)
 
+    def new_guards_options(self, state: LoopState, before: Sequence[Mesh]) -> dict[str, Any]:
+        """The NLP solver's options for a warm solve of ``state`` from the carried multipliers
+        of a solve on the meshes ``before`` (its ``new_guards_options``), where the state's
+        meshes guard more intervals than those (:func:`guarded_intervals`): the new guards'
+        rows start violated and without multipliers.
+
+        >>> from types import SimpleNamespace
+        >>> from judo.interesso.mesh import Mesh
+        >>> from judo.interesso.refinement.context import Loop
+        >>> from judo.interesso.solving.meshsolve import MeshSolver, SolverSettings
+        >>> loop = SimpleNamespace(solver=MeshSolver(SolverSettings()))
+        >>> state = SimpleNamespace(meshes=(Mesh((0.0, 0.5, 1.0), (3, 3), guards=(1,)),))
+        >>> Loop.new_guards_options(loop, state, [Mesh.uniform(2, 3)])
+        {'mu_strategy': 'adaptive', 'mu_oracle': 'probing'}
+        >>> Loop.new_guards_options(loop, state, state.meshes)
+        {}
+        """
+        if guarded_intervals(state.meshes) <= guarded_intervals(before):
+            return {}
+        settings = self.solver.settings
+        return settings.nlp_solver.new_guards_options(settings.options)
+
     def step(self, state: LoopState) -> None:
         """Show the refinement iteration about to be solved on the progress line."""
         intervals = sum(len(mesh.degrees) for mesh in state.meshes)
         progress.step(f"refinement {state.iteration}: {intervals} intervals")
+
+
+def guarded_intervals(meshes: Sequence[Mesh]) -> int:
+    """How many intervals of ``meshes`` hold a state's or a control's bounds between the nodes
+    (``Mesh.guards``, ``Mesh.control_guards``), counted once for each.
+
+    >>> from judo.interesso.mesh import Mesh
+    >>> from judo.interesso.refinement.context import guarded_intervals
+    >>> mesh = Mesh((0.0, 0.5, 1.0), (3, 3), guards=(0, 1), control_guards=(1,))
+    >>> guarded_intervals([mesh])
+    3
+    """
+    return sum(len(mesh.guards) + len(mesh.control_guards) for mesh in meshes)

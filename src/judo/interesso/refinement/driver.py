@@ -66,6 +66,8 @@ def refine(
         # A warm start carries the multipliers of the solve it starts from, too.
         duals = _start_of(state, entries, loop)
         near = _near_options(state, entries, loop)
+        if duals is not None:
+            near = {**near, **loop.new_guards_options(state, duals.meshes)}
         solved, spent = loop.solve(
             state, reuse=reuse if iteration == 0 else None, duals=duals, options=near
         )

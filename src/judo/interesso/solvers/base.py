@@ -153,6 +153,18 @@ class NLPSolver(ABC):
         """
         return {}
 
+    def new_guards_options(self, user: Mapping[str, Any]) -> dict[str, Any]:
+        """Options for a refinement's warm solve from carried multipliers whose meshes hold
+        bounds between the nodes on more intervals than the solve it starts from (new guards,
+        started violated and without multipliers), leaving out what the ``user`` sets; none by
+        default.
+
+        >>> from judo.interesso.solvers import solver
+        >>> solver("sqpmethod").new_guards_options({})
+        {}
+        """
+        return {}
+
     def dual_options(self, user: Mapping[str, Any]) -> dict[str, Any]:
         """Options for a solve that starts from given multipliers (``NLP.lam_z0`` and
         ``lam_g0``, a dual warm start), leaving out what the ``user`` sets; none by default.

@@ -36,6 +36,7 @@ __all__ = [
     "IPOPT_STATUS",
     "MANY_STATES_BARRIER",
     "NEAR_OPTIONS",
+    "NEW_GUARDS_BARRIER",
     "Ipopt",
     "states_options",
 ]
@@ -88,6 +89,24 @@ DUAL_OPTIONS: dict[str, Any] = {
     "warm_start_slack_bound_push": 1e-8,
     "warm_start_slack_bound_frac": 1e-8,
 }
+# IPOPT's barrier for a refinement's warm solve from carried multipliers whose meshes guard
+# more intervals than the solve it starts from (Mesh.guards, control_guards: a state's or a
+# control's bounds held between the nodes where its polynomial swung past them). Those rows
+# start violated, where the polynomial overshot, and without multipliers (they have no
+# counterpart to carry: transcription/duals.py), while the nodes' bounds carry the weight that
+# the guards take at the optimum; with NEAR_OPTIONS' fixed barrier of 1e-9 IPOPT crept along
+# the fraction to the boundary (Bryson-Denham with l = 1/9, 20 to 25 intervals with 13
+# guarded: 23 iterations, alpha_pr 1e-2 to 3e-1 for 18 of them). The adaptive update with
+# Mehrotra's probing chooses each barrier from the affine step's complementarity: 10. Measured
+# (python -m judo.problems --fast, NLP iterations): 1502 to 1488, no row more (bryson_denham_
+# ninth 40 to 28, hypersensitive_floor 48 to 47, steep_ramp 59 to 58), 42 PASS; random_
+# families.py 300 0: 17448 to 17283, 300 met, 0 false (8 instances fewer, 5 more). Not kept:
+# the adaptive update's default oracle (library 1503: hypersensitive_floor 48 to 55), a
+# monotone barrier of 1e-6 (1494) or 1e-7 (1494); the probing oracle on every warm solve from
+# carried multipliers (1556: rayleigh_mixed 75 to 146) or on the check too (1575); on warm
+# solves without multipliers whose meshes are guarded, goddard_single_phase went from 369
+# iterations to OTHER_LIMIT after 4830.
+NEW_GUARDS_BARRIER: dict[str, Any] = {"mu_strategy": "adaptive", "mu_oracle": "probing"}
 # Scaled variables are of order one: an iterate 1e10 times its scale is diverging, which is
 # how an unbounded objective shows (in a few dozen iterations, where IPOPT's default of 1e20
 # took 3000 iterations to say only ITERATION_LIMIT).
@@ -212,6 +231,17 @@ class Ipopt(CasadiNlpsol):
         if user.get("linear_solver", "mumps") != "mumps" or "mumps_permuting_scaling" in user:
             return {}
         return {"mumps_permuting_scaling": MUMPS_WARM_PERMUTING_SCALING}
+
+    def new_guards_options(self, user: Mapping[str, Any]) -> dict[str, Any]:
+        """:data:`NEW_GUARDS_BARRIER`, unless the ``user`` sets IPOPT's barrier update.
+
+        >>> from judo.interesso.solvers.ipopt import Ipopt
+        >>> Ipopt().new_guards_options({}), Ipopt().new_guards_options({"mu_strategy": "monotone"})
+        ({'mu_strategy': 'adaptive', 'mu_oracle': 'probing'}, {})
+        """
+        if "mu_strategy" in user or "mu_oracle" in user:
+            return {}
+        return dict(NEW_GUARDS_BARRIER)
 
     def dual_options(self, user: Mapping[str, Any]) -> dict[str, Any]:
         """:data:`DUAL_OPTIONS`, but those the ``user`` sets.
