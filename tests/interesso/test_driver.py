@@ -69,3 +69,14 @@ def test_bryson_denhams_refinement_onto_new_guards_takes_the_probing_barrier(
     probed = seen[oracles.index("probing")]
     assert probed["warm_start_init_point"] == "yes" and probed["mu_strategy"] == "adaptive"
     assert "mu_oracle" not in seen[0] and "mu_oracle" not in seen[-1]  # cold first, the check
+
+
+def test_a_far_start_onto_new_guards_keeps_the_fixed_barrier() -> None:
+    # moon_lander at Lobatto(4) x 20: its second refinement (from a solve 1286 tolerances off)
+    # guards 5 intervals; with the probing barrier there it reached another point, which the
+    # chattering remedy smoothed, and the row ended OTHER_LIMIT instead of PASS.
+    from judo.problems import problem
+    from judo.problems._runner import solve_row
+
+    row = solve_row(problem("moon_lander"), "lobatto", 4)
+    assert row.verdict == "PASS" and row.status == "LOCALLY_SOLVED", row

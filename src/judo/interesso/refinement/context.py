@@ -101,7 +101,9 @@ class Loop:
         """The NLP solver's options for a warm solve of ``state`` from the carried multipliers
         of a solve on the meshes ``before`` (its ``new_guards_options``), where the state's
         meshes guard more intervals than those (:func:`guarded_intervals`): the new guards'
-        rows start violated and without multipliers.
+        rows start violated and without multipliers. The driver asks only after a solve
+        within ``FAR`` tolerances (from farther, moon_lander at Lobatto(4) went from PASS to
+        OTHER_LIMIT: solvers/ipopt.py, NEW_GUARDS_BARRIER).
 
         >>> from types import SimpleNamespace
         >>> from judo.interesso.mesh import Mesh

@@ -66,7 +66,8 @@ def refine(
         # A warm start carries the multipliers of the solve it starts from, too.
         duals = _start_of(state, entries, loop)
         near = _near_options(state, entries, loop)
-        if duals is not None:
+        # Onto new guards from a near solve: the barrier chosen by IPOPT (NEW_GUARDS_BARRIER).
+        if duals is not None and _near(state, entries):
             near = {**near, **loop.new_guards_options(state, duals.meshes)}
         solved, spent = loop.solve(
             state, reuse=reuse if iteration == 0 else None, duals=duals, options=near
@@ -138,14 +139,28 @@ def _near_options(state: LoopState, entries: Sequence[Entry], loop: Loop) -> dic
     (``Loop.near_options``): where the solve it starts from was within ``FAR`` tolerances. A
     far one keeps the solver's own (alp_rider's refinements from meshes at errors 1.3 and
     1.1 took 163 and 1051 iterations with them, 82 and 609 without)."""
+    return loop.near_options(state) if _near(state, entries) else {}
+
+
+def _near(state: LoopState, entries: Sequence[Entry]) -> bool:
+    """Whether the state is a warm start at the last solve and that solve's assessed error
+    was within ``FAR`` tolerances.
+
+    >>> from types import SimpleNamespace
+    >>> from judo.interesso.refinement.driver import _near
+    >>> def entry(error):
+    ...     solution = SimpleNamespace(accuracy=SimpleNamespace(max_error=error, tolerance=1e-6))
+    ...     return SimpleNamespace(solved=SimpleNamespace(solution=solution))
+    >>> warm = SimpleNamespace(warm=True)
+    >>> _near(warm, [entry(2e-5)]), _near(warm, [entry(2e-3)]), _near(warm, [])
+    (True, False, False)
+    """
     if not state.warm or not entries:
-        return {}
+        return False
     accuracy = entries[-1].solved.solution.accuracy
     if accuracy is None or accuracy.tolerance is None:
-        return {}
-    if not accuracy.max_error <= FAR * accuracy.tolerance:
-        return {}
-    return loop.near_options(state)
+        return False
+    return bool(accuracy.max_error <= FAR * accuracy.tolerance)
 
 
 # A change of the objective since the mesh before by more than this many tolerances counts

@@ -89,23 +89,25 @@ DUAL_OPTIONS: dict[str, Any] = {
     "warm_start_slack_bound_push": 1e-8,
     "warm_start_slack_bound_frac": 1e-8,
 }
-# IPOPT's barrier for a refinement's warm solve from carried multipliers whose meshes guard
-# more intervals than the solve it starts from (Mesh.guards, control_guards: a state's or a
-# control's bounds held between the nodes where its polynomial swung past them). Those rows
-# start violated, where the polynomial overshot, and without multipliers (they have no
-# counterpart to carry: transcription/duals.py), while the nodes' bounds carry the weight that
-# the guards take at the optimum; with NEAR_OPTIONS' fixed barrier of 1e-9 IPOPT crept along
-# the fraction to the boundary (Bryson-Denham with l = 1/9, 20 to 25 intervals with 13
-# guarded: 23 iterations, alpha_pr 1e-2 to 3e-1 for 18 of them). The adaptive update with
+# IPOPT's barrier for a refinement's warm solve from the carried multipliers of a solve within
+# FAR (100) tolerances (refinement/driver.py) whose meshes guard more intervals than that
+# solve's (Mesh.guards, control_guards: a state's or a control's bounds held between the
+# nodes where its polynomial swung past them). Those rows start violated, where the polynomial
+# overshot, and without multipliers (they have no counterpart to carry: transcription/duals.py),
+# while the nodes' bounds carry the weight that the guards take at the optimum; with
+# NEAR_OPTIONS' fixed barrier of 1e-9 IPOPT stepped at alpha_pr 1e-3 to 0.3 (Bryson-Denham with
+# l = 1/9, 20 to 25 intervals with 13 guarded: 23 iterations). The adaptive update with
 # Mehrotra's probing chooses each barrier from the affine step's complementarity: 10. Measured
-# (python -m judo.problems --fast, NLP iterations): 1502 to 1488, no row more (bryson_denham_
-# ninth 40 to 28, hypersensitive_floor 48 to 47, steep_ramp 59 to 58), 42 PASS; random_
-# families.py 300 0: 17448 to 17283, 300 met, 0 false (8 instances fewer, 5 more). Not kept:
-# the adaptive update's default oracle (library 1503: hypersensitive_floor 48 to 55), a
-# monotone barrier of 1e-6 (1494) or 1e-7 (1494); the probing oracle on every warm solve from
-# carried multipliers (1556: rayleigh_mixed 75 to 146) or on the check too (1575); on warm
-# solves without multipliers whose meshes are guarded, goddard_single_phase went from 369
-# iterations to OTHER_LIMIT after 4830.
+# (NLP iterations): python -m judo.problems --fast 1502 to 1490 (bryson_denham_ninth 40 to 28,
+# no other row moves), 42 PASS; random_families.py 300 0 17448 to 17450 (one instance 2 more),
+# 300 met, 0 false. From far starts too it took moon_lander at Lobatto(4) from PASS (142
+# iterations) to OTHER_LIMIT (461: another point, which the chattering remedy then smoothed),
+# though it saved 165 iterations on the random families and 2 on the library. Not kept either:
+# the adaptive update's default oracle (hypersensitive_floor 48 to 55), a monotone barrier of
+# 1e-6 or 1e-7 (moon_lander at Lobatto(4) 142 to 180 and 167); the probing oracle on every warm
+# solve from carried multipliers (library 1556: rayleigh_mixed 75 to 146) or on the check too
+# (1575); on warm solves without multipliers whose meshes are guarded, goddard_single_phase
+# went from 369 iterations to OTHER_LIMIT after 4830.
 NEW_GUARDS_BARRIER: dict[str, Any] = {"mu_strategy": "adaptive", "mu_oracle": "probing"}
 # Scaled variables are of order one: an iterate 1e10 times its scale is diverging, which is
 # how an unbounded objective shows (in a few dozen iterations, where IPOPT's default of 1e20
