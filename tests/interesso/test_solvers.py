@@ -95,6 +95,12 @@ def test_options_put_judos_settings_under_the_users() -> None:
     assert ipopt.near_linear_options({}) == {"mumps_permuting_scaling": 0}
     assert ipopt.near_linear_options({"linear_solver": "ma27"}) == {}
     assert ipopt.near_linear_options({"mumps_permuting_scaling": 7}) == {}
+    # near a solution, the barrier starts at a tenth of a tol below 1e-8 (the user's, else
+    # judo's), where IPOPT's barrier ends; at 1e-8 or above it stays 1e-9
+    assert ipopt.near_options({}, 1e-12)["mu_init"] == 1e-13
+    assert ipopt.near_options({"tol": 1e-11}, 1e-8)["mu_init"] == 1e-12
+    assert ipopt.near_options({}, 1e-8)["mu_init"] == ipopt.near_options({})["mu_init"] == 1e-9
+    assert "mu_init" not in ipopt.near_options({"mu_init": 1e-3}, 1e-12)
     assert ipopt.options({"tol": 1e-5}, 1e-8) == {"tol": 1e-5}
     assert ipopt.options({}, verbose=True)["print_level"] == 5
     plugin = CasadiPlugin("sqpmethod")

@@ -130,10 +130,13 @@ class NLPSolver(ABC):
         """
         return False
 
-    def near_options(self, user: Mapping[str, Any]) -> dict[str, Any]:
+    def near_options(
+        self, user: Mapping[str, Any], tolerance: float | None = None
+    ) -> dict[str, Any]:
         """Options for a solve whose start is a solution of the same problem on a nearby
         discretisation (the certificate's check), beyond those of any warm start, leaving out
-        what the ``user`` sets; none by default.
+        what the ``user`` sets, for a solve to the solver's ``tolerance`` (judo's, when the
+        user gives none); none by default.
 
         >>> from judo.interesso.solvers import solver
         >>> solver("sqpmethod").near_options({})

@@ -223,14 +223,26 @@ class Ipopt(CasadiNlpsol):
             options["diverging_iterates_tol"] = SCALED_DIVERGING
         return {**options, **user}
 
-    def near_options(self, user: Mapping[str, Any]) -> dict[str, Any]:
-        """:data:`NEAR_OPTIONS`, but those the ``user`` sets.
+    def near_options(
+        self, user: Mapping[str, Any], tolerance: float | None = None
+    ) -> dict[str, Any]:
+        """:data:`NEAR_OPTIONS`, but those the ``user`` sets; for a solve to an IPOPT ``tol``
+        (the user's, else ``tolerance``) below 1e-8, ``mu_init`` at a tenth of it (IPOPT's
+        barrier ends at ``tol / 11``, so that a start at 1e-9 spent its last iterations
+        lowering it: robertson_temperature's solves at a tightened tol of 1e-10, 71 to 62
+        iterations).
 
         >>> from judo.interesso.solvers.ipopt import Ipopt
         >>> Ipopt().near_options({"mu_init": 1e-4})
         {'bound_push': 1e-08, 'bound_frac': 1e-08}
+        >>> Ipopt().near_options({}, 1e-12)["mu_init"], Ipopt().near_options({})["mu_init"]
+        (1e-13, 1e-09)
         """
-        return {key: value for key, value in NEAR_OPTIONS.items() if key not in user}
+        options = {key: value for key, value in NEAR_OPTIONS.items() if key not in user}
+        tol = user.get("tol", tolerance)
+        if "mu_init" in options and isinstance(tol, (int, float)) and tol > 0:
+            options["mu_init"] = min(options["mu_init"], tol / 10)
+        return options
 
     def near_linear_options(self, user: Mapping[str, Any]) -> dict[str, Any]:
         """MUMPS without its matching (:data:`MUMPS_WARM_PERMUTING_SCALING`), unless the ``user``

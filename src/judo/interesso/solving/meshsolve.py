@@ -239,7 +239,10 @@ class MeshSolver:
         options = {**self.nlp_options(tolerance), **(extra or {})}
         if dual:
             user = self.settings.options
-            near = {**nlp_solver.near_options(user), **nlp_solver.dual_options(user)}
+            near = {
+                **nlp_solver.near_options(user, tolerance.nlp_tol()),
+                **nlp_solver.dual_options(user),
+            }
             options = {**options, **near}
         if warm:
             options = {**nlp_solver.options({}, warm=True), **options}
