@@ -239,11 +239,8 @@ class MeshSolver:
         options = {**self.nlp_options(tolerance), **(extra or {})}
         if dual:
             user = self.settings.options
-            near = {
-                **nlp_solver.near_options(user, tolerance.nlp_tol()),
-                **nlp_solver.dual_options(user),
-            }
-            options = {**options, **near}
+            near = nlp_solver.near_options(user, tolerance.nlp_tol())
+            options = {**options, **near, **nlp_solver.dual_options(user)}
         if warm:
             options = {**nlp_solver.options({}, warm=True), **options}
         return options
