@@ -42,33 +42,25 @@ def test_the_users_barrier_update_wins_over_the_new_guards_rule(user: dict) -> N
 
 
 def test_bryson_denhams_refinement_onto_new_guards_takes_the_probing_barrier(
-    monkeypatch: pytest.MonkeyPatch,
+    solve_options: list[dict],
 ) -> None:
     # Bryson-Denham with l = 1/9: the first mesh's x overshoots l between the nodes, so the
     # refined mesh guards those intervals; its warm solve from carried multipliers, and only
     # it, runs IPOPT's adaptive barrier with the probing oracle; the check (no guards) keeps
     # the fixed barrier of a near start. The answer stays the closed form 4 / (9 l) = 4.
-    import judo.interesso.solving.meshsolve as meshsolve
     from judo.problems import problem
 
-    seen: list[dict] = []
-    real = meshsolve.solve_nlp
-
-    def spy(nlp, solver, options, *rest):  # noqa: ANN001, ANN202
-        seen.append(dict(options))
-        return real(nlp, solver, options, *rest)
-
-    monkeypatch.setattr(meshsolve, "solve_nlp", spy)
     library = problem("bryson_denham_ninth")
     dop = library.build(Optimizer())
     dop.optimize()
     assert dop.termination_status() is TerminationStatus.LOCALLY_SOLVED
     assert library.relative_error(dop.objective_value()) <= library.tolerance
-    oracles = [options.get("mu_oracle") for options in seen]
+    oracles = [options.get("mu_oracle") for options in solve_options]
     assert oracles.count("probing") == 1, oracles
-    probed = seen[oracles.index("probing")]
+    probed = solve_options[oracles.index("probing")]
     assert probed["warm_start_init_point"] == "yes" and probed["mu_strategy"] == "adaptive"
-    assert "mu_oracle" not in seen[0] and "mu_oracle" not in seen[-1]  # cold first, the check
+    first, check = solve_options[0], solve_options[-1]  # cold first, the check last
+    assert "mu_oracle" not in first and "mu_oracle" not in check
 
 
 def test_a_far_start_onto_new_guards_keeps_the_fixed_barrier() -> None:

@@ -287,19 +287,9 @@ def test_one_many_states_threshold_for_the_degree_cap_and_the_mumps_scaling() ->
     ("states", "user", "expected"), [(8, {}, 8), (7, {}, None), (8, {"mumps_scaling": 77}, 77)]
 )
 def test_the_solve_of_a_many_state_phase_takes_the_scaling_under_the_users_options(
-    monkeypatch: pytest.MonkeyPatch, states: int, user: dict, expected: int | None
+    solve_options: list[dict], states: int, user: dict, expected: int | None
 ) -> None:
-    import judo.interesso.solving.meshsolve as meshsolve
-
-    seen: list[dict] = []
-    real = meshsolve.solve_nlp
-
-    def spy(nlp, solver, options, *rest):  # noqa: ANN001, ANN202
-        seen.append(dict(options))
-        return real(nlp, solver, options, *rest)
-
-    monkeypatch.setattr(meshsolve, "solve_nlp", spy)
     dop = chain(Optimizer(intervals=4, tolerance=None, solver_options=user), states)
     dop.optimize()
     assert dop.termination_status() is TerminationStatus.LOCALLY_SOLVED
-    assert [options.get("mumps_scaling") for options in seen] == [expected]
+    assert [options.get("mumps_scaling") for options in solve_options] == [expected]

@@ -65,10 +65,7 @@ def refine(
         loop.step(state)
         # A warm start carries the multipliers of the solve it starts from, too.
         duals = _start_of(state, entries, loop)
-        near = _near_options(state, entries, loop)
-        # Onto new guards from a near solve: the barrier chosen by IPOPT (NEW_GUARDS_BARRIER).
-        if duals is not None and _near(state, entries):
-            near = {**near, **loop.new_guards_options(state, duals.meshes)}
+        near = _near_options(state, entries, loop, duals)
         solved, spent = loop.solve(
             state, reuse=reuse if iteration == 0 else None, duals=duals, options=near
         )
@@ -134,12 +131,22 @@ def _start_of(state: LoopState, entries: Sequence[Entry], loop: Loop) -> MeshSol
     return solved if same and solved.lam_g is not None else None
 
 
-def _near_options(state: LoopState, entries: Sequence[Entry], loop: Loop) -> dict[str, Any]:
-    """The NLP solver's options for a warm start at a solution near the new mesh's
-    (``Loop.near_options``): where the solve it starts from was within ``FAR`` tolerances. A
-    far one keeps the solver's own (alp_rider's refinements from meshes at errors 1.3 and
-    1.1 took 163 and 1051 iterations with them, 82 and 609 without)."""
-    return loop.near_options(state) if _near(state, entries) else {}
+def _near_options(
+    state: LoopState, entries: Sequence[Entry], loop: Loop, duals: MeshSolve | None
+) -> dict[str, Any]:
+    """The NLP solver's options for a warm start at a solution near the new mesh's, where the
+    solve it starts from was within ``FAR`` tolerances: ``Loop.near_options`` and, from the
+    carried multipliers ``duals`` onto meshes with new guards, ``Loop.new_guards_options``
+    (the barrier IPOPT chooses, NEW_GUARDS_BARRIER). A far one keeps the solver's own
+    (alp_rider's refinements from meshes at errors 1.3 and 1.1 took 163 and 1051 iterations
+    with the near options, 82 and 609 without; the new-guards barrier from far starts took
+    moon_lander at Lobatto(4) from PASS to OTHER_LIMIT)."""
+    if not _near(state, entries):
+        return {}
+    options = loop.near_options(state)
+    if duals is not None:
+        options = {**options, **loop.new_guards_options(state, duals.meshes)}
+    return options
 
 
 def _near(state: LoopState, entries: Sequence[Entry]) -> bool:
