@@ -114,8 +114,19 @@ class PhaseFunctions:
         >>> print(functions.mapped(2)(np.array([[1.0, 2.0], [0.0, 0.5]])))  # rows x and t
         [[-1, -2]]
         """
-        packed = self.packed if self.packed is not None else _packed(self.function)
-        return packed.map(nodes, "serial")
+        return self.packed_function().map(nodes, "serial")
+
+    def packed_function(self) -> casadi.Function:
+        """``function`` on the packed signature (see :meth:`mapped`), one node's.
+
+        >>> from judo.interesso.compilation.compile import compile_phase
+        >>> from judo.interface import Problem
+        >>> problem = Problem(); _ = problem.add_phase("t"); x = problem.add_variable("x", 0)
+        >>> problem.add_dynamics(x, -x); functions = compile_phase(problem, 0, [])
+        >>> print(functions.packed_function()([2.0, 0.0]))
+        -2
+        """
+        return self.packed if self.packed is not None else _packed(self.function)
 
 
 def _symbols(problem: Problem, phase: int) -> tuple[casadi.SX, ...]:

@@ -27,7 +27,13 @@ import scipy.sparse
 if TYPE_CHECKING:
     from judo.interesso.transcription.mapping import NLP
 
-__all__ = ["NLPFunctions", "block_hessian", "derivative_options", "nlp_functions"]
+__all__ = [
+    "NLPFunctions",
+    "block_hessian",
+    "derivative_options",
+    "graph_derivative_options",
+    "nlp_functions",
+]
 
 
 @dataclass(frozen=True)
@@ -93,7 +99,10 @@ def derivative_options(nlp: NLP) -> dict[str, casadi.Function]:
     ``(x, p, lam_f, lam_g) -> triu_hess_gamma_x_x``, where the rows are split into a linear
     part and the rest (``NLP.linear``): the linear part's Jacobian evaluated once, as a
     constant, plus CasADi's Jacobian of the rest; the Hessian of the rest alone (the linear
-    part has none). Empty when there is no split.
+    part has none). Empty when there is no split. Where the NLP records its model's calls
+    over the nodes, the Hessian from per-node blocks
+    (:func:`~judo.interesso.solvers.node_derivatives.node_derivative_options`), else from the
+    whole graph (:func:`graph_derivative_options`).
 
     CasADi colours the Jacobian's columns and pushes one direction per colour through the
     whole graph. The collocation defects' differentiation matrix couples every node of an
@@ -114,24 +123,60 @@ def derivative_options(nlp: NLP) -> dict[str, casadi.Function]:
     """
     if nlp.linear is None:
         return {}
-    linear, rest = nlp.linear
+    from judo.interesso.solvers.node_derivatives import node_derivative_options
+
+    # The Hessian from per-node blocks; the Jacobian stays the graph's: its rounding, in
+    # another order, changed the path of fragile refinements (the bioreactor's default solve,
+    # tests/interesso/test_refinement_growth.py, ended OTHER_LIMIT) where the Hessian's did not.
+    options = node_derivative_options(nlp, ("hess_lag",))
+    if options is None:
+        return graph_derivative_options(nlp)
+    return {"jac_g": _graph_jacobian(nlp), **options}
+
+
+def graph_derivative_options(nlp: NLP) -> dict[str, casadi.Function]:
+    """:func:`derivative_options` by CasADi's differentiation of the whole MX graph (the
+    model mapped over the nodes inside it): what IPOPT gets where the derivatives from
+    per-node blocks (:mod:`~judo.interesso.solvers.node_derivatives`) do not apply.
+
+    >>> import casadi
+    >>> import numpy as np
+    >>> from judo.interesso.solvers.functions import graph_derivative_options
+    >>> from judo.interesso.transcription.mapping import NLP
+    >>> z = casadi.MX.sym("z", 2); ones = np.ones(2)
+    >>> nlp = NLP(z, z[0], z[1] ** 2 + 3 * z[0], -ones, ones, -ones[:1], ones[:1], z0=ones,
+    ...           linear=(3 * z[0], z[1] ** 2))
+    >>> print(graph_derivative_options(nlp)["jac_g"](np.array([1.0, 2.0]), np.zeros(0))[1])
+    [[3, 4]]
+    """
+    if nlp.linear is None:
+        return {}
+    return {"jac_g": _graph_jacobian(nlp), "hess_lag": _graph_hessian(nlp)}
+
+
+def _graph_jacobian(nlp: NLP) -> casadi.Function:
+    """``(x, p) -> (g, jac_g_x)``: CasADi's Jacobian of the rest plus the linear part's."""
+    assert nlp.linear is not None
     z, p = nlp.z, casadi.MX.sym("p", 0, 1)
-    jacobian = casadi.jacobian(rest, z) + _linear_jacobian(nlp)
+    jacobian = casadi.jacobian(nlp.linear[1], z) + _linear_jacobian(nlp)
+    return casadi.Function("nlp_jac_g", [z, p], [nlp.g, jacobian], ["x", "p"], ["g", "jac_g_x"])
+
+
+def _graph_hessian(nlp: NLP) -> casadi.Function:
+    """``(x, p, lam_f, lam_g) -> triu_hess_gamma_x_x``: the rest's Lagrangian's Hessian by
+    :func:`block_hessian` on the whole graph."""
+    assert nlp.linear is not None
+    z, p = nlp.z, casadi.MX.sym("p", 0, 1)
     lam_f, lam_g = casadi.MX.sym("lam_f"), casadi.MX.sym("lam_g", nlp.g.numel())
-    lagrangian = lam_f * casadi.densify(nlp.f) + casadi.dot(lam_g, rest)
+    lagrangian = lam_f * casadi.densify(nlp.f) + casadi.dot(lam_g, nlp.linear[1])
     hessian = casadi.triu(block_hessian(lagrangian, z, nlp.blocks))
-    return {
-        "jac_g": casadi.Function(
-            "nlp_jac_g", [z, p], [nlp.g, jacobian], ["x", "p"], ["g", "jac_g_x"]
-        ),
-        "hess_lag": casadi.Function(
-            "nlp_hess_l",
-            [z, p, lam_f, lam_g],
-            [hessian],
-            ["x", "p", "lam_f", "lam_g"],
-            ["triu_hess_gamma_x_x"],
-        ),
-    }
+    return casadi.Function(
+        "nlp_hess_l",
+        [z, p, lam_f, lam_g],
+        [hessian],
+        ["x", "p", "lam_f", "lam_g"],
+        ["triu_hess_gamma_x_x"],
+    )
 
 
 def _linear_jacobian(nlp: NLP) -> casadi.DM:

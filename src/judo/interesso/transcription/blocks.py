@@ -12,6 +12,7 @@ import numpy as np
 from judo.interesso.methods.discretisation import Discretisation, PhaseLimits
 from judo.interesso.transcription.linear import Factors, product_factors
 from judo.interesso.transcription.mapping import PhaseMap, _Bounds
+from judo.interesso.transcription.node_inputs import NodeCall
 from judo.interesso.transcription.rows import ConstraintRows, Label, RowBlock, constraint_label
 from judo.interesso.transcription.starts import evaluate_guess, variable_scale
 from judo.interface.expressions import Expression
@@ -43,6 +44,9 @@ class NLPBlocks:
         self.data = data  # the method's, opaque here
         self.terms: list[casadi.MX] = []
         self.penalties: list[casadi.MX] = []
+        # Each phase's model function mapped over its nodes (NodeCall): the derivatives'
+        # per-node blocks (judo.interesso.solvers.node_derivatives).
+        self.node_calls: list[NodeCall] = []
         self.variables: list[casadi.MX] = []
         self.local: list[bool] = []  # whether each block of variables is local (see _new)
         self.count = 0

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import casadi
 import numpy as np
@@ -26,6 +27,9 @@ from judo.interesso.mesh import Mesh
 from judo.interesso.transcription.grid import Grid
 from judo.interesso.transcription.rows import ConstraintRows, RowBlock
 from judo.interface.problem import ObjectiveSense
+
+if TYPE_CHECKING:
+    from judo.interesso.transcription.node_inputs import NodeCall
 
 __all__ = ["NLP", "PhaseMap", "Transcription"]
 
@@ -67,6 +71,9 @@ class NLP:
     # The linear rows (linear[0], the same object) with their constant Jacobian, when the
     # transcription wrote it down (judo.interesso.transcription.linear); else CasADi's.
     linear_jacobian: tuple[casadi.MX, casadi.DM] | None = None
+    # The model functions' calls over the nodes, for derivatives from per-node blocks
+    # (judo.interesso.solvers.node_derivatives); None where not recorded.
+    node_calls: list[NodeCall] | None = None
 
 
 @dataclass

@@ -39,6 +39,7 @@ from judo.interesso.transcription.ends import ends, state_end, values_at
 from judo.interesso.transcription.grid import Grid
 from judo.interesso.transcription.linear import linear_jacobian
 from judo.interesso.transcription.mapping import NLP, PhaseMap, Transcription
+from judo.interesso.transcription.node_inputs import NodeCall, NodeInputs
 from judo.interesso.transcription.phase_rows import PhaseRows, bound_scales
 from judo.interesso.transcription.rows import Label, constraint_label
 from judo.interesso.transcription.starts import (
@@ -155,7 +156,13 @@ class _Builder(PhaseRows):
         knots, (tau, ratio), knot_symbols = self._add_knots(phase, grid)
         T = t0 + duration * tau
         p = self.static_symbols if self.static_symbols.numel() else casadi.MX(0, 1)
-        dynamics, path, integrands = _mapped(functions, grid, X, U, T, p, ratio)
+        inputs = NodeInputs(
+            grid.collocation_index, grid.state_count, x_slice, x_scale, u_slice, u_scale,
+            (t0_ref if t0_free else None, t0_scale), (tf_ref if tf_free else None, tf_scale),
+            grid.collocation_tau, self.static_slice, self.static_scale,
+        )  # fmt: skip
+        calls = self.node_calls if ratio is None else []  # node times affine in z only
+        dynamics, path, integrands = _mapped(functions, grid, X, U, T, p, ratio, (inputs, calls))
         phase_map = PhaseMap(
             grid,
             states,
@@ -386,6 +393,7 @@ class _Builder(PhaseRows):
             linear=linear,
             blocks=list(zip(self.variables, self.local)),
             linear_jacobian=constant,
+            node_calls=list(self.node_calls),
         )
 
     def _linear_jacobian(self, linear: casadi.MX) -> tuple[casadi.MX, casadi.DM] | None:
@@ -453,15 +461,19 @@ def _mapped(
     T: casadi.MX,
     statics: casadi.MX,
     ratio: list[tuple[slice, casadi.MX]] | None,
+    record: tuple[NodeInputs, list[NodeCall]],
 ) -> tuple[casadi.MX, casadi.MX, casadi.MX]:
     """The phase's function mapped over its collocation nodes: its dynamics, path
-    constraints and integrands there."""
+    constraints and integrands there; the call is appended to ``record``'s list, with where
+    its inputs come from."""
     nodes = grid.collocation_count
     Xc = X[:, _columns(grid.collocation_index)] if X.size1() else casadi.MX(0, nodes)
     Uc = U if U.size1() else casadi.MX(0, nodes)
     # One stacked argument and one stacked result (PhaseFunctions.mapped): cheaper to
     # differentiate than the four arguments and three results.
-    stacked = functions.mapped(nodes)(casadi.vertcat(Xc, Uc, T, casadi.repmat(statics, 1, nodes)))
+    inputs = casadi.vertcat(Xc, Uc, T, casadi.repmat(statics, 1, nodes))
+    stacked = functions.mapped(nodes)(inputs)
+    record[1].append(NodeCall(inputs, stacked, functions.packed_function(), record[0]))
     sizes = [functions.function.numel_out(k) for k in range(3)]
     dynamics = stacked[: sizes[0], :]
     path = stacked[sizes[0] : sizes[0] + sizes[1], :]

@@ -1,0 +1,107 @@
+"""The derivatives from per-node blocks (judo.interesso.solvers.node_derivatives) equal those
+of the whole MX graph (graph_derivative_options) to rounding, on every kind of variable and
+row the transcription makes, and apply only where the node inputs are affine in z."""
+
+import casadi
+import numpy as np
+import pytest
+
+from judo.interesso.mesh import Mesh
+from judo.interesso.points import Gauss, Lobatto, Radau, RadauIIA
+from judo.interesso.solvers.functions import derivative_options, graph_derivative_options
+from judo.interesso.solvers.node_derivatives import (
+    _input_jacobian,
+    node_blocks,
+    node_derivative_options,
+)
+from judo.interesso.transcription.node_inputs import NodeCall
+from judo.interesso.transcription.transcribe import transcribe
+from judo.interface.testing import MockOptimizer
+from judo.problems import PROBLEMS
+
+from .test_derivatives import model
+
+MESH = Mesh((0.0, 0.2, 0.5, 0.7, 1.0), (3, 4, 5, 3))
+
+
+def gaps(old: dict, new: dict, nlp, seed: int = 3) -> float:  # noqa: ANN001
+    """The largest difference of jac_g, hess_lag and grad_f at random points and multipliers,
+    relative to each matrix's largest entry; asserts new's patterns contain old's."""
+    rng = np.random.default_rng(seed)
+    gradient = casadi.Function("grad", [nlp.z], [casadi.gradient(nlp.f, nlp.z)])
+    worst = 0.0
+    for _ in range(3):
+        z = nlp.z0 + rng.normal(scale=0.3, size=nlp.z.numel())
+        lam_f, lam_g = rng.normal(), rng.normal(size=nlp.g.numel())
+        pairs = [
+            (old["jac_g"](z, np.zeros(0))[1], new["jac_g"](z, np.zeros(0))[1]),
+            (old["jac_g"](z, np.zeros(0))[0], new["jac_g"](z, np.zeros(0))[0]),
+            (
+                old["hess_lag"](z, np.zeros(0), lam_f, lam_g),
+                new["hess_lag"](z, np.zeros(0), lam_f, lam_g),
+            ),
+            (gradient(z), new["grad_f"](z, np.zeros(0))[1]),
+        ]
+        for before, after in pairs:
+            entries = set(zip(*before.sparsity().get_triplet()))
+            assert entries <= set(zip(*after.sparsity().get_triplet()))
+            a, b = before.full(), after.full()
+            scale = max(float(np.abs(a).max(initial=0.0)), 1e-300)
+            worst = max(worst, float(np.abs(a - b).max(initial=0.0)) / scale)
+    return worst
+
+
+@pytest.mark.parametrize("family", [RadauIIA, Radau, Lobatto, Gauss])
+def test_per_node_blocks_equal_the_graphs_derivatives(family) -> None:  # noqa: ANN001
+    nlp, _ = transcribe(model(), [MESH], scaling=True, family=family)
+    new = node_derivative_options(nlp)
+    assert new is not None  # a free final time, a static: both chained through Vz
+    assert gaps(graph_derivative_options(nlp), new, nlp) < 1e-12
+
+
+@pytest.mark.parametrize(
+    "name", ["brachistochrone_two_phase", "parameter_fit", "goddard_three_phase", "space_shuttle"]
+)
+@pytest.mark.parametrize("family", [Radau, Lobatto, Gauss])
+def test_library_problems_with_phases_statics_and_free_times(name, family) -> None:  # noqa: ANN001
+    problem = next(entry for entry in PROBLEMS if entry.name == name).build(MockOptimizer).problem
+    nlp, _ = transcribe(problem, [MESH for _ in problem.phases], True, family=family)
+    new = node_derivative_options(nlp)
+    assert new is not None and len(nlp.node_calls) == len(problem.phases)
+    assert gaps(graph_derivative_options(nlp), new, nlp) < 1e-12
+
+
+def test_written_input_jacobian_is_casadis() -> None:
+    nlp, _ = transcribe(model(), [MESH], scaling=True, family=Radau)
+    for call in nlp.node_calls:
+        generic = NodeCall(call.inputs, call.outputs, call.function)
+        ours, casadis = _input_jacobian(call, nlp.z), _input_jacobian(generic, nlp.z)
+        assert ours.sparsity() == casadis.sparsity()
+        assert np.array_equal(ours.full(), casadis.full())
+
+
+def test_free_mesh_boundaries_fall_back_to_the_graph() -> None:
+    mesh = Mesh((0.0, 0.2, 0.5, 0.7, 1.0), (3, 4, 5, 3), free=(2,))
+    nlp, _ = transcribe(model(), [mesh], scaling=True, family=RadauIIA)
+    assert nlp.node_calls == []  # the node times scale with the free boundary: not affine
+    assert node_derivative_options(nlp) is None
+    assert "grad_f" not in derivative_options(nlp)
+
+
+def test_inputs_not_affine_in_z_are_refused() -> None:
+    v = casadi.SX.sym("v")
+    function = casadi.Function("F", [v], [v**2])
+    z = casadi.MX.sym("z", 2)
+    inputs = (z * z).T
+    call = NodeCall(inputs, function.map(2)(inputs), function)
+    assert _input_jacobian(call, z) is None
+
+
+def test_node_blocks_are_built_once_per_function() -> None:
+    v = casadi.SX.sym("v", 2)
+    function = casadi.Function("F", [v], [casadi.vertcat(v[0] * v[1], casadi.exp(v[1]))])
+    blocks = node_blocks(function)
+    assert node_blocks(function) is blocks
+    hessian = np.array(blocks.hessian([1.0, 0.5], [2.0, 3.0]))
+    expected = np.array([[0.0, 2.0], [2.0, 3.0 * np.exp(0.5)]])
+    assert np.allclose(hessian, expected, rtol=1e-14, atol=0)
