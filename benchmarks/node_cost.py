@@ -1,7 +1,7 @@
 """What the derivatives from per-node blocks cost against the whole graph's, mesh by mesh:
-the build (``graph_derivative_options`` against ``node_derivative_options``) and one
-evaluation of jac_g and of hess_lag, on the meshes of one default solve of each of the five
-harness problems.
+the build (``graph_derivative_options`` against the default ``derivative_options``: the
+graph's Jacobian, the Hessian from per-node blocks) and one evaluation of hess_lag and of
+jac_g each way, on the meshes of one default solve of each of the five harness problems.
 
     PYTHONPATH=src python benchmarks/node_cost.py                     # the five problems
     PYTHONPATH=src python benchmarks/node_cost.py space_shuttle --batches 15
@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from judo.interesso.solvers.functions import graph_derivative_options
+from judo.interesso.solvers.functions import derivative_options, graph_derivative_options
 from judo.interesso.solvers.node_derivatives import node_derivative_options
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -42,9 +42,12 @@ def best_build(build: Any, nlp: Any, batches: int) -> tuple[float, Any]:
 
 
 def row(nlp: Any, batches: int) -> str:
-    """One mesh's cells: variables, the two builds, the two Jacobians, the two Hessians."""
+    """One mesh's cells: variables; the builds of the whole graph's derivatives and of the
+    default's (the graph's Jacobian, the Hessian from per-node blocks); one evaluation of the
+    Hessian each way, and of the per-node Jacobian against the graph's."""
     old_ms, old = best_build(graph_derivative_options, nlp, batches)
-    new_ms, new = best_build(node_derivative_options, nlp, batches)
+    new_ms, default = best_build(derivative_options, nlp, batches)
+    new = node_derivative_options(nlp)
     if new is None:
         return f"| {nlp.z.numel()} | {old_ms:.2f} | (not handled) | | | | | |"
     rng = np.random.default_rng(0)
@@ -53,8 +56,8 @@ def row(nlp: Any, batches: int) -> str:
     cells = [f"{nlp.z.numel()}", f"{old_ms:.2f}", f"{new_ms:.2f}"]
     worst = 0.0
     for key, arguments in (
-        ("jac_g", [z, np.zeros(0)]),
         ("hess_lag", [z, np.zeros(0), 0.7, lam_g]),
+        ("jac_g", [z, np.zeros(0)]),
     ):
         a, b = old[key](*arguments), new[key](*arguments)
         a, b = (value[-1] if isinstance(value, tuple) else value for value in (a, b))
@@ -64,6 +67,7 @@ def row(nlp: Any, batches: int) -> str:
             f"{per_call(old[key], arguments, batches):.0f}",
             f"{per_call(new[key], arguments, batches):.0f}",
         ]
+    assert default["hess_lag"].name() == new["hess_lag"].name()
     return "| " + " | ".join(cells) + f" | {worst:.0e} |"
 
 
@@ -74,8 +78,8 @@ def main() -> None:
     arguments = parser.parse_args()
     names = chosen(parser, arguments.problems)
     print(
-        "| problem | variables | build today ms | build per-node ms | Jacobian today us "
-        "| per-node us | Hessian today us | per-node us | largest difference |"
+        "| problem | variables | build, graph ms | build, default ms | Hessian, graph us "
+        "| per-node us | Jacobian, graph us | per-node us (not used) | largest difference |"
     )
     print("|---|---:|---:|---:|---:|---:|---:|---:|---:|")
     for name in names:

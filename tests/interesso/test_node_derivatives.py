@@ -6,11 +6,14 @@ import casadi
 import numpy as np
 import pytest
 
+from judo import DynModel, derivative, final, initial, integral
 from judo.interesso.mesh import Mesh
 from judo.interesso.points import Gauss, Lobatto, Radau, RadauIIA
 from judo.interesso.solvers.functions import derivative_options, graph_derivative_options
 from judo.interesso.solvers.node_derivatives import (
+    _hessian,
     _input_jacobian,
+    _lift,
     node_blocks,
     node_derivative_options,
 )
@@ -105,3 +108,32 @@ def test_node_blocks_are_built_once_per_function() -> None:
     hessian = np.array(blocks.hessian([1.0, 0.5], [2.0, 3.0]))
     expected = np.array([[0.0, 2.0], [2.0, 3.0 * np.exp(0.5)]])
     assert np.allclose(hessian, expected, rtol=1e-14, atol=0)
+
+
+def test_a_hessian_nonlinear_in_the_node_outputs_is_evaluated_at_them() -> None:
+    # The objective is the square of an integral: the Lagrangian's Hessian in the node
+    # outputs Y is not zero and depends on Y, which is put back as the calls' outputs.
+    dop = DynModel(MockOptimizer)
+    t = dop.phase("t")
+    dop.constraint(initial(t) == 0)
+    dop.constraint(final(t) == 2)
+    x = dop.variable("x", defined_on=t)
+    u = dop.variable("u", defined_on=t, lower=-2, upper=2)
+    dop.constraint(derivative(x) == u - x * x)
+    dop.constraint(initial(x) == 1)
+    dop.objective("min", integral(u**2 + x) ** 2)
+    nlp, _ = transcribe(dop.problem, [MESH], scaling=True, family=Radau)
+    new = node_derivative_options(nlp, ("hess_lag",))
+    assert new is not None
+    lifted = _lift(nlp)
+    lam_f, lam_g = casadi.MX.sym("lam_f"), casadi.MX.sym("lam_g", nlp.g.numel())
+    hessian = _hessian(lifted, lam_f * lifted.f + casadi.dot(lam_g, lifted.rest))
+    assert casadi.depends_on(hessian, casadi.vertcat(*lifted.symbols))
+    assert not new["hess_lag"].has_free()
+    old = graph_derivative_options(nlp)
+    rng = np.random.default_rng(5)
+    z = nlp.z0 + rng.normal(scale=0.3, size=nlp.z.numel())
+    lam = rng.normal(size=nlp.g.numel())
+    before = old["hess_lag"](z, np.zeros(0), 0.8, lam).full()
+    after = new["hess_lag"](z, np.zeros(0), 0.8, lam).full()
+    assert np.abs(after - before).max() <= 1e-12 * np.abs(before).max()

@@ -36,6 +36,7 @@ times), :func:`node_derivative_options` returns None and IPOPT gets today's deri
 
 from __future__ import annotations
 
+import functools
 import threading
 from collections import OrderedDict
 from dataclasses import dataclass
@@ -111,26 +112,22 @@ def node_derivative_options(
     z, p = nlp.z, casadi.MX.sym("p", 0, 1)
     options: dict[str, casadi.Function] = {}
     if "grad_f" in parts:
-        gradient_f = lifted.back(casadi.mtimes(lifted.chain.T, casadi.gradient(lifted.f, lifted.w)))
-        options["grad_f"] = casadi.Function(
-            "nlp_grad_f",
-            [z, p],
-            [casadi.densify(nlp.f), gradient_f],
-            ["x", "p"],
-            ["f", "grad_f_x"],
+        gradient_f = casadi.mtimes(lifted.chain.T, casadi.gradient(lifted.f, lifted.w))
+        options["grad_f"] = lifted.function(
+            "nlp_grad_f", [z, p], [casadi.densify(nlp.f), gradient_f], ["x", "p"], ["f", "grad_f_x"]
         )
     if "jac_g" in parts:
         from judo.interesso.solvers.functions import _linear_jacobian
 
         outer = casadi.jacobian(lifted.rest, lifted.w)
-        jacobian = lifted.back(casadi.mtimes(outer, lifted.chain)) + _linear_jacobian(nlp)
-        options["jac_g"] = casadi.Function(
+        jacobian = casadi.mtimes(outer, lifted.chain) + _linear_jacobian(nlp)
+        options["jac_g"] = lifted.function(
             "nlp_jac_g", [z, p], [nlp.g, jacobian], ["x", "p"], ["g", "jac_g_x"]
         )
     if "hess_lag" in parts:
         lam_f, lam_g = casadi.MX.sym("lam_f"), casadi.MX.sym("lam_g", nlp.g.numel())
-        hessian = lifted.back(_hessian(lifted, lam_f * lifted.f + casadi.dot(lam_g, lifted.rest)))
-        options["hess_lag"] = casadi.Function(
+        hessian = _hessian(lifted, lam_f * lifted.f + casadi.dot(lam_g, lifted.rest))
+        options["hess_lag"] = lifted.function(
             "nlp_hess_l",
             [z, p, lam_f, lam_g],
             [casadi.triu(hessian)],
@@ -152,14 +149,38 @@ class _Lifted:
     w: casadi.MX
     rest: casadi.MX
     f: casadi.MX
-    chain: casadi.MX
     blocks: list[tuple[casadi.MX, bool]]
 
-    def back(self, expression: casadi.MX) -> casadi.MX:
-        """``expression`` with the symbols Y replaced by the calls' outputs (at the NLP's
-        point)."""
+    @functools.cached_property
+    def chain(self) -> casadi.MX:
+        """``P = [I; Y_z]``, ``Y_z = blockdiag(F'(v_n)) Vz`` for each call: made when first
+        asked (a Hessian whose outer part is zero does not need it)."""
+        z = self.nlp.z
+        return casadi.vertcat(
+            casadi.MX(casadi.DM.eye(z.numel())),
+            *[
+                casadi.mtimes(_block_diagonal(node_blocks(call.function).jacobian, call), vz)
+                for call, vz in zip(self.calls, self.input_jacobians)
+            ],
+        )
+
+    def function(
+        self,
+        name: str,
+        inputs: list[casadi.MX],
+        outputs: list[casadi.MX],
+        names_in: list[str],
+        names_out: list[str],
+    ) -> casadi.Function:
+        """The Function of ``outputs``, where any symbol Y left in them is replaced by its
+        call's outputs (at the NLP's point). A derivative of rows linear in Y (collocation's
+        defects, path rows, quadratures) has none left: then nothing is substituted."""
+        function = casadi.Function(name, inputs, outputs, names_in, names_out, {"allow_free": True})
+        if not function.has_free():
+            return function
         values = [casadi.vec(call.outputs) for call in self.calls]
-        return casadi.graph_substitute([expression], self.symbols, values)[0]
+        outputs = casadi.graph_substitute(outputs, self.symbols, values)
+        return casadi.Function(name, inputs, outputs, names_in, names_out)
 
 
 def _lift(nlp: NLP) -> _Lifted | None:
@@ -181,24 +202,18 @@ def _lift(nlp: NLP) -> _Lifted | None:
     rest, f = casadi.graph_substitute(
         [nlp.linear[1], casadi.densify(nlp.f)], [call.outputs for call in calls], shaped
     )
-    # The chain from (z, Y) to z: P = [I; Y_z], Y_z = blockdiag(F'(v_n)) Vz for each call.
-    chain = casadi.vertcat(
-        casadi.MX(casadi.DM.eye(z.numel())),
-        *[
-            casadi.mtimes(_block_diagonal(node_blocks(call.function).jacobian, call), vz)
-            for call, vz in zip(calls, input_jacobians)
-        ],
-    )
     blocks = [*(nlp.blocks or [(z, True)]), *[(symbol, True) for symbol in symbols]]
     w = casadi.vertcat(z, *symbols)
-    return _Lifted(nlp, calls, input_jacobians, symbols, w, rest, f, chain, blocks)
+    return _Lifted(nlp, calls, input_jacobians, symbols, w, rest, f, blocks)
 
 
 def _hessian(lifted: _Lifted, lagrangian: casadi.MX) -> casadi.MX:
     """The Hessian in z of ``lagrangian(z, Y(z))``: the outer graph's (in w, chained, P^T H P)
     plus each node's model Hessian weighted by its outputs' multipliers, Vz^T H_n Vz."""
     outer, gradient = _outer_hessian(lagrangian, lifted.blocks)
-    hessian = casadi.mtimes(lifted.chain.T, casadi.mtimes(outer, lifted.chain))
+    hessian = casadi.MX(lifted.nlp.z.numel(), lifted.nlp.z.numel())
+    if outer.nnz():  # zero where the rows are linear in Y with constant factors
+        hessian = casadi.mtimes(lifted.chain.T, casadi.mtimes(outer, lifted.chain))
     start = gradient.numel() - sum(symbol.numel() for symbol in lifted.symbols)
     for call, vz in zip(lifted.calls, lifted.input_jacobians):
         n = call.outputs.numel()
