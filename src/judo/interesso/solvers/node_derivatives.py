@@ -173,13 +173,12 @@ class _Lifted:
         names_out: list[str],
     ) -> casadi.Function:
         """The Function of ``outputs``, where any symbol Y left in them is replaced by its
-        call's outputs (at the NLP's point). A derivative of rows linear in Y (collocation's
-        defects, path rows, quadratures) has none left: then nothing is substituted."""
-        function = casadi.Function(name, inputs, outputs, names_in, names_out, {"allow_free": True})
-        if not function.has_free():
-            return function
-        values = [casadi.vec(call.outputs) for call in self.calls]
-        outputs = casadi.graph_substitute(outputs, self.symbols, values)
+        call's outputs (at the NLP's point); where none is left, nothing is substituted. (The
+        symbols' names, ``node_outputs_k``, are no name the transcription gives.)"""
+        names = {symbol.name() for symbol in self.symbols}
+        if any(symbol.name() in names for symbol in casadi.symvar(casadi.veccat(*outputs))):
+            values = [casadi.vec(call.outputs) for call in self.calls]
+            outputs = casadi.graph_substitute(outputs, self.symbols, values)
         return casadi.Function(name, inputs, outputs, names_in, names_out)
 
 
