@@ -74,8 +74,10 @@ def test_library_problems_with_phases_statics_and_free_times(name, family) -> No
     assert gaps(graph_derivative_options(nlp), new, nlp) < 1e-12
 
 
-def test_written_input_jacobian_is_casadis() -> None:
-    nlp, _ = transcribe(model(), [MESH], scaling=True, family=Radau)
+@pytest.mark.parametrize("family", [RadauIIA, Radau, Lobatto, Gauss])
+@pytest.mark.parametrize("scaling", [True, False])
+def test_written_input_jacobian_is_casadis(family, scaling) -> None:  # noqa: ANN001
+    nlp, _ = transcribe(model(), [MESH], scaling=scaling, family=family)
     for call in nlp.node_calls:
         generic = NodeCall(call.inputs, call.outputs, call.function)
         ours, casadis = _input_jacobian(call, nlp.z), _input_jacobian(generic, nlp.z)
@@ -137,3 +139,27 @@ def test_a_hessian_nonlinear_in_the_node_outputs_is_evaluated_at_them() -> None:
     before = old["hess_lag"](z, np.zeros(0), 0.8, lam).full()
     after = new["hess_lag"](z, np.zeros(0), 0.8, lam).full()
     assert np.abs(after - before).max() <= 1e-12 * np.abs(before).max()
+
+
+def test_a_free_initial_time_is_chained_through_its_slopes() -> None:
+    # Both ends free: each node time t0 + (tf - t0) tau has the slopes (1 - tau) and tau.
+    dop = DynModel(MockOptimizer)
+    t = dop.phase("t")
+    dop.constraint(initial(t) >= -1)
+    dop.constraint(initial(t) <= 0)
+    dop.constraint(final(t) <= 3)
+    x = dop.variable("x", defined_on=t)
+    u = dop.variable("u", defined_on=t, lower=-2, upper=2)
+    dop.constraint(derivative(x) == u * x + t)
+    dop.constraint(initial(x) == 1)
+    dop.constraint(final(x) == 2)
+    dop.objective("min", integral(u**2 * t) + final(t))
+    nlp, _ = transcribe(dop.problem, [MESH], scaling=True, family=Gauss)
+    call = nlp.node_calls[0]
+    assert call.sources.t0[0] is not None and call.sources.tf[0] is not None
+    ours = _input_jacobian(call, nlp.z)
+    casadis = _input_jacobian(NodeCall(call.inputs, call.outputs, call.function), nlp.z)
+    assert np.abs(ours.full() - casadis.full()).max() <= 1e-15
+    new = node_derivative_options(nlp)
+    assert new is not None
+    assert gaps(graph_derivative_options(nlp), new, nlp) < 1e-12
