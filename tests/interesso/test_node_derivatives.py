@@ -163,3 +163,13 @@ def test_a_free_initial_time_is_chained_through_its_slopes() -> None:
     new = node_derivative_options(nlp)
     assert new is not None
     assert gaps(graph_derivative_options(nlp), new, nlp) < 1e-12
+
+
+def test_the_check_for_symbols_left_takes_no_vec_of_a_large_matrix() -> None:
+    # A Hessian of 58271 variables vectorised has 3.4e9 rows: CasADi's veccat of it raised
+    # std::bad_alloc (the library's heat_boundary_control on Radau(3) x 10).
+    nlp, _ = transcribe(model(), [MESH], scaling=True, family=Radau)
+    lifted = _lift(nlp)
+    large = casadi.MX(casadi.Sparsity.diag(70000), 1.0)
+    function = lifted.function("large", [nlp.z], [large], ["x"], ["o"])
+    assert function.sparsity_out(0).nnz() == 70000

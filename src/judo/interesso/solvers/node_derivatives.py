@@ -176,7 +176,9 @@ class _Lifted:
         call's outputs (at the NLP's point); where none is left, nothing is substituted. (The
         symbols' names, ``node_outputs_k``, are no name the transcription gives.)"""
         names = {symbol.name() for symbol in self.symbols}
-        if any(symbol.name() in names for symbol in casadi.symvar(casadi.veccat(*outputs))):
+        # Each output's own symbols (a vec of all of them would have n^2 rows for a Hessian).
+        free = [symbol for output in outputs for symbol in casadi.symvar(output)]
+        if any(symbol.name() in names for symbol in free):
             values = [casadi.vec(call.outputs) for call in self.calls]
             outputs = casadi.graph_substitute(outputs, self.symbols, values)
         return casadi.Function(name, inputs, outputs, names_in, names_out)
