@@ -10,6 +10,7 @@ from scipy.optimize import OptimizeResult
 from judo import DynModel, InvalidOption, TerminationStatus, derivative, final, initial, integral
 from judo.interesso import Optimizer
 from judo.interesso.assessment.tolerance import Tolerance
+from judo.interesso.mesh import Mesh
 from judo.interesso.refinement import PHRefinement
 from judo.interesso.refinement.ph import MANY_STATES
 from judo.interesso.solvers import (
@@ -23,7 +24,7 @@ from judo.interesso.solvers import (
     register,
     solver,
 )
-from judo.interesso.solvers.ipopt import states_options
+from judo.interesso.solvers.ipopt import MANY_STATES_OBJECTIVE_SCALING, states_options
 from judo.interesso.solving import progress
 from judo.interesso.solving.meshsolve import MeshSolver, SolverSettings
 
@@ -252,27 +253,60 @@ def chain(optimizer: Optimizer, states: int) -> DynModel:
 
 
 def test_many_state_phases_get_mumps_row_column_scaling_and_the_adaptive_barrier() -> None:
-    both = {"mu_strategy": "adaptive", "mumps_scaling": 8, "mumps_pivtol": 1e-4}
+    both = {
+        "mu_strategy": "adaptive",
+        "obj_scaling_factor": MANY_STATES_OBJECTIVE_SCALING,
+        "mumps_scaling": 8,
+        "mumps_pivtol": 1e-4,
+    }
     assert states_options({}, 8) == both
     assert states_options({}, 7) == {}
     # What the user sets is the user's; MUMPS' scaling and pivot tolerance only with MUMPS.
     assert states_options({"mumps_scaling": 77}, 30) == {
-        "mu_strategy": "adaptive",
-        "mumps_pivtol": 1e-4,
+        key: value for key, value in both.items() if key != "mumps_scaling"
     }
     assert states_options({"mu_strategy": "monotone"}, 30) == {
-        "mumps_scaling": 8,
-        "mumps_pivtol": 1e-4,
+        key: value for key, value in both.items() if key != "mu_strategy"
     }
     assert states_options({"mumps_pivtol": 1e-6}, 30) == {
-        "mu_strategy": "adaptive",
-        "mumps_scaling": 8,
+        key: value for key, value in both.items() if key != "mumps_pivtol"
     }
-    assert states_options({"linear_solver": "ma27"}, 30) == {"mu_strategy": "adaptive"}
+    assert states_options({"obj_scaling_factor": 1.0}, 30) == {
+        key: value for key, value in both.items() if key != "obj_scaling_factor"
+    }
+    assert states_options({"linear_solver": "ma27"}, 30) == {
+        "mu_strategy": "adaptive",
+        "obj_scaling_factor": MANY_STATES_OBJECTIVE_SCALING,
+    }
     dop = chain(Optimizer(), 8)
     assert Ipopt().problem_options({}, dop.problem) == both
     assert CasadiPlugin("sqpmethod").problem_options({}, dop.problem) == {}
     assert ScipyTrustConstr().problem_options({}, dop.problem) == {}
+
+
+def test_many_state_objective_scaling_keeps_a_control_on_its_bound() -> None:
+    # heat_bounded_boundary's control is on its upper bound until t = 0.2 or so. On a fine mesh
+    # its bound multipliers are tiny (a node's weight times the width), and IPOPT's
+    # complementarity test left the nodes up to tol / z below the bound; the objective's
+    # scaling multiplies z (measured here: 1.6e-7 below unscaled, on it within IPOPT's bound
+    # relaxation scaled).
+    from judo.interesso.switching.junctions import _on_nodes
+    from judo.problems.stiff import heat_bounded_boundary
+
+    def below(options: dict[str, float]) -> float:
+        mesh = Mesh(tuple(np.linspace(0.0, 0.3, 61)) + (0.6, 1.0), (3,) * 62)
+        opt = Optimizer(mesh=mesh, tolerance=None, solver_options={"tol": 1e-10, **options})
+        dop = heat_bounded_boundary(opt, states=10)
+        dop.optimize()
+        assert dop.termination_status() == TerminationStatus.LOCALLY_SOLVED
+        ((_, _, trajectory),) = list(_on_nodes(dop.problem, dop.solution, dop.problem.controls))
+        times = np.concatenate(trajectory.supports)
+        values = np.concatenate(trajectory.node_values)
+        return float(np.max(1.5 - values[times < 0.1]))
+
+    unscaled = below({"obj_scaling_factor": 1.0})
+    assert unscaled > 1e-8
+    assert below({}) < 0.1 * unscaled
 
 
 def test_one_many_states_threshold_for_the_degree_cap_and_the_mumps_scaling() -> None:

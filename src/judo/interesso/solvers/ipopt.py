@@ -35,6 +35,7 @@ __all__ = [
     "DUAL_OPTIONS",
     "IPOPT_STATUS",
     "MANY_STATES_BARRIER",
+    "MANY_STATES_OBJECTIVE_SCALING",
     "NEAR_OPTIONS",
     "NEW_GUARDS_BARRIER",
     "Ipopt",
@@ -156,6 +157,22 @@ MUMPS_MANY_STATES_PIVTOL = 1e-4
 # library's --fast rows took 2873 iterations instead of 1504 (space_shuttle 81 to 336,
 # hanging_chain 359 to 1372, energy_limited_min_time 11 to 145), all 42 PASS.
 MANY_STATES_BARRIER: dict[str, Any] = {"mu_strategy": "adaptive"}
+# IPOPT's objective scaling on an NLP with a many-state phase: 1000. A control's bound
+# multiplier at a node is the node's quadrature weight times the interval's width times the
+# Hamiltonian's slope, so that it is tiny on a fine mesh (about 1e-6 on heat_bounded_boundary's
+# refined meshes), and IPOPT's complementarity test (z (u - bound) within its tol) leaves the
+# control tol / z off a bound it should be on: measured at 100 states on a 545-interval mesh,
+# 1e-5 to 1.6e-3 below 1.5 at tol 1e-10 (20 to 40 times less at 1e-12), most at each interval's
+# last Radau node (the smallest weight), and the stiff boundary state (1 / h^2 = 1e4) turns
+# that into dynamics residual, which refinement then chases, and the smeared departure hides
+# the kink from the switch detection. Scaling the objective scales every multiplier, and the
+# test on them, by the factor; the constraints' test is unchanged. Measured with the defaults
+# (one run each, load 2 to 4): 30 states 30 iterations, 276 intervals, 9.3 to 9.7 s CPU, to
+# 42, 114 intervals, 6.2 s (met in both); 10 states 37 iterations, 0.73 s, to 37, 0.69 s; 100
+# states not met in either (2.2e-6 after 205 s CPU, 852 intervals; 7.8e-6 after 35 s, 254
+# intervals, the refinements running out). 100 left 30 states at OTHER_LIMIT (3.2e-6), 1e4
+# took 56 iterations there and its pinned solves hit the time limit at 100 states.
+MANY_STATES_OBJECTIVE_SCALING = 1000.0
 # MUMPS' permutation and scaling of the KKT matrix before its analysis (ICNTL(6)) in a solve
 # that starts near a solution of the same NLP on another mesh (the certificate's check; a
 # refinement from a solve within 100 tolerances, refinement/driver.py): 0, none, instead of
@@ -343,20 +360,25 @@ class Ipopt(CasadiNlpsol):
 def states_options(user: Mapping[str, Any], states: int) -> dict[str, Any]:
     """IPOPT's options for an NLP whose largest phase has ``states`` states, from
     :data:`~judo.interesso.refinement.ph.MANY_STATES` states on: IPOPT's adaptive barrier
-    (:data:`MANY_STATES_BARRIER`) and, when MUMPS is the linear solver, its row and column
+    (:data:`MANY_STATES_BARRIER`), its objective scaled by 1000
+    (:data:`MANY_STATES_OBJECTIVE_SCALING`) and, when MUMPS is the linear solver, its row and column
     scaling (``mumps_scaling`` 8, :data:`MUMPS_ROW_COLUMN_SCALING`) and a larger pivot
     tolerance (``mumps_pivtol`` 1e-4, :data:`MUMPS_MANY_STATES_PIVTOL`); each unless the
     ``user`` sets it.
 
     >>> from judo.interesso.solvers.ipopt import states_options
-    >>> states_options({}, 30)
-    {'mu_strategy': 'adaptive', 'mumps_scaling': 8, 'mumps_pivtol': 0.0001}
+    >>> states_options({}, 30)  # doctest: +NORMALIZE_WHITESPACE
+    {'mu_strategy': 'adaptive', 'obj_scaling_factor': 1000.0,
+     'mumps_scaling': 8, 'mumps_pivtol': 0.0001}
     >>> states_options({}, 4), states_options({"mumps_scaling": 77, "mu_strategy": "monotone"}, 30)
-    ({}, {'mumps_pivtol': 0.0001})
+    ({}, {'obj_scaling_factor': 1000.0, 'mumps_pivtol': 0.0001})
     """
     if states < MANY_STATES:
         return {}
-    options = dict(MANY_STATES_BARRIER)
+    options: dict[str, Any] = {
+        **MANY_STATES_BARRIER,
+        "obj_scaling_factor": MANY_STATES_OBJECTIVE_SCALING,
+    }
     if user.get("linear_solver", "mumps") == "mumps":
         options["mumps_scaling"] = MUMPS_ROW_COLUMN_SCALING
         options["mumps_pivtol"] = MUMPS_MANY_STATES_PIVTOL
