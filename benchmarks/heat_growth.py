@@ -34,11 +34,14 @@ figure), per iteration both divided by IPOPT's iterations.
     python benchmarks/heat_growth.py --states 30 --ipopt '{"mumps_scaling": 77}'
     python benchmarks/heat_growth.py --kkt 30 100 4 --ipopt '{"mumps_scaling": 77}'
     python benchmarks/heat_growth.py --barrier
+    python benchmarks/heat_growth.py --scaling
 
 ``--barrier`` solves the many-state problems of ``references/_many_states.py`` (8 to 16 states,
 bounded controls) and the heat problem with 10 and 30 states with judo's defaults and with
 IPOPT's monotone barrier (``mu_strategy`` monotone: the defaults before the many-state rule),
-one fresh process a row, and prints status, accuracy, iterations and times.
+one fresh process a row, and prints status, accuracy, iterations and times. ``--scaling``
+solves the same with judo's defaults and with IPOPT's objective unscaled
+(``obj_scaling_factor`` 1: the defaults before ``MANY_STATES_OBJECTIVE_SCALING``).
 
 ``--kkt STATES INTERVALS DEGREE`` solves fixed meshes only, cold, at IPOPT's default tol:
 uniform and the expert's ``ends`` grading with the same variables (and both again with
@@ -243,6 +246,11 @@ def kkt_row(
     }
 
 
+# The many-state defaults before the adaptive barrier, and before the objective's scaling.
+BARRIER_MONOTONE = {"mu_strategy": "monotone"}
+UNSCALED = {"obj_scaling_factor": 1.0}
+
+
 def barrier_row(name: str, size: int, ipopt: dict) -> dict:
     """judo's default solve of a many-state problem (``name``: one of
     ``_many_states.BUILDERS``, or ``"heat"`` with ``size`` states), with more IPOPT options
@@ -270,14 +278,15 @@ def barrier_row(name: str, size: int, ipopt: dict) -> dict:
     }
 
 
-def barrier(timeout: float) -> None:
-    """The many-state rows, the defaults against IPOPT's monotone barrier, interleaved."""
+def barrier(timeout: float, other: tuple[str, dict] = ("monotone", BARRIER_MONOTONE)) -> None:
+    """The many-state rows, the defaults against ``other`` (a label and IPOPT options: by
+    default IPOPT's monotone barrier), interleaved."""
     import _many_states
 
-    print("| problem | states | barrier | status | accuracy | meshes | it | s (cpu) | J |")
+    print("| problem | states | options | status | accuracy | meshes | it | s (cpu) | J |")
     print("|---|---:|---|---|---|---:|---:|---|---|")
     for name, size in [*_many_states.CASES, ("heat", 10), ("heat", 30)]:
-        for label, ipopt in (("default", {}), ("monotone", {"mu_strategy": "monotone"})):
+        for label, ipopt in (("default", {}), other):
             row = in_process("barrier", [name, size, ipopt], timeout)
             if row is None:
                 print(f"| {name} {size} | | {label} | not finished in {timeout:.0f} s | | | | | |")
@@ -410,6 +419,11 @@ def main() -> None:
         action="store_true",
         help="many-state problems: the defaults against IPOPT's monotone barrier",
     )
+    parser.add_argument(
+        "--scaling",
+        action="store_true",
+        help="many-state problems: the defaults against IPOPT's objective unscaled",
+    )
     parser.add_argument("--one", nargs=2, metavar=("KIND", "ARGUMENTS"), help=argparse.SUPPRESS)
     arguments = parser.parse_args()
     if arguments.one:
@@ -426,6 +440,9 @@ def main() -> None:
         return
     if arguments.barrier:
         barrier(arguments.timeout)
+        return
+    if arguments.scaling:
+        barrier(arguments.timeout, ("unscaled", UNSCALED))
         return
     if arguments.kkt:
         states, intervals, degree = arguments.kkt
