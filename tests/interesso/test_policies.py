@@ -47,9 +47,12 @@ def test_a_stiff_problem_tightens_the_tol_at_its_floor_and_meets_the_tolerance()
     # intervals), tol 1e-10 from the fifth solve on, 9.3e-7 met after 6 solves and 60
     # iterations, J 1.8e-8 off. Before, the error stalled at 3e-6 to 6e-6 for three more
     # meshes, then Stall tightened the tol: 9 solves, 101 iterations. Under IPOPT's monotone
-    # barrier: the default's adaptive one on a phase of 10 states met the tolerance at tol
-    # 1e-8 (40 iterations) without the floor showing.
-    optimizer = Optimizer(solver_options={"mu_strategy": "monotone"})
+    # barrier and the objective unscaled: the default's adaptive barrier on a phase of 10
+    # states met the tolerance at tol 1e-8 (40 iterations) without the floor showing, and so
+    # does the default's objective scaling (the floor was the control's distance from its
+    # bound that IPOPT's complementarity test leaves, solvers/ipopt.py).
+    options = {"mu_strategy": "monotone", "obj_scaling_factor": 1.0}
+    optimizer = Optimizer(solver_options=options)
     dop = heat_bounded_boundary(optimizer, states=10)
     dop.optimize()
     summary = dop.summary()
