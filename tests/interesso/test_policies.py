@@ -3,6 +3,8 @@ interval, tightens IPOPT's tol before the error stalls."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from judo import TerminationStatus
@@ -10,11 +12,15 @@ from judo.interesso import Optimizer
 from judo.interesso.mesh import Mesh
 from judo.interesso.refinement.policies import floored
 from judo.problems.stiff import heat_bounded_boundary
+from tests.examples.test_seed_examples import load
 
 # The 10-state optimum of hand-written Hermite-Simpson collocation converged on graded meshes
 # (benchmarks/references/_heat_expert.py, 200 and 400 intervals 1.4e-9 apart, IPOPT tol
 # 1e-10; benchmarks/README.md, heat_growth.py).
 HEAT_10_STATES = 0.121126533308
+# The shuttle's maximal crossrange in rad: 34.1411842692 degrees, hand-written Opti Radau(5)
+# on 500 intervals (benchmarks/problems.py; Betts (2010), example 6.1, publishes 34.1412).
+SHUTTLE_CROSSRANGE = math.radians(34.1411842692)
 
 
 def test_the_stiff_many_state_problem_meets_its_tolerance_with_the_defaults() -> None:
@@ -57,3 +63,19 @@ def test_a_stiff_problem_tightens_the_tol_at_its_floor_and_meets_the_tolerance()
     assert summary.accuracy is not None and summary.accuracy.met
     assert any("did not fall" in note for note in summary.notes), str(summary)
     assert abs(dop.objective_value() - HEAT_10_STATES) < 1e-6 * HEAT_10_STATES
+
+
+def test_the_shuttles_last_mesh_is_solved_below_the_nlp_solvers_floor() -> None:
+    # At IPOPT's tol 1e-8 the interval at the shuttle's end, raised from degree 3 to 10,
+    # measured 2.03e-6; on the same mesh at tol 1e-10, 2.2e-8 (benchmarks/predictions.py
+    # --floor; the bank angle barely moves the objective there). Its halves solved at 1e-8
+    # met the tolerance at 9.5e-7 by that floor's chance (cold: 1.88e-6); at 1e-10 the last
+    # mesh's error is the mesh's own.
+    space_shuttle = load("space_shuttle")
+    dop, _ = space_shuttle.build(Optimizer())
+    dop.optimize()
+    summary = dop.summary()
+    assert dop.termination_status() is TerminationStatus.LOCALLY_SOLVED, str(summary)
+    assert any("degree cap" in note for note in summary.notes), str(summary)
+    assert summary.accuracy is not None and summary.accuracy.max_error < 5e-7, str(summary)
+    assert abs(dop.objective_value() - SHUTTLE_CROSSRANGE) < 1e-6 * SHUTTLE_CROSSRANGE

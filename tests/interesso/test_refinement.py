@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from judo.interesso.mesh import Mesh
-from judo.interesso.refinement import PHRefinement
+from judo.interesso.refinement import PHRefinement, Refinement
+from judo.interesso.refinement.ph import capped_misses
 from judo.interface.errors import InvalidOption
 
 
@@ -104,3 +105,55 @@ def test_many_states_keep_a_smaller_max_degree() -> None:
 def test_invalid_many_state_options_are_rejected(options) -> None:
     with pytest.raises(InvalidOption, match="PHRefinement"):
         PHRefinement(**options)
+
+
+def test_a_narrow_miss_of_a_raise_to_the_degree_cap_counts_as_capped() -> None:
+    # The space shuttle's last interval: degree 3 at 1.7e-3 raised to 10, then 2.03e-6 (a fall
+    # of log(837) / 7 = 0.96 per degree, smooth: at least log(3) / 2); one degree more at that
+    # rate would exceed the cap of 10.
+    before, mesh = Mesh.uniform(2, 3), Mesh.uniform(2, 10)
+    errors_before = np.array([1e-3, 1.7e-3])
+    assert capped_misses(
+        PHRefinement(), mesh, np.array([1e-8, 2.03e-6]), before, errors_before, 1e-6
+    ) == (1, 1)
+
+
+@pytest.mark.parametrize(
+    "degrees, error, cap",
+    [
+        ((3, 10), 2e-5, 10),  # a miss by more than NARROW_MISS tolerances
+        ((3, 6), 2e-6, 10),  # the next degree at that rate is within the cap
+        ((3, 10), 2e-6, 12),
+        ((3, 3), 2e-6, 10),  # not raised: split or untouched
+    ],
+)
+def test_other_misses_are_not_capped(degrees, error, cap) -> None:
+    before = Mesh.uniform(2, 3)
+    mesh = Mesh.uniform(2, degrees[1])
+    refinement = PHRefinement(max_degree=cap)
+    counted = capped_misses(
+        refinement, mesh, np.array([1e-8, error]), before, np.array([1e-3, 1.7e-3]), 1e-6
+    )
+    assert counted == (0, 1)
+
+
+def test_a_slow_fall_is_not_capped() -> None:
+    # 1e-5 to 9.9e-6 over 7 degrees: log(1.01) / 7 = 0.0014 per degree, under log(3) / 2 =
+    # 0.55: not smooth (a kink, a junction), so halved at its earlier degree, not counted.
+    before, mesh = Mesh.uniform(2, 3), Mesh.uniform(2, 10)
+    counted = capped_misses(
+        PHRefinement(), mesh, np.array([1e-8, 9.9e-6]), before, np.array([1e-3, 1e-5]), 1e-6
+    )
+    assert counted == (0, 1)
+
+
+def test_capped_misses_count_nothing_for_another_strategy() -> None:
+    class Halving(Refinement):
+        def refine(self, mesh, errors, tolerance, previous=None, previous_errors=None):
+            return mesh
+
+    before, mesh = Mesh.uniform(2, 3), Mesh.uniform(2, 10)
+    counted = capped_misses(
+        Halving(), mesh, np.array([1e-8, 2.03e-6]), before, np.array([1e-3, 1.7e-3]), 1e-6
+    )
+    assert counted == (0, 1)

@@ -20,7 +20,7 @@ import numpy as np
 from judo.interesso.mesh import Mesh
 from judo.interface.errors import InvalidOption
 
-__all__ = ["MANY_STATES", "Refinement", "PHRefinement"]
+__all__ = ["MANY_STATES", "Refinement", "PHRefinement", "capped_misses"]
 
 # The number of states from which a phase counts as many-state: its KKT system's dense blocks
 # grow like states x degree (see PHRefinement). The one constant for both rules that read it,
@@ -250,6 +250,63 @@ def _isolated_pieces(error: float, tolerance: float) -> int:
     [4, 3, 2]
     """
     return min(max(math.ceil(math.log2(error / tolerance)), 2), 4)
+
+
+# A raise to the degree cap that fell at a smooth rate and still misses the tolerance by at
+# most this factor is taken as at the NLP solver's floor (capped_misses).
+NARROW_MISS = 10.0
+
+
+def capped_misses(
+    refinement: Refinement,
+    mesh: Mesh,
+    errors: np.ndarray,
+    previous: Mesh | None,
+    previous_errors: np.ndarray | None,
+    tolerance: float,
+) -> tuple[int, int]:
+    """How many of a phase's intervals over ``tolerance`` were raised in degree by the last
+    refinement, fell at a smooth rate (:meth:`PHRefinement.refine`'s test) and would need a
+    degree over ``max_degree`` at that rate, yet miss the tolerance by at most
+    ``NARROW_MISS``; and how many are over it. (0, over) for a strategy other than ph.
+
+    Such an interval is where the smooth prediction held but for the last factor: on the
+    space shuttle's end (the bank angle barely moves the objective there, so IPOPT's stopping
+    test leaves it inexact), the interval raised from degree 3 to 10 measured 2.03e-6 at
+    IPOPT's tol 1e-8, 2.2e-8 at 1e-10 and 2.9e-10 at 1e-12 on the same mesh; halved, it met
+    the tolerance at 9.5e-7, the same halves solved cold 1.88e-6.
+
+    >>> import numpy as np
+    >>> from judo.interesso.mesh import Mesh
+    >>> from judo.interesso.refinement import PHRefinement
+    >>> from judo.interesso.refinement.ph import capped_misses
+    >>> before, mesh = Mesh.uniform(2, 3), Mesh.uniform(2, 10)
+    >>> capped_misses(PHRefinement(), mesh, np.array([1e-8, 2e-6]), before,
+    ...               np.array([1e-3, 1.7e-3]), 1e-6)
+    (1, 1)
+    >>> capped_misses(PHRefinement(), mesh, np.array([1e-8, 2e-5]), before,
+    ...               np.array([1e-3, 1.7e-3]), 1e-6)
+    (0, 1)
+    """
+    errors = np.asarray(errors, dtype=float)
+    over = int(np.count_nonzero(errors > tolerance))
+    if not isinstance(refinement, PHRefinement):
+        return 0, over
+    earlier = _by_interval(previous, previous_errors)
+    narrow = 0
+    for k, degree in enumerate(mesh.degrees):
+        error = float(errors[k])
+        if not tolerance < error <= NARROW_MISS * tolerance:
+            continue
+        before, error_before = earlier.get((mesh.boundaries[k], mesh.boundaries[k + 1]), (None, 0))
+        if before is None or before >= degree:
+            continue
+        rate = _fall_rate(error_before, error, degree - before)
+        smooth = rate >= math.log(max(before, 2)) / 2  # (false for nan)
+        narrow += bool(
+            smooth and degree + _raise_by(error, tolerance, rate) > refinement.max_degree
+        )
+    return narrow, over
 
 
 def _raise_by(error: float, tolerance: float, rate: float) -> int:

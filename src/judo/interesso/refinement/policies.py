@@ -33,6 +33,7 @@ from judo.interesso.mesh import Mesh
 from judo.interesso.refinement.check import Check, Hamiltonian
 from judo.interesso.refinement.context import Loop
 from judo.interesso.refinement.meshes import next_meshes
+from judo.interesso.refinement.ph import NARROW_MISS, capped_misses
 from judo.interesso.refinement.rescue import Rescue
 from judo.interesso.refinement.state import Decision, Entry, LoopState
 from judo.interesso.solving.meshsolve import MeshSolve
@@ -216,7 +217,10 @@ class Stall:
     fall. Then the tol is tightened too (if it can be), for the next mesh, refined as it would
     be. On a stiff problem whose layers are still being refined the largest error keeps
     falling, so that the stall above never shows while the smooth middle's intervals are
-    refined again and again.
+    refined again and again. Likewise where every interval over the tolerance was raised to
+    the degree cap, fell at a smooth rate and misses by at most ``NARROW_MISS`` times
+    (:func:`~judo.interesso.refinement.ph.capped_misses`): the next mesh is likely the last,
+    and the floor would decide it.
 
     >>> from judo.interesso.refinement.policies import Stall
     >>> Stall().after(None, None, None, []) is None
@@ -260,19 +264,45 @@ class Stall:
             for mesh, phase, (before, errors) in zip(state.meshes, solved.accuracy, state.previous)
         ]
         level, over = sum(count[0] for count in counts), sum(count[1] for count in counts)
-        if not (level >= FLOOR_INTERVALS and 2 * level >= over):
+        if level >= FLOOR_INTERVALS and 2 * level >= over:
+            why = (
+                f"{level} of the {over} intervals over the tolerance were refined and their "
+                "error did not fall"
+            )
+        elif capped := _capped_misses(solved, state, loop, value):
+            why = (
+                f"the {capped} intervals over the tolerance were raised to the degree cap, "
+                f"fell at a smooth rate and miss it by at most {NARROW_MISS:g} times"
+            )
+        else:
             return None
         tighter = loop.solver.tightened(state.tolerance)
         if tighter is None:
             return None
         note = (
-            f"{level} of the {over} intervals over the tolerance were refined and their error "
-            f"did not fall: the error is taken as the NLP solver's, "
+            f"{why}: the error is taken as the NLP solver's, "
             f"{loop.solver.tolerance_name} tightened to {tighter.nlp_tol():.0e} for the next mesh"
         )
         # The mesh is refined too: the largest errors (a stiff problem's layers, say) are
         # often the mesh's while the floor is elsewhere.
         return Decision(state.replace(tolerance=tighter), notes=(note,), proceed=True)
+
+
+def _capped_misses(solved: MeshSolve, state: LoopState, loop: Loop, tolerance: float) -> int:
+    """The number of intervals over the tolerance, summed over the phases, when every one of
+    them is a narrow miss of a raise to the degree cap (:func:`~judo.interesso.refinement.ph.
+    capped_misses`); else 0. Only then is the next solve likely the last, so that the NLP
+    solver's floor decides it: a tighter tol there costs nothing where the mesh's own error
+    still dominates elsewhere (library --fast: the rule holds on the space shuttle only, every
+    row's iterations the same)."""
+    narrow = over = 0
+    for p, (mesh, phase, (before, errors)) in enumerate(
+        zip(state.meshes, solved.accuracy, state.previous)
+    ):
+        refinement = loop.refinement.for_states(len(loop.problem.states(p)))
+        counts = capped_misses(refinement, mesh, phase.interval_errors, before, errors, tolerance)
+        narrow, over = narrow + counts[0], over + counts[1]
+    return narrow if narrow and narrow == over else 0
 
 
 # A floor is taken as the NLP solver's from this many refined intervals whose error did not
