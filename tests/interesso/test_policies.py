@@ -67,10 +67,10 @@ def test_a_stiff_problem_tightens_the_tol_at_its_floor_and_meets_the_tolerance()
 
 def test_the_shuttles_last_mesh_is_solved_below_the_nlp_solvers_floor() -> None:
     # At IPOPT's tol 1e-8 the interval at the shuttle's end, raised from degree 3 to 10,
-    # measured 2.03e-6; on the same mesh at tol 1e-10, 2.2e-8 (benchmarks/predictions.py
-    # --floor; the bank angle barely moves the objective there). Its halves solved at 1e-8
-    # met the tolerance at 9.5e-7 by that floor's chance (cold: 1.88e-6); at 1e-10 the last
-    # mesh's error is the mesh's own.
+    # measured 2.03e-6; the same mesh solved cold, 4.1e-6 at tol 1e-8 and 2.2e-8 at 1e-10
+    # (the bank angle barely moves the objective there; benchmarks/README.md, branch mesh6).
+    # Its halves solved at 1e-8 met the tolerance at 9.5e-7 by that floor's chance (cold:
+    # 1.88e-6, benchmarks/predictions.py --floor); at 1e-10 the error is the mesh's own.
     space_shuttle = load("space_shuttle")
     dop, _ = space_shuttle.build(Optimizer())
     dop.optimize()

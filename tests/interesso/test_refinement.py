@@ -119,17 +119,17 @@ def test_a_narrow_miss_of_a_raise_to_the_degree_cap_counts_as_capped() -> None:
 
 
 @pytest.mark.parametrize(
-    "degrees, error, cap",
+    "degree, error, cap",
     [
-        ((3, 10), 2e-5, 10),  # a miss by more than NARROW_MISS tolerances
-        ((3, 6), 2e-6, 10),  # the next degree at that rate is within the cap
-        ((3, 10), 2e-6, 12),
-        ((3, 3), 2e-6, 10),  # not raised: split or untouched
+        (10, 2e-5, 10),  # a miss by more than NARROW_MISS tolerances
+        (6, 2e-6, 10),  # the next degree at that rate is within the cap
+        (10, 2e-6, 12),
+        (3, 2e-6, 10),  # not raised: split or untouched
     ],
 )
-def test_other_misses_are_not_capped(degrees, error, cap) -> None:
+def test_other_misses_are_not_capped(degree, error, cap) -> None:
     before = Mesh.uniform(2, 3)
-    mesh = Mesh.uniform(2, degrees[1])
+    mesh = Mesh.uniform(2, degree)
     refinement = PHRefinement(max_degree=cap)
     counted = capped_misses(
         refinement, mesh, np.array([1e-8, error]), before, np.array([1e-3, 1.7e-3]), 1e-6

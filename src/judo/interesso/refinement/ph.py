@@ -273,8 +273,9 @@ def capped_misses(
     Such an interval is where the smooth prediction held but for the last factor: on the
     space shuttle's end (the bank angle barely moves the objective there, so IPOPT's stopping
     test leaves it inexact), the interval raised from degree 3 to 10 measured 2.03e-6 at
-    IPOPT's tol 1e-8, 2.2e-8 at 1e-10 and 2.9e-10 at 1e-12 on the same mesh; halved, it met
-    the tolerance at 9.5e-7, the same halves solved cold 1.88e-6.
+    IPOPT's tol 1e-8; the same mesh solved cold 4.1e-6 at 1e-8, 2.2e-8 at 1e-10 and 2.9e-10
+    at 1e-12. Halved, it met the tolerance at 9.5e-7 by chance: the same halves solved cold
+    1.88e-6 (benchmarks/README.md, branch mesh6).
 
     >>> import numpy as np
     >>> from judo.interesso.mesh import Mesh

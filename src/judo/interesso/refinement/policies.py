@@ -291,10 +291,11 @@ class Stall:
 def _capped_misses(solved: MeshSolve, state: LoopState, loop: Loop, tolerance: float) -> int:
     """The number of intervals over the tolerance, summed over the phases, when every one of
     them is a narrow miss of a raise to the degree cap (:func:`~judo.interesso.refinement.ph.
-    capped_misses`); else 0. Only then is the next solve likely the last, so that the NLP
-    solver's floor decides it: a tighter tol there costs nothing where the mesh's own error
-    still dominates elsewhere (library --fast: the rule holds on the space shuttle only, every
-    row's iterations the same)."""
+    capped_misses`); else 0. Only then is the next solve likely the last, the NLP solver's
+    floor deciding it. Where other intervals still carry the mesh's error, a tighter tol costs
+    iterations for nothing: tightened after every solve within 100 tolerances, library --fast
+    went from 1481 to 1606 iterations; with this rule it holds on the space shuttle only, every
+    row's iterations the same."""
     narrow = over = 0
     for p, (mesh, phase, (before, errors)) in enumerate(
         zip(state.meshes, solved.accuracy, state.previous)
