@@ -271,8 +271,8 @@ class Stall:
             )
         elif capped := _capped_misses(solved, state, loop, value):
             why = (
-                f"the {capped} intervals over the tolerance were raised to the degree cap, "
-                f"fell at a smooth rate and miss it by at most {NARROW_MISS:g} times"
+                f"every interval over the tolerance ({capped}) was raised to the degree cap, "
+                f"fell at a smooth rate and misses it by at most {NARROW_MISS:g} times"
             )
         else:
             return None
@@ -295,7 +295,16 @@ def _capped_misses(solved: MeshSolve, state: LoopState, loop: Loop, tolerance: f
     floor deciding it. Where other intervals still carry the mesh's error, a tighter tol costs
     iterations for nothing: tightened after every solve within 100 tolerances, library --fast
     went from 1481 to 1606 iterations; with this rule it holds on the space shuttle only, every
-    row's iterations the same."""
+    row's iterations the same.
+
+    Not while the chattering remedy's penalty is in the problem: its weight changes from solve
+    to solve, and the error is then the penalised problem's, not the NLP solver's floor. In
+    the sweep (``benchmarks/library.py --fast``) the rule held there on two rows, both singular
+    arcs at Lobatto(3) x 20: singular_tracking went from OTHER_LIMIT (194 iterations) to met
+    (63), but singular_arc from 4 meshes and 50 iterations to 9 and 123 (the tightened solve
+    went to 2.8e-5, then stalled)."""
+    if state.method is not loop.user_method:
+        return 0
     narrow = over = 0
     for p, (mesh, phase, (before, errors)) in enumerate(
         zip(state.meshes, solved.accuracy, state.previous)
