@@ -33,6 +33,7 @@ from judo.interesso.mesh import Mesh
 from judo.interesso.refinement.check import Check, Hamiltonian
 from judo.interesso.refinement.context import Loop
 from judo.interesso.refinement.meshes import next_meshes
+from judo.interesso.refinement.ph import NARROW_MISS, capped_misses
 from judo.interesso.refinement.rescue import Rescue
 from judo.interesso.refinement.state import Decision, Entry, LoopState
 from judo.interesso.solving.meshsolve import MeshSolve
@@ -216,7 +217,10 @@ class Stall:
     fall. Then the tol is tightened too (if it can be), for the next mesh, refined as it would
     be. On a stiff problem whose layers are still being refined the largest error keeps
     falling, so that the stall above never shows while the smooth middle's intervals are
-    refined again and again.
+    refined again and again. Likewise where every interval over the tolerance was raised to
+    the degree cap, fell at a smooth rate and misses by at most ``NARROW_MISS`` times
+    (:func:`~judo.interesso.refinement.ph.capped_misses`): the next mesh is likely the last,
+    and the floor would decide it.
 
     >>> from judo.interesso.refinement.policies import Stall
     >>> Stall().after(None, None, None, []) is None
@@ -260,19 +264,55 @@ class Stall:
             for mesh, phase, (before, errors) in zip(state.meshes, solved.accuracy, state.previous)
         ]
         level, over = sum(count[0] for count in counts), sum(count[1] for count in counts)
-        if not (level >= FLOOR_INTERVALS and 2 * level >= over):
+        if level >= FLOOR_INTERVALS and 2 * level >= over:
+            why = (
+                f"{level} of the {over} intervals over the tolerance were refined and their "
+                "error did not fall"
+            )
+        elif capped := _capped_misses(solved, state, loop, value):
+            why = (
+                f"every interval over the tolerance ({capped}) was raised to the degree cap, "
+                f"fell at a smooth rate and misses it by at most {NARROW_MISS:g} times"
+            )
+        else:
             return None
         tighter = loop.solver.tightened(state.tolerance)
         if tighter is None:
             return None
         note = (
-            f"{level} of the {over} intervals over the tolerance were refined and their error "
-            f"did not fall: the error is taken as the NLP solver's, "
+            f"{why}: the error is taken as the NLP solver's, "
             f"{loop.solver.tolerance_name} tightened to {tighter.nlp_tol():.0e} for the next mesh"
         )
         # The mesh is refined too: the largest errors (a stiff problem's layers, say) are
         # often the mesh's while the floor is elsewhere.
         return Decision(state.replace(tolerance=tighter), notes=(note,), proceed=True)
+
+
+def _capped_misses(solved: MeshSolve, state: LoopState, loop: Loop, tolerance: float) -> int:
+    """The number of intervals over the tolerance, summed over the phases, when every one of
+    them is a narrow miss of a raise to the degree cap (:func:`~judo.interesso.refinement.ph.
+    capped_misses`); else 0. Only then is the next solve likely the last, the NLP solver's
+    floor deciding it. Where other intervals still carry the mesh's error, a tighter tol costs
+    iterations for nothing: tightened after every solve within 100 tolerances, library --fast
+    went from 1481 to 1606 iterations; with this rule it holds on the space shuttle only, every
+    row's iterations the same.
+
+    Not while the chattering remedy's penalty is in the problem: its weight changes from solve
+    to solve, and the error is then the penalised problem's, not the NLP solver's floor. In
+    the sweep (``benchmarks/library.py --fast``) the rule held there on two rows, both singular
+    arcs at Lobatto(3) x 20: singular_tracking went from OTHER_LIMIT (194 iterations) to met
+    (63), but singular_arc from 4 meshes and 50 iterations to 9 and 123 (the tightened solve
+    went to 2.8e-5, then stalled)."""
+    if state.method is not loop.user_method:
+        return 0
+    narrow = over = 0
+    for p, (mesh, phase, (before, errors)) in enumerate(
+        zip(state.meshes, solved.accuracy, state.previous)
+    ):
+        refinement = loop.refinement.for_states(len(loop.problem.states(p)))
+        counts = capped_misses(refinement, mesh, phase.interval_errors, before, errors, tolerance)
+        narrow, over = narrow + counts[0], over + counts[1]
+    return narrow if narrow and narrow == over else 0
 
 
 # A floor is taken as the NLP solver's from this many refined intervals whose error did not
