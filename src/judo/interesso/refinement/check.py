@@ -76,28 +76,14 @@ def halved(mesh: Mesh) -> Mesh:
     >>> mesh = halved(Mesh((0.0, 0.4, 1.0), (3, 3), free=(1,), kink_pins=((1, 0),)))
     >>> mesh.boundaries, mesh.free, mesh.kink_pins
     ((0.0, 0.2, 0.4, 0.7, 1.0), (2,), ((2, 0),))
-    >>> halved(Mesh((0.0, 0.4, 1.0), (3, 3), guards=(1,), control_guards=(0,))).guards
-    (2, 3)
     """
     edges = np.asarray(mesh.boundaries)
     middles = 0.5 * (edges[:-1] + edges[1:])
     split = mesh.unpinned().split_at(middles.tolist())
-    # A guarded interval's halves keep its guards (interval k is the split's 2 k and 2 k + 1):
-    # the check solves the problem the solve did, bounds held between the nodes where the
-    # solve held them.
-    if split.intervals == 2 * mesh.intervals:
-        split = dataclasses.replace(
-            split, guards=_halves(mesh.guards), control_guards=_halves(mesh.control_guards)
-        )
     if not mesh.kink_pins:
         return split
     pins = tuple((2 * b, i) for b, i in mesh.kink_pins)  # boundary b is the split's 2 b
     return dataclasses.replace(split, free=tuple(b for b, _ in pins), kink_pins=pins)
-
-
-def _halves(intervals: tuple[int, ...]) -> tuple[int, ...]:
-    """The halved mesh's intervals that are the halves of ``intervals``."""
-    return tuple(half for k in intervals for half in (2 * k, 2 * k + 1))
 
 
 class Check:
