@@ -173,3 +173,28 @@ def test_the_check_for_symbols_left_takes_no_vec_of_a_large_matrix() -> None:
     large = casadi.MX(casadi.Sparsity.diag(70000), 1.0)
     function = lifted.function("large", [nlp.z], [large], ["x"], ["o"])
     assert function.sparsity_out(0).nnz() == 70000
+
+
+def test_the_per_node_hessian_only_for_a_heavy_model(monkeypatch) -> None:  # noqa: ANN001
+    import judo.interesso.solvers.functions as functions
+    import judo.interesso.solvers.node_derivatives as node_derivatives
+
+    nlp, _ = transcribe(model(), [MESH], scaling=True, family=RadauIIA)
+    used = []
+    real = node_derivatives.node_derivative_options
+    monkeypatch.setattr(
+        node_derivatives,
+        "node_derivative_options",
+        lambda nlp, parts: used.append(parts) or real(nlp, parts),
+    )
+    monkeypatch.setattr(functions, "NODE_HESSIAN_MIN_INSTRUCTIONS", 10**6)
+    light = functions.derivative_options(nlp)
+    assert used == [] and set(light) == {"jac_g", "hess_lag"}
+    monkeypatch.setattr(functions, "NODE_HESSIAN_MIN_INSTRUCTIONS", 1)
+    heavy = functions.derivative_options(nlp)
+    assert used == [("hess_lag",)]
+    z = nlp.z0
+    lam = np.ones(nlp.g.numel())
+    a = light["hess_lag"](z, np.zeros(0), 1.0, lam).full()
+    b = heavy["hess_lag"](z, np.zeros(0), 1.0, lam).full()
+    assert np.abs(a - b).max() <= 1e-12 * max(np.abs(a).max(), 1.0)

@@ -100,7 +100,8 @@ def derivative_options(nlp: NLP) -> dict[str, casadi.Function]:
     part and the rest (``NLP.linear``): the linear part's Jacobian evaluated once, as a
     constant, plus CasADi's Jacobian of the rest; the Hessian of the rest alone (the linear
     part has none). Empty when there is no split. Where the NLP records its model's calls
-    over the nodes, the Hessian from per-node blocks
+    over the nodes and a model is heavy (:data:`NODE_HESSIAN_MIN_INSTRUCTIONS`), the Hessian
+    from per-node blocks
     (:func:`~judo.interesso.solvers.node_derivatives.node_derivative_options`), else from the
     whole graph (:func:`graph_derivative_options`).
 
@@ -128,10 +129,28 @@ def derivative_options(nlp: NLP) -> dict[str, casadi.Function]:
     # The Hessian from per-node blocks; the Jacobian stays the graph's: its rounding, in
     # another order, changed the path of fragile refinements (the bioreactor's default solve,
     # tests/interesso/test_refinement_growth.py, ended OTHER_LIMIT) where the Hessian's did not.
+    if not _heavy_model(nlp):
+        return graph_derivative_options(nlp)
     options = node_derivative_options(nlp, ("hess_lag",))
     if options is None:
         return graph_derivative_options(nlp)
     return {"jac_g": _graph_jacobian(nlp), **options}
+
+
+# The per-node Hessian pays where the model is heavy enough that the graph's passes through
+# it, one per colour, cost more than the blocks' construction (about 6 ms a process and a
+# little more per mesh than the graph's): the shuttle's model (91 SX instructions a node) 0.80
+# of its solve's CPU, the cart-pole's (50) 0.94; the models of Bryson-Denham (8),
+# hypersensitive (12) and the brachistochrone (14) took 6 to 7 ms longer in a fresh process
+# (0.047 to 0.053 s on the brachistochrone, 7 pairs of fresh processes, quiet).
+NODE_HESSIAN_MIN_INSTRUCTIONS = 32
+
+
+def _heavy_model(nlp: NLP) -> bool:
+    """Whether a model function called over the nodes has at least
+    :data:`NODE_HESSIAN_MIN_INSTRUCTIONS` SX instructions (a node's evaluation)."""
+    calls = nlp.node_calls or []
+    return any(call.function.n_instructions() >= NODE_HESSIAN_MIN_INSTRUCTIONS for call in calls)
 
 
 def graph_derivative_options(nlp: NLP) -> dict[str, casadi.Function]:
