@@ -138,11 +138,12 @@ def derivative_options(nlp: NLP) -> dict[str, casadi.Function]:
 
 
 # The per-node Hessian pays where the model is heavy enough that the graph's passes through
-# it, one per colour, cost more than the blocks' construction (about 6 ms a process and a
-# little more per mesh than the graph's): the shuttle's model (91 SX instructions a node) 0.80
-# of its solve's CPU, the cart-pole's (50) 0.94; the models of Bryson-Denham (8),
-# hypersensitive (12) and the brachistochrone (14) took 6 to 7 ms longer in a fresh process
-# (0.047 to 0.053 s on the brachistochrone, 7 pairs of fresh processes, quiet).
+# it, one per colour, cost more than the blocks' construction: the shuttle's model (91 SX
+# instructions a node) 0.80 of its solve's CPU, the cart-pole's (50) 0.94 (branch sx6's
+# in-process pairs); on the models of Bryson-Denham (8), hypersensitive (12) and the
+# brachistochrone (14) it was 1.01 to 1.04, 1.02 to 1.03 and 0.96 to 0.98, within noise, and
+# its rounding in another order moved refinements' paths (hanging_chain 359 to 189
+# iterations), so light models keep the graph's Hessian.
 NODE_HESSIAN_MIN_INSTRUCTIONS = 32
 
 
