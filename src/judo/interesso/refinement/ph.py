@@ -174,9 +174,8 @@ class PHRefinement(Refinement):
                 continue
             if before is not None and before < degree:
                 # Raising the degree did not deliver the predicted accuracy.
-                rate = _fall_rate(error_before, error, degree - before)
-                smooth = rate >= math.log(max(before, 2)) / 2  # (false for nan)
-                if smooth and degree + _raise_by(error, tolerance, rate) > self.max_degree:
+                rate = _capped_rate(before, error_before, degree, error, tolerance, self.max_degree)
+                if rate is not None:
                     halves = self._halving_degree(error, degree, rate, tolerance)
                 else:
                     halves = max(before, self.min_degree)
@@ -302,12 +301,21 @@ def capped_misses(
         before, error_before = earlier.get((mesh.boundaries[k], mesh.boundaries[k + 1]), (None, 0))
         if before is None or before >= degree:
             continue
-        rate = _fall_rate(error_before, error, degree - before)
-        smooth = rate >= math.log(max(before, 2)) / 2  # (false for nan)
-        narrow += bool(
-            smooth and degree + _raise_by(error, tolerance, rate) > refinement.max_degree
-        )
+        capped = _capped_rate(before, error_before, degree, error, tolerance, refinement.max_degree)
+        narrow += capped is not None
     return narrow, over
+
+
+def _capped_rate(
+    before: int, error_before: float, degree: int, error: float, tolerance: float, cap: int
+) -> float | None:
+    """The rate per degree at which an interval raised from degree ``before`` (error
+    ``error_before``) to ``degree`` (``error``) fell, where it fell at a smooth rate (at least
+    half of log(before)) and would need a degree over ``cap`` at that rate to meet
+    ``tolerance``; else None."""
+    rate = _fall_rate(error_before, error, degree - before)
+    smooth = rate >= math.log(max(before, 2)) / 2  # (false for nan)
+    return rate if smooth and degree + _raise_by(error, tolerance, rate) > cap else None
 
 
 def _raise_by(error: float, tolerance: float, rate: float) -> int:
