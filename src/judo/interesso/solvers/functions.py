@@ -32,6 +32,7 @@ __all__ = [
     "block_hessian",
     "derivative_options",
     "graph_derivative_options",
+    "in_blocks_order",
     "nlp_functions",
 ]
 
@@ -129,9 +130,7 @@ def derivative_options(nlp: NLP) -> dict[str, casadi.Function]:
     # The Hessian from per-node blocks; the Jacobian stays the graph's: its rounding, in
     # another order, changed the path of fragile refinements (the bioreactor's default solve,
     # tests/interesso/test_refinement_growth.py, ended OTHER_LIMIT) where the Hessian's did not.
-    if not _heavy_model(nlp):
-        return graph_derivative_options(nlp)
-    options = node_derivative_options(nlp, ("hess_lag",))
+    options = node_derivative_options(nlp, ("hess_lag",)) if _heavy_model(nlp) else None
     if options is None:
         return graph_derivative_options(nlp)
     return {"jac_g": _graph_jacobian(nlp), **options}
@@ -253,9 +252,22 @@ def block_hessian(
     # permutation (a tenth of the Hessian's build on a small mesh) is not needed.
     if kinds == sorted(kinds):
         return casadi.blockcat([[dd, wd.T], [wd, ww]])
-    whole = casadi.blockcat([[ww, wd], [wd.T, dd]])  # in the order (w, d)
-    # Each variable's place in (w, d), in z's order.
-    starts = np.cumsum([0] + [n for n, _ in sizes])
+    return in_blocks_order(casadi.blockcat([[ww, wd], [wd.T, dd]]), blocks)
+
+
+def in_blocks_order(whole: casadi.MX, blocks: list[tuple[casadi.MX, bool]]) -> casadi.MX:
+    """A Hessian ``whole`` in the order (w, d) (the local variables of ``blocks``, then the
+    global ones) put back in the blocks' own order.
+
+    >>> import casadi
+    >>> from judo.interesso.solvers.functions import in_blocks_order
+    >>> d, w = casadi.MX.sym("d"), casadi.MX.sym("w")
+    >>> print(casadi.evalf(in_blocks_order(casadi.DM([[1, 2], [2, 3]]), [(d, False), (w, True)])))
+    [[3, 2],
+     [2, 1]]
+    """
+    # Each variable's place in (w, d), in the blocks' order.
+    starts = np.cumsum([0] + [symbol.numel() for symbol, _ in blocks])
     order = np.concatenate(
         [np.arange(starts[k], starts[k + 1]) for k, (_, local) in enumerate(blocks) if local]
         + [np.arange(starts[k], starts[k + 1]) for k, (_, local) in enumerate(blocks) if not local]

@@ -250,15 +250,9 @@ def _outer_hessian(
     kinds = [local for symbol, local in blocks if symbol.numel()]
     if kinds == sorted(kinds):  # the globals first: (d, w) is the blocks' order already
         return casadi.blockcat([[dd, wd.T], [wd, ww]]), gradient
-    whole = casadi.blockcat([[ww, wd], [wd.T, dd]])
-    starts = np.cumsum([0] + [symbol.numel() for symbol, _ in blocks])
-    order = np.concatenate(
-        [np.arange(starts[k], starts[k + 1]) for k, (_, local) in enumerate(blocks) if local]
-        + [np.arange(starts[k], starts[k + 1]) for k, (_, local) in enumerate(blocks) if not local]
-    )
-    place = np.empty(order.size, dtype=int)
-    place[order] = np.arange(order.size)
-    return whole[place.tolist(), place.tolist()], gradient
+    from judo.interesso.solvers.functions import in_blocks_order
+
+    return in_blocks_order(casadi.blockcat([[ww, wd], [wd.T, dd]]), blocks), gradient
 
 
 def _block_diagonal(
