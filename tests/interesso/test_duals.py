@@ -18,6 +18,8 @@ from judo.interesso.refinement.check import halved
 from judo.interesso.solving import meshsolve
 from judo.interesso.solving.meshsolve import MeshSolver, SolverSettings
 from judo.interesso.transcription.duals import carried_duals, density_weights
+from judo.interesso.transcription.transcribe import transcribe
+from judo.problems import problem as library_problem
 
 
 def bryson_denham(optimizer: object) -> DynModel:
@@ -77,6 +79,26 @@ def test_carried_multipliers_are_near_those_the_halved_mesh_solves_to(mesh: Mesh
     nodes = np.arange(states.start, states.stop).reshape((2, -1), order="F")
     ends = nodes[:, [0, -1]].ravel()
     assert np.allclose(lam_z[ends], fine.lam_z[ends], rtol=0.05), (lam_z[ends], fine.lam_z[ends])
+
+
+@pytest.mark.parametrize(
+    "name", ["space_shuttle", "alp_rider", "cart_pole", "goddard_three_phase", "hang_glider"]
+)
+def test_multipliers_carried_onto_their_own_transcription_are_the_same(name: str) -> None:
+    # Scaled states (the shuttle's altitude in units of its bounds) and a path constraint's
+    # row at a phase's initial point (not a RadauIIA collocation node), named as its rows at
+    # the collocation nodes. The defects' multipliers had come back divided by the state
+    # scales, and the path rows at the nodes carried from that one row.
+    problem = library_problem(name).build(Optimizer()).problem
+    meshes = [Mesh((0.0, 0.3, 0.6, 1.0), (3, 5, 4)) for _ in problem.phases]
+    nlp, transcription = transcribe(problem, meshes)
+    assert any(np.any(phase.x_scale != 1.0) for phase in transcription.phases)
+    rng = np.random.default_rng(3)
+    lam_z, lam_g = rng.normal(size=nlp.z.numel()), rng.normal(size=nlp.g.numel())
+    sizes = (nlp.z.numel(), nlp.g.numel())
+    lam_z0, lam_g0 = carried_duals(transcription, lam_g, lam_z, transcription, sizes)
+    assert np.allclose(lam_g0, lam_g, rtol=1e-12, atol=1e-14)
+    assert np.allclose(lam_z0, lam_z, rtol=1e-12, atol=1e-14)
 
 
 def test_multipliers_without_a_counterpart_start_at_zero() -> None:
@@ -176,7 +198,7 @@ def test_the_defects_multipliers_are_carried_as_the_entry_by_entry_loop(family) 
     found = duals._defects_carried(old, source, matrix, new, block)
     # The loop, as it was.
     _, b_before = before.grid.defects
-    costates = -(b_before.T @ matrix.T).T / (before.x_scale[:, None] * before.grid.weights[None, :])
+    costates = -(b_before.T @ matrix.T).T / before.grid.weights[None, :]
     taus = before.grid.collocation_tau
     order = np.argsort(taus, kind="stable")
     at = after.grid.collocation_tau

@@ -77,6 +77,21 @@ def test_interval_whose_error_fell_slowly_is_halved_at_its_earlier_degree() -> N
     assert refined.degrees == (4, 4)
 
 
+def test_a_smooth_raise_short_of_the_tolerance_is_raised_again_at_its_rate() -> None:
+    # alp_rider's interval beside its junction: 9.5e-6 at degree 3, 1.7e-6 at degree 6, a
+    # fall of 0.57 per degree (over half of log 3): one more degree at that rate meets 1e-6.
+    previous = Mesh((0.0, 0.5, 1.0), (3, 4))
+    current = Mesh((0.0, 0.5, 1.0), (6, 4))
+    refined = PHRefinement().refine(current, np.array([1.7e-6, 1e-9]), 1e-6, previous,
+                                    np.array([9.5e-6, 1e-9]))  # fmt: skip
+    assert refined.boundaries == (0.0, 0.5, 1.0)
+    assert refined.degrees == (7, 4)
+    # At the degree cap the same fall is halved (as the shuttle's last interval).
+    capped = PHRefinement(max_degree=6).refine(current, np.array([1.7e-6, 1e-9]), 1e-6,
+                                               previous, np.array([9.5e-6, 1e-9]))  # fmt: skip
+    assert capped.boundaries == (0.0, 0.25, 0.5, 1.0)
+
+
 def test_a_raised_interval_with_a_non_finite_error_is_halved_at_its_earlier_degree() -> None:
     previous = Mesh((0.0, 1.0), (4,))
     current = Mesh((0.0, 1.0), (10,))

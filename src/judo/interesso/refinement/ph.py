@@ -77,6 +77,13 @@ class PHRefinement(Refinement):
       for over ``max_degree``: the solution is smooth there, the degree capped. The interval
       is halved, at the lowest degree at which that rate, and a half interval's error falling
       like ``2^-degree``, meet the tolerance;
+    - at least half the predicted rate, and the degree that rate asks for within
+      ``max_degree``: the solution is smooth there, the prediction short by a factor. The
+      degree is raised again, by what the measured rate asks (as Liu, Hager and Rao's
+      p-refinement goes on where the error falls at a smooth rate). Halved at the earlier
+      degree instead, alp_rider's interval beside its state constraint's junction (9.5e-6 at
+      degree 3, 1.7e-6 at 6) measured 1.3e-5 in its halves at degree 3, and the tolerance was
+      not met in 10 refinements (1.03e-6);
     - otherwise the interval is taken as not smooth (a switch, a kink, a constraint junction,
       or an error at a floor that a higher degree does not lower) and is halved at its
       earlier degree, as in the smoothness test of Liu, Hager and Rao (2015).
@@ -175,6 +182,12 @@ class PHRefinement(Refinement):
             if before is not None and before < degree:
                 # Raising the degree did not deliver the predicted accuracy.
                 rate = _capped_rate(before, error_before, degree, error, tolerance, self.max_degree)
+                again = _smooth_raise(before, error_before, degree, error, tolerance)
+                if rate is None and again is not None:
+                    # Smooth there, and the degree its rate asks for within the cap.
+                    boundaries.append(end)
+                    degrees.append(degree + again)
+                    continue
                 if rate is not None:
                     halves = self._halving_degree(error, degree, rate, tolerance)
                 else:
@@ -313,9 +326,27 @@ def _capped_rate(
     ``error_before``) to ``degree`` (``error``) fell, where it fell at a smooth rate (at least
     half of log(before)) and would need a degree over ``cap`` at that rate to meet
     ``tolerance``; else None."""
+    again = _smooth_raise(before, error_before, degree, error, tolerance)
+    if again is None or degree + again <= cap:
+        return None
+    return _fall_rate(error_before, error, degree - before)
+
+
+def _smooth_raise(
+    before: int, error_before: float, degree: int, error: float, tolerance: float
+) -> int | None:
+    """How many more degrees an interval raised from degree ``before`` (error
+    ``error_before``) to ``degree`` (``error``) needs at the rate it fell at, where that rate
+    is smooth (at least half of log(before)); else None.
+
+    >>> from judo.interesso.refinement.ph import _smooth_raise
+    >>> _smooth_raise(3, 9.5e-6, 6, 1.7e-6, 1e-6), _smooth_raise(4, 1e-3, 10, 1e-4, 1e-6)
+    (1, None)
+    """
     rate = _fall_rate(error_before, error, degree - before)
-    smooth = rate >= math.log(max(before, 2)) / 2  # (false for nan)
-    return rate if smooth and degree + _raise_by(error, tolerance, rate) > cap else None
+    if not rate >= math.log(max(before, 2)) / 2:  # (false for nan)
+        return None
+    return _raise_by(error, tolerance, rate)
 
 
 def _raise_by(error: float, tolerance: float, rate: float) -> int:

@@ -119,8 +119,12 @@ def _carried(
 
 
 def _key(block: RowBlock) -> tuple[object, ...]:
-    """What a block is, across meshes: its names, its phase, and whether it has times."""
-    return (block.names, block.phase, block.taus is None)
+    """What a block is, across meshes: its names, its phase, whether it has times, and the
+    time of a block at one node (the path constraints' rows at a phase's end that is not a
+    collocation node have the names of those at the collocation nodes: keyed alike, the
+    collocation nodes' rows were carried from the end's one row)."""
+    point = float(block.taus[0]) if block.taus is not None and block.taus.size == 1 else None
+    return (block.names, block.phase, block.taus is None, point)
 
 
 def _density_carried(
@@ -162,8 +166,10 @@ def _defects_carried(
     before, after = _phase(old, source), _phase(new, block)
     assert before is not None and after is not None
     _, b_before = before.grid.defects
-    # The costates at the old collocation nodes, physical (see Collocation.costates).
-    costates = -(b_before.T @ matrix.T).T / (before.x_scale[:, None] * before.grid.weights[None, :])
+    # The costates at the old collocation nodes, physical (see Collocation.costates, which
+    # takes the scaled rows' multipliers and divides by the scale: ``matrix`` is divided by it
+    # already).
+    costates = -(b_before.T @ matrix.T).T / before.grid.weights[None, :]
     taus = before.grid.collocation_tau
     order = np.argsort(taus, kind="stable")
     at = after.grid.collocation_tau
