@@ -48,11 +48,7 @@ def own_derivatives(nlp):  # noqa: ANN001, ANN201
 
 @pytest.mark.parametrize("family", [RadauIIA, Radau, Lobatto, Gauss])
 @pytest.mark.parametrize("free", [(), (2,)])
-@pytest.mark.parametrize("whole_up_to", [0, 10**6])  # the Hessian in blocks, and whole
-def test_jacobian_and_hessian_equal_casadis_own(family, free, whole_up_to, monkeypatch) -> None:  # noqa: ANN001
-    import judo.interesso.solvers.functions as functions
-
-    monkeypatch.setattr(functions, "WHOLE_HESSIAN_MAX_VARIABLES", whole_up_to)
+def test_jacobian_and_hessian_equal_casadis_own(family, free) -> None:  # noqa: ANN001
     mesh = Mesh((0.0, 0.2, 0.5, 0.7, 1.0), (3, 4, 5, 3), free=free)
     nlp, _ = transcribe(model(), [mesh], scaling=True, family=family)
     assert nlp.linear is not None and nlp.blocks is not None

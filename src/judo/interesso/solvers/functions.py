@@ -184,25 +184,14 @@ def _graph_jacobian(nlp: NLP) -> casadi.Function:
     return casadi.Function("nlp_jac_g", [z, p], [nlp.g, jacobian], ["x", "p"], ["g", "jac_g_x"])
 
 
-# Up to this many variables, the whole graph's Hessian is one ``hessian`` call instead of
-# :func:`block_hessian`'s four (the gradient, two Jacobians and the globals' Hessian): 0.5 to
-# 1.5 ms less a mesh below 700 variables, and equal near 800 (one free time, moon_lander;
-# five, goddard_three_phase), where the free times' dense rows start to make CasADi's
-# colouring of the whole cost more than the blocks (at 1600: 6.3 against 5.0 ms).
-WHOLE_HESSIAN_MAX_VARIABLES = 700
-
-
 def _graph_hessian(nlp: NLP) -> casadi.Function:
-    """``(x, p, lam_f, lam_g) -> triu_hess_gamma_x_x``: the rest's Lagrangian's Hessian on
-    the whole graph, by :func:`block_hessian` above :data:`WHOLE_HESSIAN_MAX_VARIABLES`."""
+    """``(x, p, lam_f, lam_g) -> triu_hess_gamma_x_x``: the rest's Lagrangian's Hessian by
+    :func:`block_hessian` on the whole graph."""
     assert nlp.linear is not None
     z, p = nlp.z, casadi.MX.sym("p", 0, 1)
     lam_f, lam_g = casadi.MX.sym("lam_f"), casadi.MX.sym("lam_g", nlp.g.numel())
     lagrangian = lam_f * casadi.densify(nlp.f) + casadi.dot(lam_g, nlp.linear[1])
-    if z.numel() <= WHOLE_HESSIAN_MAX_VARIABLES:
-        hessian = casadi.triu(casadi.hessian(lagrangian, z)[0])
-    else:
-        hessian = casadi.triu(block_hessian(lagrangian, z, nlp.blocks))
+    hessian = casadi.triu(block_hessian(lagrangian, z, nlp.blocks))
     return casadi.Function(
         "nlp_hess_l",
         [z, p, lam_f, lam_g],
