@@ -9,6 +9,7 @@ from judo.interesso import Optimizer
 from judo.interesso.mesh import Mesh
 from judo.interesso.methods import Collocation
 from judo.interesso.refinement import PHRefinement
+from judo.interesso.switching.free_boundaries import freed
 from judo.interesso.switching.smoothing import SmoothedCollocation, smoothed
 from judo.interesso.switching.switch_mesh import (
     at_free_boundaries,
@@ -76,6 +77,29 @@ def test_kink_is_the_root_of_the_continued_arc() -> None:
     assert first.kind == "kink"
     assert first.time == pytest.approx(0.35, abs=1e-9)
     assert switches[-1].time == pytest.approx(0.85, abs=1e-9)  # back onto the lower bound
+
+
+def test_a_kink_reports_its_arc_side_off_the_bound_and_a_many_state_phase_frees_it() -> None:
+    # u = min(5, 20 (0.6 - t)), sampled so that the arc's value at the kink rounds onto the
+    # bound: the arc's side must still read as off it, on both the leaving and the entering
+    # kink, so that which side is the arc's is known.
+    edges = np.linspace(0.0, 1.0, 9)
+    supports, values = _sample(lambda t: np.minimum(5.0, 20 * (0.6 - t)), edges)
+    values = [np.clip(v, -5, 5) for v in values]
+    leaving, entering = find_switches(edges, supports, values, -5.0, 5.0, U)
+    assert leaving.before == 5.0 and leaving.after < 5.0
+    assert entering.after == -5.0 and entering.before > -5.0
+    # The kink on a boundary: freed on a many-state phase, the bound's side pinned at its
+    # nodes and the arc's start held at the bound; on a phase of two states (the arc's value
+    # within rounding of the bound), not freed.
+    kink = Switch(0.5, U, "kink", 5.0, float(np.nextafter(5.0, 0.0)))
+    mesh = Mesh((0.0, 0.25, 0.5, 0.75, 1.0), (3, 3, 3, 3))
+    many = {index: index for index in range(1, 31)}
+    held = freed(mesh, [kink], 0.0, 1.0, {0: (0, -5.0, 5.0)}, states=many)
+    assert held.free == (2,)
+    assert sorted(held.pins) == [(1, 0, 5.0, "nodes"), (2, 0, 5.0, "start")]
+    few = freed(mesh, [kink], 0.0, 1.0, {0: (0, -5.0, 5.0)}, states={1: 0, 2: 1})
+    assert few.free == ()
 
 
 def test_jump_onto_an_interior_arc() -> None:

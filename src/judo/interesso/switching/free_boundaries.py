@@ -17,6 +17,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from judo.interesso.mesh import Mesh
+from judo.interesso.refinement.ph import MANY_STATES
 from judo.interesso.switching.switch_mesh import NEAR
 from judo.interface.switches import ConstraintSource, KinkSource, Switch, SwitchKind, VariableSource
 
@@ -51,6 +52,13 @@ def freed(
     arc's side, so that the boundary is where the state reaches it. An interval that holds
     another switch is not pinned, and a boundary at one of ``kept`` is not freed.
 
+    A kink's arc meets the bound, so that its value on the arc's side is the bound but for
+    rounding (:func:`~judo.interesso.switching.switches.find_switches` reports it one rounding
+    step inside). On a phase of ``MANY_STATES`` states or more (``states``) that side is read
+    as the arc's, and the kink is always freed; on a smaller phase a value within rounding of
+    the bound reads as at the bound on both sides, and the kink is not freed (see
+    :func:`_at_bound`).
+
     >>> from judo.interesso.mesh import Mesh
     >>> from judo.interesso.switching.free_boundaries import freed
     >>> from judo.interface.switches import Switch, VariableSource
@@ -69,6 +77,7 @@ def freed(
     path_pins = {(k, i): v for k, i, v in mesh.path_pins}
     kink_pins = set(mesh.kink_pins)
     state_pins = {(k, i): v for k, i, v in mesh.state_pins}
+    exact = len(states or {}) >= MANY_STATES
     for switch, tau in zip(switches, taus):
         b = _boundary_at(edges, tau, kept)
         if b is None:
@@ -83,7 +92,7 @@ def freed(
                 kink_pins.add((b, source.position))
             continue
         if isinstance(source, ConstraintSource):
-            pin = _path_pin(switch, sides, paths.get(source.key), path_pins)
+            pin = _path_pin(switch, sides, paths.get(source.key), path_pins, exact)
             if pin is not None:
                 free.add(b)
                 path_pins[pin[0]] = pin[1]
@@ -91,7 +100,12 @@ def freed(
         if not isinstance(source, VariableSource) or source.index not in controls:
             continue
         decided = _control_pins(
-            switch, sides, controls[source.index], (states or {}, paths), state_pins, path_pins
+            switch,
+            sides,
+            controls[source.index],
+            (states or {}, paths),
+            (state_pins, path_pins),
+            exact,
         )
         if decided is None:
             continue
@@ -147,18 +161,22 @@ def _control_pins(
     sides: list[tuple[int, float, str]],
     rows: tuple[int, float, float],
     arcs: tuple[dict[int, int], dict[int, tuple[int, float, float]]],
-    state_pins: dict[tuple[int, int], float],
-    path_pins: dict[tuple[int, int], float],
+    held: tuple[dict[tuple[int, int], float], dict[tuple[int, int], float]],
+    exact: bool = False,
 ) -> tuple[list[tuple[int, int, float, str]], tuple[str, tuple[int, int], float] | None] | None:
     """The pins ``(interval, row, value, part)`` that hold a control at its switch (``rows``:
     its row among the phase's controls and its bounds), with an arc junction's pin of its state
     or state constraint (see :func:`_arc_pin`; ``arcs``: the phase's states and path
     constraints by index and key), or None where this switch is not pinned: a bang-bang
     switch with both sides at a bound, an arc junction with one side at its bound, or a kink
-    with one side at its bound."""
+    with one side at its bound (``exact``: see :func:`_at_bound`). ``held``: the state and
+    path pins so far."""
     row, lower, upper = rows
     bounds = (lower, upper)
+    state_pins, path_pins = held
     at_bound = [(k, v) for k, v, _ in sides if v in bounds]
+    if switch.kind is SwitchKind.KINK:
+        at_bound = _sides_at_bound(sides, bounds, exact)
     if switch.kind is SwitchKind.BANG_BANG and len(at_bound) == 2:
         return [(k, row, v, "nodes") for k, v in at_bound], None
     if switch.kind is SwitchKind.ARC_JUNCTION and len(at_bound) == 1:
@@ -170,9 +188,9 @@ def _control_pins(
             return None
         return [(k, row, v, "nodes") for k, v in at_bound], arc
     if switch.kind is SwitchKind.KINK and len(at_bound) == 1:
-        bound = at_bound[0][1]
+        side, bound = at_bound[0]
         return [
-            (k, row, v, "nodes") if v in bounds else (k, row, bound, part) for k, v, part in sides
+            (k, row, bound, "nodes") if k == side else (k, row, bound, part) for k, _, part in sides
         ], None
     return None
 
@@ -208,6 +226,7 @@ def _path_pin(
     sides: list[tuple[int, float, str]],
     rows: tuple[int, float, float] | None,
     path_pins: dict[tuple[int, int], float],
+    exact: bool = False,
 ) -> tuple[tuple[int, int], float] | None:
     """The path pin ``((interval, row), value)`` that holds a path constraint at its bound on
     the active side of its kink (``rows``: its row among the phase's path constraints and its
@@ -216,10 +235,42 @@ def _path_pin(
     if switch.kind is not SwitchKind.KINK or rows is None:
         return None
     row, lower, upper = rows
-    active = [(k, v) for k, v, _ in sides if v in (lower, upper)]
+    active = _sides_at_bound(sides, (lower, upper), exact)
     if len(active) != 1 or path_pins.get((active[0][0], row), active[0][1]) != active[0][1]:
         return None
     return (active[0][0], row), active[0][1]
+
+
+def _sides_at_bound(
+    sides: list[tuple[int, float, str]], bounds: tuple[float, float], exact: bool
+) -> list[tuple[int, float]]:
+    """The sides ``(interval, value, part)`` of a kink at one of ``bounds``, as ``(interval,
+    bound)`` (see :func:`_at_bound`)."""
+    found = [(k, _at_bound(v, bounds, exact)) for k, v, _ in sides]
+    return [(k, bound) for k, bound in found if bound is not None]
+
+
+def _at_bound(value: float, bounds: tuple[float, float], exact: bool) -> float | None:
+    """The bound a kink's side ``value`` is at, or None: equal to it, or (unless ``exact``)
+    one rounding step from it, as the arc's side of a kink is reported where the arc's value
+    rounds to the bound.
+
+    Exact on a many-state phase: ``heat_bounded_boundary``'s kink was freed only on the meshes
+    where the arc's value rounded below the bound (at 30 states one of ten meshes, 42
+    iterations; freed on every mesh 37, 10 states 37 to 32); on hang_glider (4 states) freeing
+    every kink took 66 iterations instead of 56, on saturated_min_energy 18 instead of 24, so
+    that a smaller phase keeps the rounding's choice.
+
+    >>> import numpy as np
+    >>> from judo.interesso.switching.free_boundaries import _at_bound
+    >>> inside = float(np.nextafter(1.5, 0.0))
+    >>> _at_bound(inside, (0.0, 1.5), True), _at_bound(inside, (0.0, 1.5), False)
+    (None, 1.5)
+    """
+    for bound in bounds:
+        if value == bound or (not exact and value == np.nextafter(bound, value)):
+            return bound
+    return None
 
 
 def _alone(edges: np.ndarray, k: int, taus: Sequence[float]) -> bool:

@@ -259,6 +259,8 @@ def _estimate(
         time = _jump_time(supports[j : j + 2], values[j : j + 2], value_a, ends, area)
     after = float(_polynomial(support, arc, np.array([time]))[0])
     after = min(max(after, lower), upper)
+    if kind is SwitchKind.KINK:
+        after = _arc_side(after, value_a, lower, upper)
     # Chattering along the arc, past the interval next to the jump (which may ring until the
     # jump is on a boundary).
     later = values[j + 1 : j + 3] if j + 1 < len(values) else values[j : j + 1]
@@ -273,6 +275,27 @@ def _estimate(
         float(edges[j] - edges[k + 1]),
         chattering(nodes, lower, upper, 4),
     )
+
+
+def _arc_side(value: float, bound: float, lower: float, upper: float) -> float:
+    """A kink's value on its arc's side: ``value`` (the arc's polynomial at the kink, within
+    the bounds), or, where that is the ``bound`` itself, the nearest number inside the bounds.
+
+    At a kink the arc meets the bound, so the arc's value there is the bound but for
+    rounding, and which side of a kink is the arc is read from it
+    (:mod:`~judo.interesso.switching.free_boundaries` pins the control to the bound on the
+    bound's side and holds the arc's end at the bound). Clipped onto the bound, the kink
+    read as at the bound on both sides and was not made a free boundary; it came and went
+    between meshes as the arc's value rounded to either side (``heat_bounded_boundary``: at
+    30 states the kink was freed on one mesh of ten, 42 iterations; freed on every mesh, 37).
+
+    >>> from judo.interesso.switching.switches import _arc_side
+    >>> _arc_side(1.5, 1.5, 0.0, 1.5) < 1.5, _arc_side(1.2, 1.5, 0.0, 1.5)
+    (True, 1.2)
+    """
+    if value != bound:
+        return value
+    return float(np.nextafter(bound, lower if bound == upper else upper))
 
 
 def _kink_time(
