@@ -102,6 +102,21 @@ def test_a_kink_reports_its_arc_side_off_the_bound_and_a_many_state_phase_frees_
     assert few.free == ()
 
 
+def test_a_kink_on_a_boundary_where_the_control_was_held_stays_there_when_held() -> None:
+    # The control held at 1 on [0, 1] and leaving it from t = 1 so slowly (slope -1e-4) that
+    # the next interval's nodes are within the labels' margin of the bound: the kink is found
+    # later, off the boundary where the free boundary held it; with ``held`` it is put on it.
+    edges = np.array([0.0, 1.0, 2.0, 3.0, 4.0])
+    supports = _gauss_nodes(edges, 3)
+    slow = [np.minimum(1.0, 1.0 - 1e-4 * (s - 1.0)) for s in supports[:2]]
+    fast = [1.0 - 1e-4 - 0.05 * (s - 2.0) for s in supports[2:]]
+    values = slow + fast
+    (loose,) = find_switches(edges, supports, values, 0.0, 1.0, U)
+    (held,) = find_switches(edges, supports, values, 0.0, 1.0, U, held=True)
+    assert abs(loose.time - 1.0) > 0.5
+    assert held.kind == "kink" and held.time == 1.0 and held.after < 1.0
+
+
 def test_jump_onto_an_interior_arc() -> None:
     # u = -1 up to t = 0.45, then 0 (a singular arc's entry): the transition interval
     # [0.4, 0.6] has its first node at the bound and the others at c, with the step's

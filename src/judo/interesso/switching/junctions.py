@@ -23,6 +23,7 @@ import math
 import numpy as np
 
 from judo.interesso.assessment.scales import state_floors
+from judo.interesso.refinement.ph import MANY_STATES
 from judo.interesso.switching.kinks import argument_values, crossings, node_trajectory
 from judo.interesso.switching.switches import find_switches
 from judo.interface.expressions import VariableRef, walk
@@ -62,6 +63,7 @@ def switches_of(problem, solution) -> list[Switch]:  # noqa: ANN001
                 variable.upper,
                 VariableSource(variable.index, variable.name),
                 phase,
+                held=len(problem.states(phase)) >= MANY_STATES,
             )
         )
     found = _at_arcs(problem, solution, found)

@@ -58,6 +58,9 @@ AT_BOUND = 1e-3
 KINK = 1e-3
 # The kind of an interval whose nodes do not share one label.
 MIXED = 2
+# A control at its bound to this fraction of the bounds' range is held there (a kink's free
+# boundary pins it: find_switches' ``held``).
+HELD = 1e-6
 
 
 def _labels(values: np.ndarray, lower: float, upper: float) -> np.ndarray:
@@ -101,6 +104,7 @@ def find_switches(
     upper: float,
     source: SwitchSource,
     phase: int = 0,
+    held: bool = False,
 ) -> list[Switch]:
     """The switches of one control, from its polynomial on each interval.
 
@@ -111,6 +115,8 @@ def find_switches(
         lower, upper: the control's bounds (no switch is looked for unless both are finite).
         source: what the values are of (a control, or a path constraint's slack), for the
             record.
+        held: a bound left onto an interior arc from a boundary where the control was held
+            at it is a kink on that boundary (see :func:`_held_boundary`).
 
     A transition that spans more than two intervals (a bound left gradually) is not a switch
     this looks for.
@@ -140,7 +146,7 @@ def find_switches(
     found: list[Switch] = []
     for k, j in _leaving_bounds(kinds):
         switch = _estimate(
-            edges, supports, values, lower, upper, source, phase, k, j, kinds[k], kinds[j]
+            edges, supports, values, lower, upper, source, phase, k, j, kinds[k], kinds[j], held
         )
         if switch is not None:
             found.append(switch)
@@ -158,6 +164,7 @@ def find_switches(
             j,
             kinds[intervals - 1 - k],
             0,
+            held,
         )
         if reversed_switch is not None:
             found.append(
@@ -219,6 +226,7 @@ def _estimate(
     j: int,
     bound: int,
     following: int,
+    held: bool = False,
 ) -> Switch | None:
     """The switch between interval k (wholly at ``bound``) and interval j > k (wholly at
     the other bound, or wholly interior: ``following`` 0), through the mixed intervals
@@ -257,6 +265,13 @@ def _estimate(
     if math.isnan(time):
         kind = SwitchKind.JUMP
         time = _jump_time(supports[j : j + 2], values[j : j + 2], value_a, ends, area)
+    boundary = (
+        _held_boundary(edges, supports, values, value_a, upper - lower, k, j) if held else None
+    )
+    if boundary is not None and edges[boundary - 1] < time < edges[boundary + 1]:
+        # The estimate beside a boundary where the control was held: the kink is there.
+        kind, time = SwitchKind.KINK, float(edges[boundary])
+        support, arc = supports[boundary], np.asarray(values[boundary], dtype=float)
     after = float(_polynomial(support, arc, np.array([time]))[0])
     after = min(max(after, lower), upper)
     if kind is SwitchKind.KINK:
@@ -275,6 +290,49 @@ def _estimate(
         float(edges[j] - edges[k + 1]),
         chattering(nodes, lower, upper, 4),
     )
+
+
+def _held_boundary(
+    edges: np.ndarray,
+    supports: Sequence[np.ndarray],
+    values: Sequence[np.ndarray],
+    bound: float,
+    spread: float,
+    k: int,
+    j: int,
+) -> int | None:
+    """The boundary between interval ``k - 2`` and the interior arc's interval ``j`` after the
+    last interval whose nodes are all at ``bound`` within ``HELD`` of ``spread`` (the bounds'
+    range), if the next interval's polynomial starts there at the bound within the same; else
+    None. :func:`find_switches` (``held``) puts the kink there when its estimate lies inside
+    an interval beside that boundary (not on its far end, where a jump's estimate stops when
+    its integral test has no root): at 30 states a boundary held at a coarse mesh's estimate
+    and kept against such an estimate (0.2; the boundary at 0.2148, the kink at 0.2169) crept
+    one interval a mesh towards the kink, 50 iterations instead of 37.
+
+    A kink's free boundary holds the control at its bound on the interval before it and the
+    arc's start at the bound (``Mesh.pins``), so that the NLP's junction is that boundary. The
+    node labels need not show it: on ``heat_bounded_boundary`` at 100 states the control
+    leaves its bound slowly on intervals 1e-4 wide, its first intervals on the arc within the
+    labels' margin of the bound, and after a solve with the kink's boundary free the kink was
+    estimated 6e-5 later and typed a jump, which is not placed; the next mesh lost the free
+    boundary and its error rose from 3.5e-6 to 1.6e-3.
+
+    >>> import numpy as np
+    >>> from judo.interesso.switching.switches import _held_boundary
+    >>> edges = np.array([0.0, 1.0, 2.0, 3.0])
+    >>> supports = [np.array([0.5, 1.0]), np.array([1.5, 2.0]), np.array([2.5, 3.0])]
+    >>> values = [np.ones(2), 1.0 - 0.1 * (supports[1] - 1.0), 0.8 * np.ones(2)]
+    >>> _held_boundary(edges, supports, values, 1.0, 2.0, 1, 2)
+    1
+    """
+    close = HELD * spread
+    for m in range(j - 1, max(k - 3, -1), -1):
+        if not np.all(np.abs(np.asarray(values[m], dtype=float) - bound) <= close):
+            continue
+        start = _polynomial(supports[m + 1], np.asarray(values[m + 1], dtype=float), edges[m + 1])
+        return m + 1 if abs(float(start[0]) - bound) <= close else None
+    return None
 
 
 def _arc_side(value: float, bound: float, lower: float, upper: float) -> float:
