@@ -316,7 +316,11 @@ def _held_boundary(
     leaves its bound slowly on intervals 1e-4 wide, its first intervals on the arc within the
     labels' margin of the bound, and after a solve with the kink's boundary free the kink was
     estimated 6e-5 later and typed a jump, which is not placed; the next mesh lost the free
-    boundary and its error rose from 3.5e-6 to 1.6e-3.
+    boundary and its error rose from 3.5e-6 to 1.6e-3. The next interval has no node at the
+    bound (else it holds the kink inside, the polynomial reaching the bound by its end: on the
+    many-state chain of ``benchmarks/references/_many_states.py`` that moved an entering kink
+    from 0.824 to a boundary at 0.85, 17 to 39 iterations); so an entering kink, whose arc's
+    last node is its boundary, is not kept this way.
 
     >>> import numpy as np
     >>> from judo.interesso.switching.switches import _held_boundary
@@ -330,7 +334,10 @@ def _held_boundary(
     for m in range(j - 1, max(k - 3, -1), -1):
         if not np.all(np.abs(np.asarray(values[m], dtype=float) - bound) <= close):
             continue
-        start = _polynomial(supports[m + 1], np.asarray(values[m + 1], dtype=float), edges[m + 1])
+        arc = np.asarray(values[m + 1], dtype=float)
+        if np.any(np.abs(arc - bound) <= close):
+            return None  # a node at the bound: the interval holds the kink, not its start
+        start = _polynomial(supports[m + 1], arc, edges[m + 1])
         return m + 1 if abs(float(start[0]) - bound) <= close else None
     return None
 
