@@ -99,13 +99,9 @@ def freed(
             continue
         if not isinstance(source, VariableSource) or source.index not in controls:
             continue
+        arcs = (states or {}, paths)
         decided = _control_pins(
-            switch,
-            sides,
-            controls[source.index],
-            (states or {}, paths),
-            (state_pins, path_pins),
-            exact,
+            switch, sides, controls[source.index], arcs, (state_pins, path_pins), exact
         )
         if decided is None:
             continue

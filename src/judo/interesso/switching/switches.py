@@ -242,15 +242,8 @@ def _estimate(
         value_b = upper if following == 1 else lower
         share = (area - value_b * (last - first)) / (value_a - value_b)
         time = first + min(max(share, 0.0), last - first)
-        return Switch(
-            time,
-            source,
-            SwitchKind.BANG_BANG,
-            value_a,
-            value_b,
-            phase,
-            float(edges[j] - edges[k + 1]),
-        )
+        width = float(edges[j] - edges[k + 1])
+        return Switch(time, source, SwitchKind.BANG_BANG, value_a, value_b, phase, width)
     # An interior arc follows: continued back over the mixed intervals and interval k, and a
     # little into interval j, by the quadratic through its nodes nearest the junction (a
     # high-degree interval's own polynomial, continued, wanders).
@@ -265,15 +258,12 @@ def _estimate(
     if math.isnan(time):
         kind = SwitchKind.JUMP
         time = _jump_time(supports[j : j + 2], values[j : j + 2], value_a, ends, area)
-    boundary = (
-        _held_boundary(edges, supports, values, value_a, upper - lower, k, j) if held else None
-    )
-    if boundary is not None and edges[boundary - 1] < time < edges[boundary + 1]:
-        # The estimate beside a boundary where the control was held: the kink is there.
-        kind, time = SwitchKind.KINK, float(edges[boundary])
-        support, arc = supports[boundary], np.asarray(values[boundary], dtype=float)
-    after = float(_polynomial(support, arc, np.array([time]))[0])
-    after = min(max(after, lower), upper)
+    if held:
+        boundary = _held_boundary(edges, supports, values, (value_a, upper - lower), (k, j), time)
+        if boundary is not None:  # the control was held at the bound up to there
+            kind, time = SwitchKind.KINK, float(edges[boundary])
+            support, arc = supports[boundary], np.asarray(values[boundary], dtype=float)
+    after = min(max(float(_polynomial(support, arc, np.array([time]))[0]), lower), upper)
     if kind is SwitchKind.KINK:
         after = _arc_side(after, value_a, lower, upper)
     # Chattering along the arc, past the interval next to the jump (which may ring until the
@@ -296,19 +286,19 @@ def _held_boundary(
     edges: np.ndarray,
     supports: Sequence[np.ndarray],
     values: Sequence[np.ndarray],
-    bound: float,
-    spread: float,
-    k: int,
-    j: int,
+    bounds: tuple[float, float],
+    span: tuple[int, int],
+    time: float,
 ) -> int | None:
-    """The boundary between interval ``k - 2`` and the interior arc's interval ``j`` after the
-    last interval whose nodes are all at ``bound`` within ``HELD`` of ``spread`` (the bounds'
-    range), if the next interval's polynomial starts there at the bound within the same; else
-    None. :func:`find_switches` (``held``) puts the kink there when its estimate lies inside
-    an interval beside that boundary (not on its far end, where a jump's estimate stops when
-    its integral test has no root): at 30 states a boundary held at a coarse mesh's estimate
-    and kept against such an estimate (0.2; the boundary at 0.2148, the kink at 0.2169) crept
-    one interval a mesh towards the kink, 50 iterations instead of 37.
+    """The boundary between interval ``k - 2`` and the interior arc's interval ``j``
+    (``span``) after the last interval whose nodes are all at ``bound`` within ``HELD`` of
+    ``spread`` (``bounds``: the bound and the bounds' range), if the next interval's polynomial
+    starts there at the bound within the same and the estimate ``time`` lies inside an
+    interval beside it; else None. :func:`find_switches` (``held``) puts the kink there. The
+    estimate must lie inside an interval beside that boundary (not on its far end, where a
+    jump's estimate stops when its integral test has no root): at 30 states a boundary held at a
+    coarse mesh's estimate and kept against such an estimate (0.2; the boundary at 0.2148, the
+    kink at 0.2169) crept one interval a mesh towards the kink, 50 iterations instead of 37.
 
     A kink's free boundary holds the control at its bound on the interval before it and the
     arc's start at the bound (``Mesh.pins``), so that the NLP's junction is that boundary. The
@@ -327,9 +317,10 @@ def _held_boundary(
     >>> edges = np.array([0.0, 1.0, 2.0, 3.0])
     >>> supports = [np.array([0.5, 1.0]), np.array([1.5, 2.0]), np.array([2.5, 3.0])]
     >>> values = [np.ones(2), 1.0 - 0.1 * (supports[1] - 1.0), 0.8 * np.ones(2)]
-    >>> _held_boundary(edges, supports, values, 1.0, 2.0, 1, 2)
+    >>> _held_boundary(edges, supports, values, (1.0, 2.0), (1, 2), 1.3)
     1
     """
+    (bound, spread), (k, j) = bounds, span
     close = HELD * spread
     for m in range(j - 1, max(k - 3, -1), -1):
         if not np.all(np.abs(np.asarray(values[m], dtype=float) - bound) <= close):
@@ -338,7 +329,8 @@ def _held_boundary(
         if np.any(np.abs(arc - bound) <= close):
             return None  # a node at the bound: the interval holds the kink, not its start
         start = _polynomial(supports[m + 1], arc, edges[m + 1])
-        return m + 1 if abs(float(start[0]) - bound) <= close else None
+        inside = edges[m] < time < edges[m + 2]
+        return m + 1 if inside and abs(float(start[0]) - bound) <= close else None
     return None
 
 
