@@ -23,9 +23,11 @@ from judo.interface.errors import InvalidOption
 __all__ = ["MANY_STATES", "Refinement", "PHRefinement", "capped_misses"]
 
 # The number of states from which a phase counts as many-state: its KKT system's dense blocks
-# grow like states x degree (see PHRefinement). The one constant for both rules that read it,
-# PHRefinement's degree cap (``many_states``) and IPOPT's MUMPS scaling
-# (:func:`judo.interesso.solvers.ipopt.states_options`).
+# grow like states x degree (see PHRefinement). The one constant for every rule that reads it:
+# PHRefinement's degree cap (``many_states``), IPOPT's options on many-state NLPs
+# (:func:`judo.interesso.solvers.ipopt.states_options`), the near solves' MUMPS matching
+# (``refinement.context.Loop``), and the switch detection's kinks
+# (``switching.free_boundaries.freed``, ``switching.junctions``).
 MANY_STATES = 8
 
 
