@@ -4,6 +4,7 @@ factorised again), read from IPOPT's own output at ``print_level`` 8.
 
     PYTHONPATH=src python benchmarks/factorizations.py                  # the five problems
     PYTHONPATH=src python benchmarks/factorizations.py space_shuttle cart_pole
+    PYTHONPATH=src python benchmarks/factorizations.py space_shuttle --expert hs 33  # its NLP
 
 One row per NLP solve: its variables, IPOPT's iterations, the factorizations, those with a
 wrong inertia, MUMPS' factor size (INFO(9), doubles: the fill), and IPOPT's largest
@@ -17,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import importlib.util
 import io
 import re
 import sys
@@ -70,15 +72,46 @@ def solve_printed(name: str) -> str:
     return printed.getvalue()
 
 
+#: The hand-written CasADi of issue 28 (one SX Function mapped over the nodes, hand scaling).
+EXPERT = Path(__file__).resolve().parents[2] / "shared" / "expert_peers" / "peers.py"
+
+
+def expert_printed(name: str, method: str, intervals: int) -> str:
+    """What IPOPT prints at ``print_level`` 8 in the expert's solve of problem ``name``
+    (``EXPERT``'s ``build``: ``method`` hs, lgr3 or trap on ``intervals`` uniform intervals),
+    with the expert's own options otherwise."""
+    spec = importlib.util.spec_from_file_location("expert_peers", EXPERT)
+    if spec is None or spec.loader is None:
+        raise FileNotFoundError(f"the expert's code is not at {EXPERT}")
+    peers = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(peers)
+    opti, _, _ = peers.build(name, method, intervals)
+    ipopt = {"print_level": 8, "sb": "no", "tol": 1e-8, "max_iter": 3000}
+    casadi_options = {"expand": True, "detect_simple_bounds": True, "print_time": False}
+    opti.solver("ipopt", casadi_options, {**ipopt, "linear_solver": "mumps"})
+    printed = io.StringIO()
+    # Not converged (a RuntimeError from Opti): the counts still tell.
+    with contextlib.redirect_stdout(printed), contextlib.suppress(RuntimeError):
+        opti.solve()
+    return printed.getvalue()
+
+
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("problems", nargs="*", default=list(FIVE))
+    parser.add_argument(
+        "--expert", nargs=2, metavar=("METHOD", "N"), help="the expert's NLP instead of judo's"
+    )
     arguments = parser.parse_args(argv)
     columns = ("variables", "iterations", "factorizations", "wrong inertia", "factor size")
     for name in arguments.problems:
         print(f"\n{name}\n\n| {' | '.join(columns)} | largest lg(rg) |")
         print("|" + "---:|" * (len(columns) + 1))
-        for row in counted(solve_printed(name)):
+        if arguments.expert:
+            printed = expert_printed(name, arguments.expert[0], int(arguments.expert[1]))
+        else:
+            printed = solve_printed(name)
+        for row in counted(printed):
             print("| " + " | ".join(str(row[c]) for c in (*columns, "largest lg(rg)")) + " |")
 
 
