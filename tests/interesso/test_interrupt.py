@@ -8,7 +8,7 @@ import threading
 import numpy as np
 import pytest
 
-from judo import TerminationStatus, dyn_value
+from judo import TerminationStatus, dyn_value, phase_final
 from judo.interesso import Optimizer
 from tests.examples.test_seed_examples import load
 
@@ -38,8 +38,12 @@ def test_ctrl_c_during_a_solve_returns_interrupted_with_the_last_iterate(monkeyp
     monkeypatch.undo()
     assert dop.termination_status() is TerminationStatus.INTERRUPTED
     assert "interrupted" in dop.summary().solver_message
-    h = dyn_value(dop, v["h"])(np.linspace(0.0, 1000.0, 5))
-    assert np.all(np.isfinite(h))  # the last iterate, readable
+    # The last iterate, readable along its own phase (an early iterate may end the phase
+    # before any fixed time: from the bank angle's start at the middle of its bounds, 648 s).
+    final_time = phase_final(v["t"])
+    assert np.isfinite(final_time) and final_time > 0
+    h = dyn_value(dop, v["h"])(np.linspace(0.0, final_time, 5))
+    assert np.all(np.isfinite(h))
     # Python's own handler is back, and the same model solves on a coarse mesh.
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
     dop.optimizer = Optimizer()
