@@ -70,24 +70,11 @@ def test_default_guess_is_the_line_between_fixed_end_values() -> None:
     assert np.array_equal(node_guess(variable(), TIMES, (0.0, 2.0), lower, upper), [1.0, 2.0, 3.0])
 
 
-def test_default_guess_is_clipped_into_a_one_sided_bound() -> None:
+def test_default_guess_is_clipped_into_the_bounds() -> None:
     guess = node_guess(
-        variable(lower=2.0), TIMES, (0.0, 2.0), np.full(3, 2.0), np.full(3, math.inf)
+        variable(lower=2.0, upper=5.0), TIMES, (0.0, 2.0), np.full(3, 2.0), np.full(3, 5.0)
     )
     assert np.array_equal(guess, [2.0, 2.0, 2.0])
-
-
-def test_default_guess_of_a_boxed_variable_is_the_middle_of_its_box() -> None:
-    # Zero clipped into [2, 5] would start on the lower bound; [-90, 1] would start 1 from the
-    # upper one (the shuttle's bank angle, in degrees).
-    lower, upper = np.array([2.0, -90.0, -90.0]), np.array([5.0, 1.0, math.inf])
-    guess = node_guess(variable(), TIMES, (0.0, 2.0), lower, upper)
-    assert np.array_equal(guess, [3.5, -44.5, 0.0])
-
-
-def test_a_fixed_end_still_decides_a_boxed_variables_start() -> None:
-    lower, upper = np.array([1.0, 0.0, 0.0]), np.array([1.0, 4.0, 4.0])
-    assert np.array_equal(node_guess(variable(), TIMES, (0.0, 2.0), lower, upper), [1.0] * 3)
 
 
 def test_phase_time_guesses() -> None:

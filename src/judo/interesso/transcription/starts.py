@@ -33,7 +33,6 @@ __all__ = [
     "node_guess",
     "phase_time_guess",
     "time_scale",
-    "unguessed",
     "variable_scale",
     "warm_started",
 ]
@@ -55,8 +54,7 @@ def node_guess(
 
     Without a user guess: the straight line between the variable's fixed initial and final
     values where both are fixed (end nodes with equal bounds), a constant where one is, else
-    the middle of its bounds at nodes where both are finite (:func:`unguessed`) and zero
-    elsewhere; in every case moved into the bounds. ``guess_at`` evaluates the user's guess
+    zero; in every case moved into the bounds. ``guess_at`` evaluates the user's guess
     (:func:`evaluate_guess`, or a memo of it).
 
     >>> import numpy as np
@@ -82,30 +80,8 @@ def node_guess(
         elif fixed_first or fixed_last:
             guess = np.full(nodes.shape, lower[0] if fixed_first else lower[-1])
         else:
-            guess = unguessed(lower, upper)
+            guess = np.zeros(nodes.shape)
     return np.clip(guess, lower, upper)
-
-
-def unguessed(lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
-    """The start of a variable that nothing fixes or guesses: the middle of its bounds where
-    both are finite, else zero (then moved into the one finite bound by the caller).
-
-    Zero moved into a box can sit next to a bound, far from the box's centre that an interior
-    point method starts best from: the shuttle's bank angle in [-90, 1] deg started 1 deg from
-    its upper bound. From the middle (measured on the default solve's first NLP, 20 x
-    RadauIIA(4), ``python benchmarks/factorizations.py space_shuttle``): 67 to 63 iterations,
-    140 to 128 MUMPS factorizations, 72 to 64 of them rejected for a wrong inertia; no other row
-    of the library moved (issue 28, branch first7).
-
-    >>> import numpy as np
-    >>> from judo.interesso.transcription.starts import unguessed
-    >>> inf = np.inf
-    >>> unguessed(np.array([-1.5, 0.0, -inf, -inf]), np.array([0.02, inf, 3.0, inf])).tolist()
-    [-0.74, 0.0, 0.0, 0.0]
-    """
-    both = np.isfinite(lower) & np.isfinite(upper)
-    middle = (np.where(both, lower, 0.0) + np.where(both, upper, 0.0)) / 2
-    return np.where(both, middle, 0.0)
 
 
 #: A bound sets a scale only when it is within this factor of the guess's magnitude: a loose
