@@ -427,6 +427,15 @@ def test_small_integral_budgets_are_held_relative_to_themselves(seed):
     assert row.error < 1e-7, row
 
 
+# Certified wrong when an unguessed control started at the middle of its box (branch first7,
+# reverted): theta in [-pi/2, pi] from pi/4 instead of 0 took IPOPT to a path of twice the
+# cycloid's time (44.42 against 20.77, and 3.114 against 1.727), and the check agreed with it.
+@pytest.mark.parametrize("seed", [667, 682])
+def test_an_unguessed_brachistochrone_finds_the_cycloid(seed):
+    row = solve_instance(draw("brachistochrone", seed), max_wall_time=WALL)
+    assert row.verdict == "PASS", row
+
+
 UNIT_SAMPLE = [
     i
     for i in CI_SAMPLE[1:15]
