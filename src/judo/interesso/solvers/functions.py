@@ -37,6 +37,7 @@ __all__ = [
     "derivative_options",
     "graph_derivative_options",
     "in_blocks_order",
+    "split_hessian",
     "nlp_functions",
 ]
 
@@ -243,19 +244,39 @@ def block_hessian(
     sizes = [(symbol.numel(), local) for symbol, local in blocks]
     if not any(n and local for n, local in sizes) or not any(n and not l for n, l in sizes):
         return casadi.hessian(lagrangian, z)[0]  # one kind of variables only: nothing to split
+    return split_hessian(lagrangian, blocks)[0]
+
+
+def split_hessian(
+    lagrangian: casadi.MX, blocks: list[tuple[casadi.MX, bool]]
+) -> tuple[casadi.MX, casadi.MX]:
+    """The Hessian of ``lagrangian`` in the variables of ``blocks`` (in their order), taken in
+    the blocks of :func:`block_hessian` (w against w, against d, and d against d; w alone
+    where there is no d), and its gradient in the local variables w.
+
+    >>> import casadi
+    >>> from judo.interesso.solvers.functions import split_hessian
+    >>> x, d = casadi.MX.sym("x"), casadi.MX.sym("d")
+    >>> H, g = split_hessian(d * x**2, [(x, True), (d, False)])  # at (x, d) = (1, 2):
+    >>> print(casadi.evalf(casadi.substitute(H, casadi.vertcat(x, d), casadi.DM([1, 2]))))
+    [[4, 2],
+     [2, 00]]
+    """
     w = casadi.vertcat(*[symbol for symbol, local in blocks if local])
     d = casadi.vertcat(*[symbol for symbol, local in blocks if not local])
     gradient = casadi.gradient(lagrangian, w)
     ww = casadi.jacobian(gradient, w, {"symmetric": True})
+    if not d.numel():
+        return ww, gradient
     wd = casadi.jacobian(gradient, d)
     dd = casadi.hessian(lagrangian, d)[0]
-    kinds = [local for n, local in sizes if n]
+    kinds = [local for symbol, local in blocks if symbol.numel()]
     # The globals before the locals (a phase's times and the statics come first): the
     # blocks are in z's order already, and CasADi's indexing of the whole Hessian by a
     # permutation (a tenth of the Hessian's build on a small mesh) is not needed.
     if kinds == sorted(kinds):
-        return casadi.blockcat([[dd, wd.T], [wd, ww]])
-    return in_blocks_order(casadi.blockcat([[ww, wd], [wd.T, dd]]), blocks)
+        return casadi.blockcat([[dd, wd.T], [wd, ww]]), gradient
+    return in_blocks_order(casadi.blockcat([[ww, wd], [wd.T, dd]]), blocks), gradient
 
 
 def in_blocks_order(whole: casadi.MX, blocks: list[tuple[casadi.MX, bool]]) -> casadi.MX:

@@ -239,20 +239,9 @@ def _outer_hessian(
     """The Hessian of ``lagrangian`` in the variables of ``blocks`` (in their order), taken in
     blocks as :func:`~judo.interesso.solvers.functions.block_hessian` does, and its gradient
     in the local variables (whose last entries are the node outputs' multipliers)."""
-    w = casadi.vertcat(*[symbol for symbol, local in blocks if local])
-    d = casadi.vertcat(*[symbol for symbol, local in blocks if not local])
-    gradient = casadi.gradient(lagrangian, w)
-    ww = casadi.jacobian(gradient, w, {"symmetric": True})
-    if not d.numel():
-        return ww, gradient
-    wd = casadi.jacobian(gradient, d)
-    dd = casadi.hessian(lagrangian, d)[0]
-    kinds = [local for symbol, local in blocks if symbol.numel()]
-    if kinds == sorted(kinds):  # the globals first: (d, w) is the blocks' order already
-        return casadi.blockcat([[dd, wd.T], [wd, ww]]), gradient
-    from judo.interesso.solvers.functions import in_blocks_order
+    from judo.interesso.solvers.functions import split_hessian
 
-    return in_blocks_order(casadi.blockcat([[ww, wd], [wd.T, dd]]), blocks), gradient
+    return split_hessian(lagrangian, blocks)
 
 
 def _block_diagonal(
