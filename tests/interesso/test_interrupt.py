@@ -38,8 +38,8 @@ def test_ctrl_c_during_a_solve_returns_interrupted_with_the_last_iterate(monkeyp
     monkeypatch.undo()
     assert dop.termination_status() is TerminationStatus.INTERRUPTED
     assert "interrupted" in dop.summary().solver_message
-    # The last iterate, readable along its own phase (an early iterate may end the phase
-    # before any fixed time: from the bank angle's start at the middle of its bounds, 648 s).
+    # The last iterate, readable along its own phase (an early iterate's free final time may
+    # end the phase before any fixed time one would pick).
     final_time = phase_final(v["t"])
     assert np.isfinite(final_time) and final_time > 0
     h = dyn_value(dop, v["h"])(np.linspace(0.0, final_time, 5))
