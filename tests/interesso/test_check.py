@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 from types import SimpleNamespace
 
+import numpy as np
 import pytest
 
 from judo import DynModel, TerminationStatus, derivative, final, initial, integral, phase_final
@@ -262,3 +263,21 @@ def test_gauss_costates_do_not_measure_h_on_a_phase_held_by_a_path_equality() ->
 
     row = solve_row(problem("goddard_three_phase"), "gauss", 3, 10)
     assert row.verdict == "PASS" and row.status == "LOCALLY_SOLVED", row
+
+
+def test_halving_at_once_equals_splitting_at_the_middles() -> None:
+    # halved() interleaves the edges and middles instead of inserting them one by one
+    # (Mesh.split_at, quadratic in the intervals): the same mesh, guards dropped as there.
+    from judo.interesso.refinement.check import _split_at_middles
+
+    rng = np.random.default_rng(5)
+    for count in (1, 2, 7, 40):
+        cuts = np.sort(rng.random(count - 1))
+        edges = np.concatenate(([0.0], cuts, [1.0]))
+        degrees = tuple(int(d) for d in rng.integers(1, 8, count))
+        mesh = Mesh(tuple(edges.tolist()), degrees, guards=(0,))
+        middles = 0.5 * (edges[:-1] + edges[1:])
+        expected = mesh.unpinned().split_at(middles.tolist())
+        assert _split_at_middles(mesh, np.asarray(mesh.boundaries), middles) == expected
+    narrow = Mesh((0.0, 1e-12, 1.0), (3, 3))  # an interval too narrow to split: split_at's
+    assert halved(narrow) == narrow.split_at([0.5e-12, 0.5 + 0.5e-12])

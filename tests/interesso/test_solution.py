@@ -73,3 +73,27 @@ def test_barycentric_weights_rows_equal_the_weights_of_each_row_to_the_bit() -> 
             assert np.array_equal(row, barycentric_weights(support))
     with pytest.raises(ValueError, match="distinct"):
         barycentric_weights_rows(np.array([[0.0, 1.0, 1.0]]))
+
+
+def test_trajectories_of_one_degree_and_of_mixed_degrees_equal_unshared_ones_to_the_bit() -> None:
+    # on_nodes slices one float array and indexes its groups' values at once; the constructor
+    # converts interval by interval: the same values, node values and supports.
+    rng = np.random.default_rng(11)
+    for degrees in ((3,) * 7, (2, 6, 6, 3, 1), (4,)):
+        edges = np.concatenate(([0.0], np.sort(rng.random(len(degrees) - 1)), [1.0]))
+        grid = Grid(Mesh(tuple(edges.tolist()), degrees))
+        values = rng.normal(size=grid.collocation_count)
+        shared = PiecewisePolynomial.for_control(grid, values, -1.0, 4.0)
+        times = 5.0 * grid.collocation_tau - 1.0
+        alone = PiecewisePolynomial(
+            -1.0 + 5.0 * np.asarray(grid.mesh.boundaries),
+            [times[i:j] for i, j in grid.collocation_slices],
+            [values[i:j].tolist() for i, j in grid.collocation_slices],
+        )
+        at = np.concatenate([np.linspace(-1.5, 4.5, 301), times, [np.nan]])
+        np.testing.assert_array_equal(shared(at), alone(at))
+        assert shared(1.25) == alone(1.25) and np.isnan(shared(4.5))
+        for mine, theirs in zip(shared.node_values, alone.node_values):
+            np.testing.assert_array_equal(mine, theirs)
+            assert mine.dtype == theirs.dtype == np.float64
+        assert [s.tolist() for s in shared.supports] == [s.tolist() for s in alone.supports]

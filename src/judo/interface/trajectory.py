@@ -49,12 +49,22 @@ class Trajectory(ABC):
         times = np.asarray(t, dtype=float)
         flat = times.reshape(-1)
         # A relative slack lets the end points, computed in floating point, be inside.
-        slack = 1e-12 * max(1.0, abs(self.t_initial), abs(self.t_final))
-        inside = (flat >= self.t_initial - slack) & (flat <= self.t_final + slack)
-        values = np.full(flat.shape, np.nan)
-        if inside.any():
-            clipped = np.clip(flat[inside], self.t_initial, self.t_final)
-            values[inside] = self.evaluate(clipped)
+        low, high = self.t_initial, self.t_final
+        slack = 1e-12 * max(1.0, abs(low), abs(high))
+        if (
+            flat.size
+            and np.minimum.reduce(flat) >= low - slack
+            and np.maximum.reduce(flat) <= high + slack
+        ):
+            # Every time inside (none NaN): the common call, without the masks (a tenth of
+            # the cost of a trajectory's call on a few points).
+            values = np.empty(flat.shape)
+            values[:] = self.evaluate(np.minimum(np.maximum(flat, low), high))
+        else:
+            inside = (flat >= low - slack) & (flat <= high + slack)
+            values = np.full(flat.shape, np.nan)
+            if inside.any():
+                values[inside] = self.evaluate(np.clip(flat[inside], low, high))
         if times.ndim == 0:
             return float(values[0])
         return values.reshape(times.shape)

@@ -50,6 +50,7 @@ from judo.interface.problem import (
 )
 from judo.interface.solution import Solution
 from judo.model import _array_statements, reading, references, statements
+from judo.model._deferred import Deferred
 from judo.model._solving import ModelSolving
 from judo.model._values import ModelValues
 from judo.model.handles import (
@@ -275,7 +276,7 @@ class DynModel(ModelSolving, ModelValues, SolvedModel):
                 "`derivative(x) == v` or `final(h) >= 0`; a Python bool here usually means both "
                 "sides were plain numbers"
             )
-        where = f"constraint `{comparison}`"
+        where = Deferred("constraint `{}`", comparison)
         check_owned(comparison.lhs, self, where)
         check_owned(comparison.rhs, self, where)
         for side in (comparison.lhs, comparison.rhs):

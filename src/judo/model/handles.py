@@ -117,7 +117,7 @@ class ConstraintRef:
     key: int = field(default=-1, repr=False)
 
 
-def check_owned(expression: Expression, model: _Model, where: str) -> None:
+def check_owned(expression: Expression, model: _Model, where: object) -> None:
     """Raise :class:`VariableNotOwned` if ``expression`` uses an object of another model.
 
     >>> from judo.model.handles import check_owned

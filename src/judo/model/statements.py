@@ -56,6 +56,7 @@ from judo.interface.problem import (
     classify,
 )
 from judo.interface.sets import EqualTo, GreaterThan, LessThan, Set, set_from_bounds
+from judo.model._deferred import Deferred
 
 __all__ = [
     "add_statement",
@@ -120,7 +121,7 @@ KEEP = Keep.KEEP
 
 
 def checked_bounds(
-    what: str, lower: object, upper: object, allow_nan: bool = False
+    what: object, lower: object, upper: object, allow_nan: bool = False
 ) -> tuple[float, float]:
     """``(lower, upper)`` as floats, or an :class:`InvalidBound` that names ``what`` and the fix.
 
@@ -285,7 +286,7 @@ def _add_dynamics(
             f"variable per phase (model.variable(..., defined_on={own})) and link them with "
             f"a boundary constraint such as final(...) == initial(...) if they must agree"
         )
-    check_constants(rhs, f"`{text}`")
+    check_constants(rhs, Deferred("`{}`", text))
     problem.add_dynamics(state, rhs)
 
 
@@ -316,7 +317,7 @@ def _add_time_bound(problem: Problem, lhs: Expression, sense: str, rhs: Expressi
             f"{sense} {rhs.value:g}; the two statements contradict each other: keep one of them "
             "(the first stays in force)"
         )
-    lower, upper = checked_bounds(f"{lhs}", lower, upper, allow_nan=False)
+    lower, upper = checked_bounds(Deferred("{}", lhs), lower, upper, allow_nan=False)
     bounds = {"initial_time": phase.initial_time, "final_time": phase.final_time}
     bounds[attribute] = set_from_bounds(lower, upper)
     t0_lower, _ = bounds["initial_time"].bounds()
@@ -345,8 +346,9 @@ def _add_constraint(
         function, value = lhs, rhs.value
     else:
         function, value = lhs - rhs, 0.0
-    checked_bounds(f"constraint `{text}`", value, value)
-    check_constants(function, f"constraint `{text}`")
+    where = Deferred("constraint `{}`", text)
+    checked_bounds(where, value, value)
+    check_constants(function, where)
     kind, phase = classify(function)
     if kind is None:
         # The model has checked that every variable here is its own.
@@ -427,7 +429,7 @@ def checked_guess(problem: Problem, variable: VariableData, start: Start) -> Sta
     return start
 
 
-def check_at_times(problem: Problem, expression: Expression, where: str) -> None:
+def check_at_times(problem: Problem, expression: Expression, where: object) -> None:
     """Raise a :class:`ModelError` naming ``where`` if ``expression`` reads a variable
     ``.at(time)`` a constant time outside its phase, when the phase's times are fixed (so
     that it is wrong at this line, not only at the solve).
@@ -457,7 +459,7 @@ def check_at_times(problem: Problem, expression: Expression, where: str) -> None
             )
 
 
-def check_constants(expression: Expression, where: str) -> None:
+def check_constants(expression: Expression, where: object) -> None:
     """Raise a :class:`ModelError` naming ``where`` if a constant of ``expression`` is NaN (a
     coefficient computed from missing data, say), which no solve could give a meaning to.
 

@@ -42,13 +42,27 @@ class PiecewisePolynomial(Trajectory):
         values: list[np.ndarray],
         layout: _Layout | None = None,
     ) -> None:
+        supports = [np.asarray(s, dtype=float) for s in supports]
+        self._made(edges, supports, [np.asarray(v, dtype=float) for v in values], layout)
+
+    def _made(
+        self,
+        edges: list[float] | np.ndarray,
+        supports: list[np.ndarray],
+        values: list[np.ndarray],
+        layout: _Layout | None,
+        flat: np.ndarray | None = None,
+    ) -> None:
+        """Set the attributes from float arrays (``flat``: the node values, of which
+        ``values`` are the layout's slices, if made by :meth:`on_nodes`)."""
         self.edges = np.asarray(edges, dtype=float)
-        self.supports = [np.asarray(s, dtype=float) for s in supports]
-        self.node_values = [np.asarray(v, dtype=float) for v in values]
+        self.supports = supports
+        self.node_values = values
         # The intervals grouped by number of nodes, with their barycentric weights: made at
         # the first evaluation (see _groups), or shared by the trajectories on the same nodes
         # (``layout``, from on_nodes).
         self._layout = layout
+        self._flat = flat
         self._grouped: list[tuple[np.ndarray, ...]] | None = None
         self.t_initial = float(self.edges[0])
         self.t_final = float(self.edges[-1])
@@ -110,18 +124,21 @@ class PiecewisePolynomial(Trajectory):
         # The variables of a phase share their nodes: their times, grouping and barycentric
         # weights are made once per grid, node kind and time span.
         layouts = grid.__dict__.setdefault("_trajectory_layouts", {})
-        # (A layout holds its tau, so that no other array takes its id while it is kept.)
-        key = (id(tau), tuple(tuple(part) for part in slices), float(t0), float(tf))
+        # (A layout holds its tau and slices, so that no other object takes their ids while
+        # it is kept; the grid's slices are its own lists, made once.)
+        key = (id(tau), id(slices), float(t0), float(tf))
         layout = layouts.get(key)
         if layout is None:
             times = t0 + (tf - t0) * tau
-            layout = _Layout(
-                tau,
-                t0 + (tf - t0) * np.asarray(grid.mesh.boundaries),
-                [times[a:b] for a, b in slices],
-            )
+            edges = t0 + (tf - t0) * np.asarray(grid.mesh.boundaries)
+            layout = _Layout(tau, edges, [times[a:b] for a, b in slices], slices)
             layouts[key] = layout
-        return cls(layout.edges, layout.supports, [values[a:b] for a, b in slices], layout)
+        # The values made float once, and sliced (the same arrays as the constructor's).
+        flat = np.asarray(values, dtype=float)
+        trajectory = cls.__new__(cls)
+        node_values = [flat[a:b] for a, b in slices]
+        trajectory._made(layout.edges, list(layout.supports), node_values, layout, flat)
+        return trajectory
 
     @property
     def nodes(self) -> np.ndarray:
@@ -136,12 +153,15 @@ class PiecewisePolynomial(Trajectory):
         return np.unique(np.concatenate(self.supports))
 
     def evaluate(self, t: np.ndarray) -> np.ndarray:
-        interval = np.clip(
-            np.searchsorted(self.edges, t, side="right") - 1, 0, len(self.supports) - 1
-        )
+        last = len(self.supports) - 1
+        interval = np.minimum(np.maximum(np.searchsorted(self.edges, t, side="right") - 1, 0), last)
+        groups = self._groups()
+        if len(groups) == 1:  # every interval of one degree: its rows are the intervals
+            _, supports, weights, values = groups[0]
+            return _barycentric_rows(supports[interval], weights[interval], values[interval], t)
         result = np.empty(t.shape)
         # The intervals with as many nodes as each other at once, as arrays (one row each).
-        for rows, supports, weights, values in self._groups():
+        for rows, supports, weights, values in groups:
             mask = rows[interval] >= 0
             if not mask.any():
                 continue
@@ -153,6 +173,14 @@ class PiecewisePolynomial(Trajectory):
         """Per number of nodes: each interval's row in the arrays (-1 if it has another
         number), and the arrays of those intervals' nodes, barycentric weights and values."""
         if self._grouped is None:
+            if self._layout is not None and self._flat is not None:
+                # The values of each group's intervals by one index of the flat values.
+                flat, layout = self._flat, self._layout
+                self._grouped = [
+                    (rows, supports, weights, flat[index])
+                    for (_, rows, supports, weights), index in zip(layout.groups(), layout.index())
+                ]
+                return self._grouped
             shared = self._layout.groups() if self._layout is not None else _group(self.supports)
             self._grouped = [
                 (rows, supports, weights, np.array([self.node_values[k] for k in members]))
@@ -166,17 +194,35 @@ class _Layout:
     normalised times ``tau``, the interval edges and each interval's nodes in physical time,
     and their grouping with barycentric weights (made when first needed)."""
 
-    def __init__(self, tau: np.ndarray, edges: np.ndarray, supports: list[np.ndarray]) -> None:
+    def __init__(
+        self,
+        tau: np.ndarray,
+        edges: np.ndarray,
+        supports: list[np.ndarray],
+        slices: list[tuple[int, int]],
+    ) -> None:
         self.tau = tau
         self.edges = edges
         self.supports = supports
+        self.slices = slices
         self._groups: list[tuple[np.ndarray, ...]] | None = None
+        self._index: list[np.ndarray] | None = None
 
     def groups(self) -> list[tuple[np.ndarray, ...]]:
         """:func:`_group` of the supports, once."""
         if self._groups is None:
             self._groups = _group(self.supports)
         return self._groups
+
+    def index(self) -> list[np.ndarray]:
+        """Per group, the positions of its intervals' nodes in the values (a row each), once."""
+        if self._index is None:
+            starts = np.array([first for first, _ in self.slices])
+            self._index = [
+                starts[members][:, None] + np.arange(stacked.shape[1])[None, :]
+                for members, _, stacked, _ in self.groups()
+            ]
+        return self._index
 
 
 def _group(supports: list[np.ndarray]) -> list[tuple[np.ndarray, ...]]:
@@ -205,7 +251,8 @@ def _barycentric_rows(
     exact = difference == 0.0
     with np.errstate(divide="ignore", invalid="ignore"):
         terms = weights / difference
-        result = (terms * values).sum(axis=1) / terms.sum(axis=1)
+        # (np.add.reduce is what .sum calls, without its Python layers.)
+        result = np.add.reduce(terms * values, axis=1) / np.add.reduce(terms, axis=1)
     hit_rows, hit_cols = np.nonzero(exact)
     result[hit_rows] = values[hit_rows, hit_cols]
     return result
