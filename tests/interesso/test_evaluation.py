@@ -72,3 +72,27 @@ def test_the_hamiltonian_reads_the_assessments_values_at_its_point_only() -> Non
     assert np.array_equal(times, again.times)
     assert np.array_equal(fresh.dynamics, again.values.dynamics)
     assert np.array_equal(fresh.integrands, again.values.integrands)
+
+
+def test_the_buffered_columns_equal_the_maps_call_to_the_bit_across_chunks() -> None:
+    # columns_of evaluates CHUNK columns at a time through buffers on NumPy's memory (the
+    # last chunk padded); a function with a structural zero out is called plainly.
+    import casadi
+
+    from judo.interesso.assessment.evaluation import CHUNK, columns_of
+
+    x = casadi.SX.sym("x", 3)
+    outputs = (
+        [x[0] * x[1] - casadi.sin(x[2]), casadi.log(x[0]), x[2] / x[1]],
+        [x[0], casadi.SX(1, 1), casadi.SX(0.0)],
+    )
+    rng = np.random.default_rng(8)
+    for rows in outputs:
+        function = casadi.Function("f", [x], [casadi.vertcat(*rows)])
+        for total in (1, 7, CHUNK - 1, CHUNK, CHUNK + 1, 3 * CHUNK + 5):
+            stacked = rng.normal(size=(3, total))
+            expected = np.asarray(function.map(total, "serial")(stacked), dtype=float)
+            found = columns_of(function, stacked)
+            assert found.flags["C_CONTIGUOUS"] and found.shape == expected.shape
+            np.testing.assert_array_equal(found, expected)  # NaN (log of x < 0) where it is
+    assert columns_of(function, np.zeros((3, 0))).shape == (3, 0)

@@ -29,13 +29,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import casadi
 import numpy as np
 
 from judo.interesso.transcription.grid import GaussRule
 from judo.interesso.transcription.mapping import PhaseMap
 from judo.interface.problem import Problem
 
-__all__ = ["PointValues", "RuleValues", "evaluate_at", "polynomials_at"]
+__all__ = ["CHUNK", "PointValues", "RuleValues", "columns_of", "evaluate_at", "polynomials_at"]
 
 Points = tuple[np.ndarray, np.ndarray, np.ndarray]  # (x, u, times): a column per point
 
@@ -117,6 +118,55 @@ def _clipped(problem: Problem, indices: list[int], values: np.ndarray) -> np.nda
     return np.clip(values, lower, upper)
 
 
+# Columns per evaluation of the phase function's map in :func:`columns_of`.
+CHUNK = 128
+
+
+def columns_of(packed: casadi.Function, stacked: np.ndarray) -> np.ndarray:
+    """``packed`` (one column in, one out) at each column of ``stacked``, as a C-ordered
+    array (a column per column), through CasADi's buffers on NumPy's memory.
+
+    Called on a NumPy array, a CasADi function converts it element by element, its result
+    too, and each new number of columns made a new map: 1.4 of 1.7 ms of the shuttle's 1200
+    points, where the buffers take 0.4. The map is of ``CHUNK`` columns, one for every call
+    (CasADi keeps it), over the columns ``CHUNK`` at a time, the last ones padded with copies
+    of the last column; each column is the same function's evaluation as in any map, to the
+    bit. Its buffer is this call's own (a function may be evaluated in several threads). A
+    function with a structural zero in or out is called plainly.
+
+    >>> import casadi
+    >>> import numpy as np
+    >>> from judo.interesso.assessment.evaluation import columns_of
+    >>> x = casadi.SX.sym("x", 2)
+    >>> packed = casadi.Function("f", [x], [casadi.vertcat(x[0] * x[1], x[0] + 1)])
+    >>> columns_of(packed, np.array([[1.0, 2.0, 3.0], [4.0, 5.0, 6.0]])).tolist()
+    [[4.0, 10.0, 18.0], [2.0, 3.0, 4.0]]
+    """
+    rows_in, total = stacked.shape
+    rows_out = packed.size1_out(0)
+    if total == 0:
+        return np.zeros((rows_out, 0))
+    if not (packed.sparsity_in(0).is_dense() and packed.sparsity_out(0).is_dense()):
+        # A buffer holds the nonzeros only: a structural zero of the output (or an input
+        # not read) would shift the others. The plain call, dense.
+        return np.asarray(packed.map(total, "serial")(stacked), dtype=float).reshape(-1, total)
+    chunks = -(-total // CHUNK)
+    padded = np.empty((chunks * CHUNK, rows_in))  # a row per column: each one's memory
+    padded[:total] = stacked.T
+    padded[total:] = stacked[:, -1]
+    out = np.empty((chunks * CHUNK, rows_out))
+    buffer, evaluate = packed.map(CHUNK, "serial").buffer()
+    # A chunk's columns are a row of these (contiguous). (CasADi's stubs name a size
+    # argument that its Python wrapper takes from the view.)
+    blocks_in = padded.reshape(chunks, CHUNK * rows_in)
+    blocks_out = out.reshape(chunks, CHUNK * rows_out)
+    for block_in, block_out in zip(blocks_in, blocks_out):
+        buffer.set_arg(0, memoryview(block_in))  # type: ignore[call-arg, arg-type]
+        buffer.set_res(0, memoryview(block_out))  # type: ignore[call-arg, arg-type]
+        evaluate()
+    return np.ascontiguousarray(out[:total].T)
+
+
 def evaluate_at(
     phase_map: PhaseMap, statics: np.ndarray, points: list[Points]
 ) -> list[PointValues]:
@@ -136,7 +186,7 @@ def evaluate_at(
             parameters,
         ]
     )
-    rows = np.asarray(functions.mapped(total)(stacked), dtype=float).reshape(-1, total)
+    rows = columns_of(functions.packed_function(), stacked)
     sizes = np.cumsum([functions.function.numel_out(k) for k in range(3)])
     found, start = [], 0
     for count in counts:
