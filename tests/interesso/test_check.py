@@ -281,3 +281,20 @@ def test_halving_at_once_equals_splitting_at_the_middles() -> None:
         assert _split_at_middles(mesh, np.asarray(mesh.boundaries), middles) == expected
     narrow = Mesh((0.0, 1e-12, 1.0), (3, 3))  # an interval too narrow to split: split_at's
     assert halved(narrow) == narrow.split_at([0.5e-12, 0.5 + 0.5e-12])
+
+
+@pytest.mark.parametrize("free", [False, True])
+def test_the_hamiltonians_slopes_are_made_only_where_a_time_is_free(free) -> None:
+    # The integrals' slopes are two symbolic Jacobians (1 ms of a Bryson-Denham solve): a
+    # phase of fixed times has no Hamiltonian measured, and nothing is made for it.
+    dop, t = free_time_decay(Optimizer(tolerance=None))
+    if not free:
+        dop.constraint(final(t) == 2.0)
+    on = MeshSolver(SolverSettings()).on([Mesh.uniform(4, 3)], Tolerance(None), RadauIIA)
+    solved = Collocation().solve_on_mesh(dop._problem, on, False)
+    made = []
+    maker = solved.transcription._slopes_maker
+    assert maker is not None
+    solved.transcription.make_integral_slopes(lambda: made.append(1) or maker())
+    found = deviations(dop._problem, solved)
+    assert bool(found) is free and len(made) == int(free)

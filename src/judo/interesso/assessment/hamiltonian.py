@@ -108,7 +108,16 @@ def deviations(problem: Problem, solved: MeshSolve) -> dict[int, np.ndarray]:
     ``solved.accuracy`` (see the module); empty where nothing is measured."""
     solution = solved.solution
     transcription = solved.transcription
-    if not solution.costates or transcription.integral_slopes is None:
+    if not solution.costates:
+        return {}
+    measured = [
+        position
+        for position, phase_map in enumerate(transcription.phases)
+        if _measured(phase_map, solution.costates) and not _held(problem, solved, position)
+    ]
+    # Nothing measured (no free time): the slopes (two symbolic Jacobians, made when first
+    # read) are not made.
+    if not measured or transcription.integral_slopes is None:
         return {}
     weights = _integral_weights(problem, solved)
     if weights is None:
@@ -120,12 +129,7 @@ def deviations(problem: Problem, solved: MeshSolve) -> dict[int, np.ndarray]:
     # was refined 14 times for an H that varied by 1e-2, its objective right to 1e-10.
     objective = abs(float(solution.objective_value))
     size = min(1.0, objective) if np.isfinite(objective) else 1.0
-    measured = [
-        position
-        for position, phase_map in enumerate(transcription.phases)
-        if _measured(phase_map, solution.costates) and not _held(problem, solved, position)
-    ]
-    times = _switch_times(problem, solution) if measured else {}
+    times = _switch_times(problem, solution)
     found = {}
     for position in measured:
         phase_map = transcription.phases[position]
