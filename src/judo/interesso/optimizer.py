@@ -20,6 +20,7 @@ from judo.interesso.mesh import Mesh
 from judo.interesso.methods.base import Method
 from judo.interesso.methods.collocation import Collocation
 from judo.interesso.points import Points, RadauIIA
+from judo.interesso.refinement.budget import budget
 from judo.interesso.refinement.context import Loop
 from judo.interesso.refinement.driver import refine
 from judo.interesso.refinement.finish import finished
@@ -59,7 +60,12 @@ class Optimizer(AbstractOptimizer):
             that costs more than it saves on the meshes of a refinement (off by default).
         tolerance: the accuracy to refine the mesh to (see
             :mod:`judo.interesso.assessment.accuracy`), or None for one solve on the given mesh.
-        max_refinements: the largest number of refined re-solves.
+        max_refinements: the number of refined re-solves, a hard limit; by default (None)
+            10, and up to 5 more while the error is falling towards the tolerance: each
+            only where the last refinement cut the error to 0.7 of the one before or less,
+            and that rate projects it below the tolerance within the extension left
+            (:mod:`judo.interesso.refinement.budget`). A problem whose error stalls or rises
+            stops at 10.
         refinement: the refinement strategy (:class:`~judo.interesso.refinement.PHRefinement`).
         verbose: print IPOPT's own output (silent by default); the refinement iterations are
             logged to the ``judo.interesso`` logger either way.
@@ -108,7 +114,7 @@ class Optimizer(AbstractOptimizer):
         solver_options: Mapping[str, Any] | None = None,
         expand: bool = False,
         tolerance: float | None = 1e-6,
-        max_refinements: int = 10,
+        max_refinements: int | None = None,
         refinement: Refinement | None = None,
         method: Method | None = None,
         verbose: bool = False,
@@ -134,9 +140,9 @@ class Optimizer(AbstractOptimizer):
         )
         self.expand = _checks.flag("Optimizer(expand=...)", expand)
         self.tolerance = _checks.fraction("Optimizer(tolerance=...)", tolerance, allow_none=True)
-        self.max_refinements = _checks.at_least(
-            "Optimizer(max_refinements=...)", max_refinements, 0
-        )
+        self.max_refinements = max_refinements  # None: the default budget, which extends
+        if max_refinements is not None:
+            _checks.at_least("Optimizer(max_refinements=...)", max_refinements, 0)
         self.refinement = _checks.instance(
             "Optimizer(refinement=...)",
             PHRefinement() if refinement is None else refinement,
@@ -204,12 +210,14 @@ class Optimizer(AbstractOptimizer):
         )
         # The times of x.at(...) terms are mesh boundaries, on every mesh.
         points = at_points(problem)
+        refinements, extension = budget(self.max_refinements)
         loop = Loop(
             problem,
             MeshSolver(settings),
             self.method,
             self.refinement,
-            self.max_refinements,
+            refinements,
+            extension,
             points,
             self.points,
             self.check,

@@ -34,7 +34,10 @@ class Loop:
         solver: the NLP solves' maker.
         user_method: the optimizer's method, as the user gave it.
         refinement: where a next mesh is split or raised.
-        max_refinements: the largest number of refined solves.
+        max_refinements: the number of refined solves.
+        extension: how many more refined solves it may make while the error falls towards
+            the tolerance (:mod:`~judo.interesso.refinement.budget`; the default's 5, none
+            where the user gave ``max_refinements``).
         points: the times (normalised) of ``x.at`` terms, by phase: boundaries on every mesh.
         user_points: the user's point family and degree, as the summary names it.
         check: whether a met solve is checked on halved meshes before the loop stops
@@ -47,6 +50,7 @@ class Loop:
     user_method: Method
     refinement: Refinement
     max_refinements: int
+    extension: int = 0
     points: Mapping[int, tuple[float, ...]] = field(default_factory=dict)
     user_points: Points | None = None
     check: bool = True

@@ -8,6 +8,7 @@
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import logging
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -18,6 +19,7 @@ import numpy as np
 from judo.interesso.assessment.accuracy import with_objective_change
 from judo.interesso.assessment.tolerance import Tolerance
 from judo.interesso.mesh import Mesh
+from judo.interesso.refinement.budget import further
 from judo.interesso.refinement.context import Loop
 from judo.interesso.refinement.policies import NEXT, SETTLE, Policy
 from judo.interesso.refinement.state import Entry, LoopState
@@ -54,13 +56,15 @@ def refine(
     settle: Sequence[Policy] = SETTLE,
     then: Sequence[Policy] = NEXT,
 ) -> Record:
-    """Solve from ``state`` and refine until a policy stops (or the refinements run out);
-    ``reuse`` is an NLP built before, for the first solve if it is the same."""
+    """Solve from ``state`` and refine until a policy stops (or the refinements run out:
+    :mod:`~judo.interesso.refinement.budget`); ``reuse`` is an NLP built before, for the first
+    solve if it is the same."""
     entries: list[Entry] = []
     notes: list[str] = []
     cost = Cost()
-    refinements = loop.max_refinements if state.tolerance.refines else 0
-    for iteration in range(refinements + 1):
+    refines = state.tolerance.refines
+    limits = (loop.max_refinements, loop.extension) if refines else (0, 0)
+    for iteration in itertools.count():
         state = state.replace(iteration=iteration)
         loop.step(state)
         # A warm start carries the multipliers of the solve it starts from, too.
@@ -104,6 +108,10 @@ def refine(
             if not decision.proceed:
                 break
         if decision is None or decision.stop:
+            break
+        more, extended = further(entries, state.tolerance.value, iteration, limits)
+        notes.extend(extended)
+        if not more:
             break
     return Record(tuple(entries), tuple(notes), cost, state)
 
