@@ -36,6 +36,7 @@ def test_a_falling_error_near_the_tolerance_extends_the_default() -> None:
         (1.11e-6, 4.73e-6),  # rising (catalyst_mixing at Lobatto(4) x 10)
         (1.5e-6, 1.2e-6),  # falling, but by less than a clear factor
         (3e-2, 1e-2),  # falling three times, but 5 more leave it at 4e-5
+        (4.3e-3, 1.6e-4),  # falling 26 times, but 160 tolerances off (heat, 100 states)
         (float("nan"), 1e-6),
         (0.0, 1e-6),
     ],
@@ -46,11 +47,13 @@ def test_a_stalling_rising_or_far_error_does_not_extend(errors: tuple[float, flo
 
 
 def test_the_extension_projects_over_the_refinements_it_has_left() -> None:
-    # Falling 3 times a mesh from 1e-4: five more reach 4e-7, two only 1.1e-5.
-    assert extends([3e-4, 1e-4], 1e-6, 5) and not extends([3e-4, 1e-4], 1e-6, 2)
-    entries = _entries(3e-4, 1e-4)
+    # Falling 3 times a mesh to 8e-6: five more reach 3.3e-8, two only 8.9e-7, one 2.7e-6.
+    assert extends([2.4e-5, 8e-6], 1e-6, 5) and extends([2.4e-5, 8e-6], 1e-6, 2)
+    assert not extends([2.4e-5, 8e-6], 1e-6, 1)
+    entries = _entries(2.4e-5, 8e-6)
     assert further(entries, 1e-6, 10, (10, 5))[0]  # 5 left
-    assert not further(entries, 1e-6, 13, (10, 5))[0]  # 2 left
+    assert further(entries, 1e-6, 13, (10, 5))[0]  # 2 left
+    assert not further(entries, 1e-6, 14, (10, 5))[0]  # 1 left
     assert not further(_entries(2e-6, 1e-7), 1e-6, 15, (10, 5))[0]  # none left
 
 

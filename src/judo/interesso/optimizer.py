@@ -63,7 +63,8 @@ class Optimizer(AbstractOptimizer):
         max_refinements: the number of refined re-solves, a hard limit; by default (None)
             10, and up to 5 more while the error is falling towards the tolerance: each
             only where the last refinement cut the error to 0.7 of the one before or less,
-            and that rate projects it below the tolerance within the extension left
+            to within 10 tolerances, and that rate projects it below the tolerance within
+            the extension left
             (:mod:`judo.interesso.refinement.budget`). A problem whose error stalls or rises
             stops at 10.
         refinement: the refinement strategy (:class:`~judo.interesso.refinement.PHRefinement`).

@@ -6,9 +6,16 @@ most often one or two meshes short of meeting it: the sweep's triple_integrator_
 Lobatto(3) x 20 ended at the tenth refinement at 1.09e-6 (tolerance 1e-6), its error cut 2.4
 times by the last refinement, and met at the eleventh (2.7e-7). A refinement that is not
 converging stops at ``REFINEMENTS`` as before: each extension is granted only while the last
-refinement cut the error to at most ``CUT`` of the one before, and that rate, kept for the
-extension's refinements left, projects the error below the tolerance (:func:`extends`). The
-certificate's check still applies to every met solve: an extension only makes more solves.
+refinement cut the error to at most ``CUT`` of the one before, the error is within ``NEAR``
+tolerances, and that rate, kept for the extension's refinements left, projects the error
+below the tolerance (:func:`extends`). The certificate's check still applies to every met
+solve: an extension only makes more solves.
+
+The nearness is what a single large cut does not tell: the 100-state heat problem of
+``benchmarks/heat_growth.py`` was at 1.4e-6 on its seventh mesh, then the chattering remedy's
+penalty took it to 1.1e-2, and its tenth refinement cut the error from 4.3e-3 to 1.6e-4 (26
+times): projected met, but with ``max_refinements=15`` the next five went 3.6e-5, 2.5e-3,
+5.1e-4, 1.3e-4 and a TIME_LIMIT, 1350 s of wall time for nothing.
 
 >>> from judo.interesso.refinement.budget import budget
 >>> budget(None), budget(4)
@@ -22,7 +29,7 @@ from collections.abc import Sequence
 
 from judo.interesso.refinement.state import Entry
 
-__all__ = ["CUT", "EXTENSION", "REFINEMENTS", "budget", "extends", "further"]
+__all__ = ["CUT", "EXTENSION", "NEAR", "REFINEMENTS", "budget", "extends", "further"]
 
 # The default number of refined solves, and how many more the default may add.
 REFINEMENTS = 10
@@ -30,6 +37,8 @@ EXTENSION = 5
 # An extension needs the last refinement to have cut the error to at most this fraction of
 # the error before (the stall's test, ``policies.stalled``, is a fall by less than 10%).
 CUT = 0.7
+# Nor further than this many tolerances: a narrow miss.
+NEAR = 10.0
 
 
 def budget(max_refinements: int | None) -> tuple[int, int]:
@@ -44,17 +53,20 @@ def budget(max_refinements: int | None) -> tuple[int, int]:
 def extends(errors: Sequence[float], tolerance: float | None, left: int) -> bool:
     """Whether one more refined solve is granted: ``errors`` the largest errors of the solves
     so far, in order, ``left`` the extension's refinements left (this one included). The last
-    refinement must have cut the error to at most ``CUT`` of the one before, and that rate
-    over the ``left`` refinements must take it below ``tolerance``.
+    refinement must have cut the error to at most ``CUT`` of the one before, to within
+    ``NEAR`` tolerances, and that rate over the ``left`` refinements must take it below
+    ``tolerance``.
 
     >>> from judo.interesso.refinement.budget import extends
     >>> extends([2.6e-6, 1.1e-6], 1e-6, 5)   # falling 2.4 times: one more refinement
     True
     >>> extends([1.03e-6, 1.03e-6], 1e-6, 5)  # stalled at the tolerance
     False
-    >>> extends([3e-4, 1e-4], 1e-6, 5)  # falling 3 times, but 5 more leave it at 4e-7 ...
+    >>> extends([2.4e-5, 8e-6], 1e-6, 5)  # falling 3 times: 5 more take it to 3.3e-8 ...
     True
-    >>> extends([3e-4, 1e-4], 1e-6, 2)  # ... and 2 more at 1.1e-5
+    >>> extends([2.4e-5, 8e-6], 1e-6, 1)  # ... 1 more to 2.7e-6
+    False
+    >>> extends([4.3e-3, 1.6e-4], 1e-6, 5)  # falling fast, but 160 tolerances off
     False
     """
     if left <= 0 or tolerance is None or len(errors) < 2:
@@ -63,7 +75,7 @@ def extends(errors: Sequence[float], tolerance: float | None, left: int) -> bool
     if not (math.isfinite(before) and math.isfinite(last)) or before <= 0.0:
         return False
     rate = last / before
-    return bool(rate <= CUT and last * rate**left <= tolerance)
+    return bool(rate <= CUT and last <= NEAR * tolerance and last * rate**left <= tolerance)
 
 
 def further(
