@@ -85,12 +85,35 @@ def test_written_input_jacobian_is_casadis(family, scaling) -> None:  # noqa: AN
         assert np.array_equal(ours.full(), casadis.full())
 
 
-def test_free_mesh_boundaries_fall_back_to_the_graph() -> None:
+def test_free_mesh_boundaries_with_a_free_time_fall_back_to_the_graph() -> None:
     mesh = Mesh((0.0, 0.2, 0.5, 0.7, 1.0), (3, 4, 5, 3), free=(2,))
     nlp, _ = transcribe(model(), [mesh], scaling=True, family=RadauIIA)
-    assert nlp.node_calls == []  # the node times scale with the free boundary: not affine
+    assert nlp.node_calls == []  # t0 + (tf - t0) tau(b), tf free: bilinear, not affine
     assert node_derivative_options(nlp) is None
     assert "grad_f" not in derivative_options(nlp)
+
+
+FREE = Mesh((0.0, 0.2, 0.5, 0.7, 1.0), (3, 4, 5, 3), free=(1, 2))
+
+
+@pytest.mark.parametrize(
+    "name", ["heat_bounded_boundary", "alp_rider", "cart_pole", "attitude_slew", "rayleigh"]
+)
+@pytest.mark.parametrize("family", [RadauIIA, Radau, Gauss])
+def test_free_mesh_boundaries_with_fixed_times_are_chained(name, family) -> None:  # noqa: ANN001
+    # Both ends fixed: the node times are affine in the free boundaries, their slopes
+    # written down (knot_slopes); the per-node derivatives equal the whole graph's.
+    problem = next(entry for entry in PROBLEMS if entry.name == name).build(MockOptimizer).problem
+    nlp, _ = transcribe(problem, [FREE], True, family=family)
+    (call,) = nlp.node_calls
+    assert call.sources.knots is not None and call.sources.knots[0].size
+    ours = _input_jacobian(call, nlp.z)
+    casadis = _input_jacobian(NodeCall(call.inputs, call.outputs, call.function), nlp.z)
+    assert ours.sparsity() == casadis.sparsity()
+    assert np.abs(ours.full() - casadis.full()).max() <= 1e-15 * np.abs(casadis.full()).max()
+    new = node_derivative_options(nlp)
+    assert new is not None
+    assert gaps(graph_derivative_options(nlp), new, nlp) < 1e-12
 
 
 def test_inputs_not_affine_in_z_are_refused() -> None:

@@ -13,8 +13,11 @@ model; where ``V`` is affine in ``z`` (constant ``Vz = dV/dz``):
   ``mu = dL/dY`` the outputs' multipliers.
 
 The per-node blocks are SX (evaluated at SX speed, no MX graph through the model), and the
-outer graph is small. Where ``V`` is not affine (a mesh with free boundaries scales the node
-times), :func:`node_derivative_options` returns None and IPOPT gets today's derivatives.
+outer graph is small. A mesh's free boundaries move its node times, affine in them when both
+ends are fixed (their slopes written down: ``node_inputs.knot_slopes``); where ``V`` is not
+affine (free boundaries and a free end: ``t0 + (tf - t0) tau(b)``), the transcription records
+no call, :func:`node_derivative_options` returns None and IPOPT gets the whole graph's
+derivatives.
 
 >>> import casadi
 >>> import numpy as np

@@ -39,7 +39,7 @@ from judo.interesso.transcription.ends import ends, state_end, values_at
 from judo.interesso.transcription.grid import Grid
 from judo.interesso.transcription.linear import linear_jacobian
 from judo.interesso.transcription.mapping import NLP, PhaseMap, Transcription
-from judo.interesso.transcription.node_inputs import NodeCall, NodeInputs
+from judo.interesso.transcription.node_inputs import NodeCall, NodeInputs, phase_inputs
 from judo.interesso.transcription.phase_rows import PhaseRows, bound_scales
 from judo.interesso.transcription.rows import Label, constraint_label
 from judo.interesso.transcription.starts import (
@@ -156,12 +156,12 @@ class _Builder(PhaseRows):
         knots, (tau, ratio), knot_symbols = self._add_knots(phase, grid)
         T = t0 + duration * tau
         p = self.static_symbols if self.static_symbols.numel() else casadi.MX(0, 1)
-        inputs = NodeInputs(
-            grid.collocation_index, grid.state_count, x_slice, x_scale, u_slice, u_scale,
-            (t0_ref if t0_free else None, t0_scale), (tf_ref if tf_free else None, tf_scale),
-            grid.collocation_tau, self.static_slice, self.static_scale,
+        inputs = phase_inputs(
+            grid, (x_slice, x_scale, u_slice, u_scale), (self.static_slice, self.static_scale),
+            ((t0_ref, t0_free, t0_scale), (tf_ref, tf_free, tf_scale)),
+            None if ratio is None else knots,
         )  # fmt: skip
-        calls = self.node_calls if ratio is None else []  # node times affine in z only
+        calls = self.node_calls if inputs is not None else []  # node inputs affine in z only
         dynamics, path, integrands = _mapped(functions, grid, X, U, T, p, ratio, (inputs, calls))
         phase_map = PhaseMap(
             grid,
@@ -461,7 +461,7 @@ def _mapped(
     T: casadi.MX,
     statics: casadi.MX,
     ratio: list[tuple[slice, casadi.MX]] | None,
-    record: tuple[NodeInputs, list[NodeCall]],
+    record: tuple[NodeInputs | None, list[NodeCall]],
 ) -> tuple[casadi.MX, casadi.MX, casadi.MX]:
     """The phase's function mapped over its collocation nodes: its dynamics, path
     constraints and integrands there; the call is appended to ``record``'s list, with where
