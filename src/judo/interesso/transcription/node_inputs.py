@@ -4,10 +4,11 @@ Jacobian of their inputs in the NLP's variables, written down (:class:`NodeInput
 The transcription calls the phase's packed function on ``V = [X_c; U; T; P]`` (a column per
 collocation node): the states at the collocation nodes, the controls, the node times
 ``t0 + (tf - t0) tau`` and the statics, each an NLP variable times its scale. ``V`` is affine
-in z (on a mesh with free boundaries b, ``tau(b)`` is affine in b, and ``V`` is affine where
-both ends are fixed: :func:`phase_inputs`), and its Jacobian ``dvec(V)/dz`` is what the derivatives from per-node blocks chain
-through (:mod:`judo.interesso.solvers.node_derivatives`); NumPy writes its entries here instead
-of CasADi differentiating ``V`` on every mesh.
+in z (on a mesh with free boundaries b, ``tau(b)`` is affine in b, and so is ``V`` where both
+ends are fixed: :func:`phase_inputs`), and its Jacobian ``dvec(V)/dz`` is what the
+derivatives from per-node blocks chain through
+(:mod:`judo.interesso.solvers.node_derivatives`); NumPy writes its entries here instead of
+CasADi differentiating ``V`` on every mesh.
 
 >>> import numpy as np
 >>> from judo.interesso.transcription.node_inputs import NodeInputs
