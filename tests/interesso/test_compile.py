@@ -79,3 +79,21 @@ def test_random_trees_agree_with_numpy() -> None:
         assert np.isclose(
             _compile_and_run(expression, x, y), _numpy(expression, x, y), rtol=1e-12, atol=1e-12
         )
+
+
+def test_function_names_are_those_the_pattern_casadi_accepts_allows() -> None:
+    import random
+    import re
+
+    from judo.interesso.compilation.compile import function_name
+
+    # The check without a regular expression against the pattern it replaced.
+    pattern = re.compile(r"[A-Za-z][A-Za-z0-9]*(_[A-Za-z0-9]+)*")
+    letters = "aZ09_ é τ-²٣"
+    generator = random.Random(11)
+    for _ in range(20000):
+        prefix = generator.choice(["phase", "x", "", "_", "a_", "1"])
+        name = "".join(generator.choice(letters) for _ in range(generator.randint(0, 5)))
+        candidate = f"{prefix}_{name}"
+        expected = candidate if pattern.fullmatch(candidate) else f"{prefix}_3"
+        assert function_name(prefix, name, 3) == expected

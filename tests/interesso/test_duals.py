@@ -212,3 +212,30 @@ def test_the_defects_multipliers_are_carried_as_the_entry_by_entry_loop(family) 
         if value != 0:
             moved[:, row] += target[:, node] / (value * shares[node])
     assert np.array_equal(found, moved / after.x_scale[:, None])
+
+
+@pytest.mark.parametrize("family", [RadauIIA, Lobatto, Gauss])
+def test_the_costates_product_is_scipys_to_the_bit(family) -> None:  # noqa: ANN001
+    # _times_coupling replaced SciPy's (B.T @ M.T).T; a Lobatto B shares nodes between
+    # intervals (two entries a node: np.add.at), the others have one (one +=).
+    from judo.interesso.transcription import duals
+    from judo.interesso.transcription.grid import Grid
+
+    _, coupling = Grid(Mesh((0.0, 0.3, 0.6, 1.0), (3, 5, 4)), family).defects
+    values = np.random.default_rng(7).normal(size=(3, coupling.shape[0])) * 1e3
+    values[0, :4] = [-0.0, 0.0, np.inf, 1e-300]
+    expected = (coupling.T @ values.T).T
+    found = duals._times_coupling(values, coupling)
+    assert found.tobytes() == np.ascontiguousarray(expected).tobytes()
+
+
+def test_add_at_sums_repeated_indices_as_numpy_does() -> None:
+    from judo.interesso.transcription import duals
+
+    rng = np.random.default_rng(3)
+    for index in (np.array([2, 0, 2, 1, 2]), np.array([3, 0, 1]), np.array([], dtype=int)):
+        values = rng.normal(size=(index.size, 2))
+        expected, found = np.zeros((4, 2)), np.zeros((4, 2))
+        np.add.at(expected, index, values)
+        duals._add_at(found, index, values)
+        assert found.tobytes() == expected.tobytes()

@@ -26,6 +26,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
+import scipy.sparse as sparse
 
 from judo.interesso.transcription.mapping import NLP, PhaseMap, Transcription
 from judo.interesso.transcription.rows import RowBlock
@@ -169,23 +170,49 @@ def _defects_carried(
     # The costates at the old collocation nodes, physical (see Collocation.costates, which
     # takes the scaled rows' multipliers and divides by the scale: ``matrix`` is divided by it
     # already).
-    costates = -(b_before.T @ matrix.T).T / before.grid.weights[None, :]
+    costates = -_times_coupling(matrix, b_before) / before.grid.weights[None, :]
     taus = before.grid.collocation_tau
     order = np.argsort(taus, kind="stable")
     at = after.grid.collocation_tau
     interpolated = np.array([np.interp(at, taus[order], row[order]) for row in costates])
     # Back to multipliers of the new rows: each collocation node's value shared by its rows.
     _, b_after = after.grid.defects
-    coupling = b_after.tocoo()
-    shares = np.bincount(coupling.col, minlength=at.size).astype(float)
+    rows, nodes, values = _entries(b_after)
+    shares = np.bincount(nodes, minlength=at.size).astype(float)
     target = -interpolated * after.x_scale[:, None] * after.grid.weights[None, :]
     moved = np.zeros((matrix.shape[0], b_after.shape[0]))
-    kept = coupling.data != 0
-    rows, nodes, values = coupling.row[kept], coupling.col[kept], coupling.data[kept]
+    kept = values != 0
+    rows, nodes, values = rows[kept], nodes[kept], values[kept]
     # Each entry's share added to its row, in the entries' order (as one loop over them).
-    np.add.at(moved.T, rows, (target[:, nodes] / (values * shares[nodes])).T)
+    _add_at(moved.T, rows, (target[:, nodes] / (values * shares[nodes])).T)
     # Back in physical units, as the caller scales them again.
     return moved / after.x_scale[:, None]
+
+
+def _entries(matrix: sparse.csr_matrix) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A CSR matrix's stored entries in its order: their rows, columns and values (what
+    ``tocoo()`` gives, without making a matrix; a defects' B has one entry a row)."""
+    rows = np.repeat(np.arange(matrix.shape[0]), np.diff(matrix.indptr))
+    return rows, matrix.indices, matrix.data
+
+
+def _times_coupling(values: np.ndarray, coupling: sparse.csr_matrix) -> np.ndarray:
+    """``values @ coupling`` (dense names x rows, CSR rows x nodes): each entry's product
+    added to its node in the entries' order, as SciPy's ``(coupling.T @ values.T).T`` sums
+    them (the same floats), at a tenth of its cost on the few entries of a defects' B."""
+    rows, nodes, weights = _entries(coupling)
+    product = np.zeros((coupling.shape[1], values.shape[0]))
+    _add_at(product, nodes, weights[:, None] * values.T[rows])
+    return product.T
+
+
+def _add_at(target: np.ndarray, index: np.ndarray, values: np.ndarray) -> None:
+    """``np.add.at(target, index, values)``; where no index repeats (a defects' B of one
+    entry a row and a node), one ``+=`` on the rows, the same sums at a fraction of its cost."""
+    if index.size and np.bincount(index).max() > 1:
+        np.add.at(target, index, values)
+    else:
+        target[index] += values
 
 
 def _is_defects(transcription: Transcription, block: RowBlock) -> bool:
