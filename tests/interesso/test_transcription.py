@@ -119,3 +119,33 @@ def test_sparse_dm_keeps_the_pattern_and_values_of_casadis_own_conversion() -> N
     # Duplicates are summed, as SciPy's own conversions do.
     repeated = scipy.sparse.coo_matrix(([1.0, 2.0, 3.0], ([0, 0, 1], [1, 1, 0])), shape=(2, 2))
     assert sparse_dm(repeated).full().tolist() == [[0.0, 3.0], [3.0, 0.0]]
+
+
+def test_sparse_dm_of_a_csr_matrix_is_that_of_its_compressed_columns() -> None:
+    # The CSR path (the transpose's compressed columns, transposed by CasADi) against the
+    # conversion through SciPy's CSC it skips: the same pattern, stored zeros and values.
+    import casadi
+    import scipy.sparse
+
+    from judo.interesso.points import Lobatto
+    from judo.interesso.transcription.grid import Grid
+    from judo.interesso.transcription.matrices import sparse_dm
+
+    def through_columns(matrix: scipy.sparse.spmatrix) -> casadi.DM:
+        columns = scipy.sparse.csc_matrix(matrix, dtype=float, copy=True)
+        columns.sum_duplicates()
+        pattern = casadi.Sparsity(*columns.shape, columns.indptr.tolist(), columns.indices.tolist())
+        return casadi.DM(pattern, columns.data.tolist())
+
+    stored_zero = scipy.sparse.csr_matrix(
+        (np.array([0.0, 2.0, -1.5]), np.array([2, 0, 1]), np.array([0, 1, 1, 3])), shape=(3, 3)
+    )
+    unsorted = scipy.sparse.csr_matrix(
+        (np.array([1.0, 2.0]), np.array([2, 0]), np.array([0, 2, 2])), shape=(2, 3)
+    )
+    defects = Grid(Mesh((0.0, 0.3, 0.6, 1.0), (3, 5, 4)), Lobatto).defects
+    for matrix in (stored_zero, unsorted, *defects):
+        ours, theirs = sparse_dm(matrix), through_columns(matrix)
+        assert ours.sparsity() == theirs.sparsity()
+        assert ours.nonzeros() == theirs.nonzeros()
+    assert sparse_dm(stored_zero).nnz() == 3

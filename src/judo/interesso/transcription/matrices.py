@@ -16,6 +16,7 @@ its compressed columns as lists it costs a fifth of that, with the same pattern 
 from __future__ import annotations
 
 import casadi
+import numpy as np
 import scipy.sparse as sparse
 
 __all__ = ["sparse_dm"]
@@ -23,6 +24,13 @@ __all__ = ["sparse_dm"]
 
 def sparse_dm(matrix: sparse.spmatrix | sparse.sparray) -> casadi.DM:
     """``matrix`` as a CasADi ``DM`` with its sparsity pattern (see the module's example)."""
+    if matrix.format == "csr" and matrix.has_canonical_format:
+        # A CSR matrix's arrays are the compressed columns of its transpose: that DM,
+        # transposed by CasADi, has the same pattern and values at 60 % of the cost of SciPy's
+        # conversion to CSC (a 20-interval defect matrix: 154 -> 91 us).
+        rows, cols = matrix.shape
+        pattern = casadi.Sparsity(cols, rows, matrix.indptr.tolist(), matrix.indices.tolist())
+        return casadi.DM(pattern, np.asarray(matrix.data, dtype=float).tolist()).T
     columns = sparse.csc_matrix(matrix, dtype=float, copy=True)
     columns.sum_duplicates()  # also sorts each column's rows, as CasADi's pattern needs
     rows, cols = columns.shape
