@@ -197,3 +197,39 @@ def test_the_gauss_rule_is_made_once_per_grid_and_counts() -> None:
     assert grid.gauss_rule(lambda degree: degree + 2) is not first
     with pytest.raises(ValueError):
         first.tau[0] = 0.5  # shared: read-only
+
+
+@pytest.mark.parametrize("family", [Radau, RadauIIA, Lobatto, Gauss])
+def test_the_nodes_are_those_of_a_loop_over_the_intervals(family) -> None:  # noqa: ANN001
+    # The intervals' nodes are placed at once; here one interval at a time, as they were.
+    rng = np.random.default_rng(4)
+    for _ in range(20):
+        count = int(rng.integers(1, 12))
+        edges = [0.0, *np.sort(rng.random(count - 1)).tolist(), 1.0]
+        degrees = [int(d) for d in rng.integers(family.minimum_degree, 8, count)]
+        grid = Grid(Mesh(edges, degrees), family)
+        state, collocation, index, defect, slices = [], [], [], [], ([], [])
+        state_start = control_start = 0
+        for k, degree in enumerate(degrees):
+            points = family(degree)
+            support, positions = points.state_nodes(), points.collocation_positions()
+            tau = edges[k] + (edges[k + 1] - edges[k]) * (support + 1.0) / 2.0
+            slices[0].append((state_start, state_start + support.size))
+            slices[1].append((control_start, control_start + positions.size))
+            shared_state = points.shares_state_ends and k > 0
+            shared_control = points.shares_control_ends and k > 0
+            state.append(tau[1:] if shared_state else tau)
+            collocation.append(tau[positions[1:] if shared_control else positions])
+            index.append(state_start + (positions[1:] if shared_control else positions))
+            defect.append(
+                tau[positions] if points.shares_state_ends else [*tau[positions], edges[k + 1]]
+            )
+            state_start += support.size - points.shares_state_ends
+            control_start += positions.size - points.shares_control_ends
+        if not family(degrees[0]).shares_state_ends:
+            state.append(np.array([1.0]))
+        assert grid.state_tau.tobytes() == np.concatenate(state).tobytes()
+        assert grid.collocation_tau.tobytes() == np.concatenate(collocation).tobytes()
+        assert np.array_equal(grid.collocation_index, np.concatenate(index))
+        assert grid.defect_tau.tobytes() == np.concatenate(defect).tobytes()
+        assert (grid.state_slices, grid.collocation_slices) == slices

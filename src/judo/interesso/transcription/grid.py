@@ -108,31 +108,33 @@ class Grid:
         self._shared_state = self.intervals[0].shares_state_ends
         # The last collocation node is the next one's first (Lobatto).
         shared_control = self.intervals[0].shares_control_ends
-        state_tau, collocation_tau, collocation_index = [], [], []
-        self.state_slices: list[tuple[int, int]] = []
-        self.collocation_slices: list[tuple[int, int]] = []
-        state_start = control_start = 0
-        self._support_tau: list[np.ndarray] = []  # each interval's state nodes on [0, 1]
-        for k, points in enumerate(self.intervals):
-            support, collocation = points.state_nodes(), points.collocation_positions()
-            tau = edges[k] + (edges[k + 1] - edges[k]) * (support + 1.0) / 2.0
-            self._support_tau.append(tau)
-            size, count = support.size, collocation.size
-            self.state_slices.append((state_start, state_start + size))
-            self.collocation_slices.append((control_start, control_start + count))
-            skip_state = 1 if (self._shared_state and k > 0) else 0
-            skip_control = 1 if (shared_control and k > 0) else 0
-            state_tau.append(tau[skip_state:])
-            positions = collocation[skip_control:]
-            collocation_tau.append(tau[positions])
-            collocation_index.append(state_start + positions)
-            state_start += size - 1 if self._shared_state else size
-            control_start += count - 1 if shared_control else count
+        # Every interval's nodes at once, in the intervals' order (a loop over the intervals
+        # cost 8 us each).
+        own = {degree: family(degree) for degree in set(mesh.degrees)}
+        support = [own[degree].state_nodes() for degree in mesh.degrees]
+        positions = [own[degree].collocation_positions() for degree in mesh.degrees]
+        sizes = np.array([nodes.size for nodes in support])
+        counts = np.array([nodes.size for nodes in positions])
+        state_first = _firsts(sizes - self._shared_state)
+        control_first = _firsts(counts - shared_control)
+        self.state_slices = list(zip(state_first.tolist(), (state_first + sizes).tolist()))
+        self.collocation_slices = list(
+            zip(control_first.tolist(), (control_first + counts).tolist())
+        )
+        # tau = a + (b - a) (x + 1) / 2 on each interval [a, b], one interval's arithmetic.
+        owner = np.repeat(np.arange(sizes.size), sizes)
+        widths = (edges[1:] - edges[:-1])[owner]
+        tau = edges[owner] + widths * (np.concatenate(support) + 1.0) / 2.0
+        position = np.concatenate(positions)
+        node_owner = np.repeat(np.arange(sizes.size), counts)
+        # Each interval's collocation nodes' tau (a Gauss grid's defect rows add its end).
+        self._collocation_all = tau[_firsts(sizes)[node_owner] + position]
+        self.state_tau = tau[_once(tau.size, _firsts(sizes), self._shared_state)]
         if not self._shared_state:
-            state_tau.append(np.array([1.0]))  # the final node of a Gauss grid
-        self.state_tau = np.concatenate(state_tau)
-        self.collocation_tau = np.concatenate(collocation_tau)
-        self.collocation_index = np.concatenate(collocation_index)
+            self.state_tau = np.concatenate((self.state_tau, [1.0]))  # a Gauss grid's last node
+        once = _once(position.size, _firsts(counts), shared_control)
+        self.collocation_tau = self._collocation_all[once]
+        self.collocation_index = (state_first[node_owner] + position)[once]
 
     @property
     def state_count(self) -> int:
@@ -231,13 +233,10 @@ class Grid:
         >>> Grid(Mesh.uniform(1, 2), Gauss).defect_tau.round(3)
         array([0.211, 0.789, 1.   ])
         """
-        edges = np.asarray(self.mesh.boundaries)
-        taus = []
-        for k, points in enumerate(self.intervals):
-            taus.append(self._support_tau[k][points.collocation_positions()])
-            if not self._shared_state:
-                taus.append(np.array([edges[k + 1]]))
-        return np.concatenate(taus)
+        if self._shared_state:
+            return self._collocation_all
+        ends = np.cumsum([points.collocation_positions().size for points in self.intervals])
+        return np.insert(self._collocation_all, ends, np.asarray(self.mesh.boundaries)[1:])
 
     @cached_property
     def weights(self) -> np.ndarray:
@@ -373,6 +372,19 @@ class Grid:
         for array in (tau, weights, owners, *(m.data for m in matrices.values())):
             array.flags.writeable = False  # shared by every reader of this grid's rule
         return GaussRule(tau, weights, owners, **matrices)
+
+
+def _firsts(sizes: np.ndarray) -> np.ndarray:
+    """The first index of each of consecutive runs of ``sizes`` elements."""
+    return np.cumsum(sizes) - sizes
+
+
+def _once(size: int, firsts: np.ndarray, shared: bool) -> np.ndarray:
+    """A mask of ``size`` nodes in runs starting at ``firsts``: all, or (``shared``: each run's
+    first node is the previous one's last) all but the first of every run after the first."""
+    keep = np.ones(size, dtype=bool)
+    keep[firsts[1:]] = not shared
+    return keep
 
 
 def _block_entries(
