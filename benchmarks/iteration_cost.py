@@ -22,14 +22,14 @@ import importlib.util
 import statistics
 import sys
 import time
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 from judo import interesso
-from judo.interesso.solving import meshsolve
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import profile as timing  # noqa: E402  (benchmarks/profile.py, not the standard library's)
 
 from factorizations import EXPERT  # noqa: E402
 from problems import PROBLEMS  # noqa: E402
@@ -48,35 +48,19 @@ def evaluations(stats: dict[str, Any]) -> float:
     return sum(float(stats.get(f"t_proc_{key}", 0.0)) for key in EVALUATIONS)
 
 
-@contextlib.contextmanager
-def recording() -> Iterator[list[dict[str, float]]]:
-    """Within it, every NLP solve of judo appended to the list it gives: ``variables``,
+def _solve(nlp: Any, result: Any, cpu: float) -> dict[str, float]:
+    """A judo NLP solve as :func:`profile.recording` gives it here: ``variables``,
     ``iterations``, ``cpu`` (the whole solve_nlp call) and ``evaluations``."""
-    solves: list[dict[str, float]] = []
-    original = meshsolve.solve_nlp
-
-    def timed(*args, **kwargs):  # noqa: ANN002, ANN003, ANN202
-        cpu = time.process_time()
-        result = original(*args, **kwargs)
-        cpu = time.process_time() - cpu
-        stats = result.function.stats() if result.function is not None else {}
-        size = args[0].z.numel()
-        spent = evaluations(stats)
-        solves.append(
-            dict(variables=size, iterations=result.iterations, cpu=cpu, evaluations=spent)
-        )
-        return result
-
-    meshsolve.solve_nlp = timed
-    try:
-        yield solves
-    finally:
-        meshsolve.solve_nlp = original
+    stats = result.function.stats() if result.function is not None else {}
+    return dict(
+        variables=nlp.z.numel(), iterations=result.iterations, cpu=cpu,
+        evaluations=evaluations(stats),
+    )  # fmt: skip
 
 
 def judo_run(name: str) -> tuple[float, list[dict[str, float]]]:
     """One default solve of problem ``name``: its CPU seconds and its NLP solves."""
-    with recording() as solves:
+    with timing.recording(_solve) as solves:
         cpu = time.process_time()
         PROBLEMS[name].judo_build(interesso.Optimizer()).optimize()
         cpu = time.process_time() - cpu

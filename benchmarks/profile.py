@@ -19,8 +19,9 @@ import argparse
 import contextlib
 import sys
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
+from typing import Any
 
 from judo import interesso
 from judo.interesso.solvers.nlp import NLPResult
@@ -36,18 +37,26 @@ from problems import PROBLEMS, chosen  # noqa: E402
 EVALUATIONS = ("nlp_f", "nlp_g", "nlp_grad_f", "nlp_jac_g", "nlp_hess_l")
 
 
+def _wall_times(nlp: object, result: NLPResult, cpu: float) -> tuple[int, NLPResult, dict]:
+    """A solve as :func:`recording` keeps it by default: the NLP's number of variables, the
+    solve's result, and CasADi's wall time in each evaluation (EVALUATIONS)."""
+    stats = result.function.stats() if result.function is not None else {}
+    evaluations = {key: float(stats.get(f"t_wall_{key}", 0.0)) for key in EVALUATIONS}
+    return nlp.z.numel(), result, evaluations  # type: ignore[attr-defined]
+
+
 @contextlib.contextmanager
-def recording() -> Iterator[list[tuple[int, NLPResult, dict[str, float]]]]:
-    """Within it, every NLP solve appended to the list it gives: the NLP's number of
-    variables, the solve's result, and CasADi's wall time in each evaluation (EVALUATIONS)."""
-    solves: list[tuple[int, NLPResult, dict[str, float]]] = []
+def recording(record: Callable[[Any, NLPResult, float], Any] = _wall_times) -> Iterator[list]:
+    """Within it, every NLP solve appended to the list it gives, as ``record(nlp, result,
+    cpu)`` makes it (``cpu`` the process's CPU seconds of the whole solve_nlp call); by
+    default :func:`_wall_times`."""
+    solves: list = []
     original = meshsolve.solve_nlp
 
     def timed(*args, **kwargs):  # noqa: ANN002, ANN003, ANN202
+        cpu = time.process_time()
         result = original(*args, **kwargs)
-        stats = result.function.stats() if result.function is not None else {}
-        evaluations = {key: float(stats.get(f"t_wall_{key}", 0.0)) for key in EVALUATIONS}
-        solves.append((args[0].z.numel(), result, evaluations))
+        solves.append(record(args[0], result, time.process_time() - cpu))
         return result
 
     meshsolve.solve_nlp = timed
