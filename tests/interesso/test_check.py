@@ -265,11 +265,22 @@ def test_gauss_costates_do_not_measure_h_on_a_phase_held_by_a_path_equality() ->
     assert row.verdict == "PASS" and row.status == "LOCALLY_SOLVED", row
 
 
-def test_halving_at_once_equals_splitting_at_the_middles() -> None:
-    # halved() interleaves the edges and middles instead of inserting them one by one
-    # (Mesh.split_at, quadratic in the intervals): the same mesh, guards dropped as there.
-    from judo.interesso.refinement.check import _split_at_middles
+def _split_one_by_one(mesh: Mesh, points) -> Mesh:  # noqa: ANN001
+    """Mesh.split_at as it was written first: each point inserted in turn, skipped within
+    1e-12 of an edge or of a point inserted before (quadratic in the intervals)."""
+    edges, degrees = list(mesh.boundaries), list(mesh.degrees)
+    for point in sorted(float(p) for p in points):
+        if min(abs(e - point) for e in edges) < 1e-12:
+            continue
+        k = int(np.searchsorted(edges, point)) - 1
+        edges.insert(k + 1, point)
+        degrees.insert(k + 1, degrees[k])
+    return mesh if len(edges) == len(mesh.boundaries) else Mesh(tuple(edges), tuple(degrees))
 
+
+def test_split_at_and_halving_equal_inserting_the_points_one_by_one() -> None:
+    # Mesh.split_at places its points at once (halved() on 100 intervals 1.3 -> 0.3 ms): the
+    # same mesh as one by one, points near an edge or near each other included.
     rng = np.random.default_rng(5)
     for count in (1, 2, 7, 40):
         cuts = np.sort(rng.random(count - 1))
@@ -277,10 +288,15 @@ def test_halving_at_once_equals_splitting_at_the_middles() -> None:
         degrees = tuple(int(d) for d in rng.integers(1, 8, count))
         mesh = Mesh(tuple(edges.tolist()), degrees, guards=(0,))
         middles = 0.5 * (edges[:-1] + edges[1:])
-        expected = mesh.unpinned().split_at(middles.tolist())
-        assert _split_at_middles(mesh, np.asarray(mesh.boundaries), middles) == expected
-    narrow = Mesh((0.0, 1e-12, 1.0), (3, 3))  # an interval too narrow to split: split_at's
-    assert halved(narrow) == narrow.split_at([0.5e-12, 0.5 + 0.5e-12])
+        assert halved(mesh) == _split_one_by_one(mesh.unpinned(), middles.tolist())
+        points = [*rng.random(5), edges[-2] + 4e-13, 0.3, 0.3 + 6e-13, 0.3 + 1.2e-12]
+        split = mesh.split_at(points)
+        assert split == _split_one_by_one(mesh, points)
+        assert all(type(b) is float for b in split.boundaries)
+        assert all(type(d) is int for d in split.degrees)
+    assert mesh.split_at([]) is mesh and mesh.split_at([edges[3] + 1e-13]) is mesh
+    narrow = Mesh((0.0, 1e-12, 1.0), (3, 3))  # an interval too narrow to split
+    assert halved(narrow) == _split_one_by_one(narrow, [0.5e-12, 0.5 + 0.5e-12])
 
 
 @pytest.mark.parametrize("free", [False, True])

@@ -152,16 +152,22 @@ class Mesh:
         >>> Mesh.uniform(2, 3).split_at([0.25, 0.5]).boundaries
         (0.0, 0.25, 0.5, 1.0)
         """
-        edges, degrees = list(self.boundaries), list(self.degrees)
-        for point in sorted(float(p) for p in points):
-            if min(abs(e - point) for e in edges) < 1e-12:
-                continue
-            k = int(np.searchsorted(edges, point)) - 1
-            edges.insert(k + 1, point)
-            degrees.insert(k + 1, degrees[k])
-        if len(edges) == len(self.boundaries):
+        edges = np.asarray(self.boundaries)
+        new = np.sort(np.asarray([float(p) for p in points], dtype=float))
+        # A point within 1e-12 of an edge, or of the point kept before it, is no new edge.
+        k = np.clip(np.searchsorted(edges, new), 1, edges.size - 1)
+        near = np.minimum(np.abs(new - edges[k - 1]), np.abs(new - edges[k])) < 1e-12
+        kept: list[float] = []
+        for point in new[~near].tolist():
+            if not kept or point - kept[-1] >= 1e-12:
+                kept.append(point)
+        if not kept:
             return self
-        return Mesh(tuple(edges), tuple(degrees))
+        merged = np.sort(np.concatenate([edges, kept]))
+        # Each interval keeps the degree of the interval of this mesh that holds it.
+        within = np.searchsorted(edges, merged[:-1], side="right") - 1
+        degrees = np.asarray(self.degrees)[within]
+        return Mesh(tuple(merged.tolist()), tuple(int(d) for d in degrees))
 
     def moved(self, positions: dict[int, float]) -> Mesh:
         """The mesh with its free boundaries at ``positions`` (by boundary index).

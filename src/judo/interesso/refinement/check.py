@@ -79,25 +79,11 @@ def halved(mesh: Mesh) -> Mesh:
     """
     edges = np.asarray(mesh.boundaries)
     middles = 0.5 * (edges[:-1] + edges[1:])
-    split = _split_at_middles(mesh, edges, middles)
+    split = mesh.unpinned().split_at(middles.tolist())
     if not mesh.kink_pins:
         return split
     pins = tuple((2 * b, i) for b, i in mesh.kink_pins)  # boundary b is the split's 2 b
     return dataclasses.replace(split, free=tuple(b for b, _ in pins), kink_pins=pins)
-
-
-def _split_at_middles(mesh: Mesh, edges: np.ndarray, middles: np.ndarray) -> Mesh:
-    """``mesh.unpinned().split_at(middles)`` made at once: the edges and middles interleaved,
-    each interval's degree twice. ``split_at`` inserts its points one by one, each compared
-    with every edge (quadratic in the intervals: 1.4 ms of the brachistochrone's 40-interval
-    check in a profile); it skips a point within 1e-12 of an edge, which only an interval
-    narrower than 2e-12 has (such a mesh, with a margin, is left to it)."""
-    if np.any(np.diff(edges) <= 4e-12):
-        return mesh.unpinned().split_at(middles.tolist())
-    boundaries = np.empty(2 * edges.size - 1)
-    boundaries[0::2], boundaries[1::2] = edges, middles
-    degrees = tuple(degree for degree in mesh.degrees for _ in range(2))
-    return Mesh(tuple(boundaries.tolist()), degrees)
 
 
 class Check:
