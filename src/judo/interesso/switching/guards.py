@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
@@ -57,15 +57,24 @@ def guarded(
         trajectory = solution.trajectories.get(index)
         if trajectory is None or not hasattr(trajectory, "supports"):
             continue
-        scale = 1.0 + float(np.max(np.abs(np.concatenate(trajectory.node_values))))
-        for support, values in zip(trajectory.supports, trajectory.node_values):
-            for bound in (variable.lower, variable.upper):
-                if not math.isfinite(bound) or not np.any(on_bound(values, bound, scale)):
-                    continue
-                between = trajectory(np.linspace(support[0], support[-1], 4 * support.size + 1))
-                side = 1.0 if bound == variable.upper else -1.0
-                if float(np.max(side * (between - bound))) > OVERSHOOT * tolerance * scale:
-                    touched |= _around(edges, support, t0, tf)
+        nodes = np.concatenate(trajectory.node_values)
+        scale = 1.0 + float(np.max(np.abs(nodes)))
+        sizes = [values.size for values in trajectory.node_values]
+        firsts = np.concatenate(([0], np.cumsum(sizes[:-1]))).astype(int)
+        for bound in (variable.lower, variable.upper):
+            if not math.isfinite(bound):
+                continue
+            # The intervals with a node on the bound, sampled in one call of the trajectory.
+            near = np.logical_or.reduceat(on_bound(nodes, bound, scale), firsts)
+            side = 1.0 if bound == variable.upper else -1.0
+            intervals = np.flatnonzero(near)
+            excess = _largest(
+                trajectory,
+                intervals,
+                lambda between: side * (between - bound),  # noqa: B023 (called at once)
+            )
+            for k in intervals[excess > OVERSHOOT * tolerance * scale]:
+                touched |= _around(edges, trajectory.supports[k], t0, tf)
     guards = {k for k in touched if 0 <= k < mesh.intervals}
     control_guards = _control_overshoots(mesh, problem, solution, phase, t0, tf, before, switches)
     if not guards and not control_guards:
@@ -116,14 +125,22 @@ def _control_overshoots(
             continue
         if not (math.isfinite(lower) and math.isfinite(upper)):
             continue
-        for support in trajectory.supports:
-            width = support[-1] - support[0]
-            if any(support[0] - width <= time <= support[-1] + width for time in switches):
-                continue
-            between = trajectory(np.linspace(support[0], support[-1], 4 * support.size + 1))
-            excess = float(np.max(np.maximum(between - upper, lower - between)))
-            if excess > CONTROL_OVERSHOOT * (upper - lower):
-                touched |= _around(edges, np.array([0.5 * (support[0] + support[-1])]), t0, tf)
+        supports = trajectory.supports
+        firsts = np.array([support[0] for support in supports])
+        lasts = np.array([support[-1] for support in supports])
+        width = lasts - firsts
+        near = np.zeros(len(supports), dtype=bool)
+        for time in switches:
+            near |= (firsts - width <= time) & (time <= lasts + width)
+        intervals = np.flatnonzero(~near)
+        excess = _largest(
+            trajectory,
+            intervals,
+            lambda between: np.maximum(between - upper, lower - between),  # noqa: B023
+        )
+        for k in intervals[excess > CONTROL_OVERSHOOT * (upper - lower)]:
+            middle = np.array([0.5 * (supports[k][0] + supports[k][-1])])
+            touched |= _around(edges, middle, t0, tf)
     return {k for k in touched if 0 <= k < mesh.intervals}
 
 
@@ -135,6 +152,48 @@ CONTROL_OVERSHOOT = 0.1
 # A state's polynomial that leaves its bound between the nodes by more than this times the
 # tolerance, relative to 1 + max |x|, is guarded on the next mesh.
 OVERSHOOT = 1e-2
+
+
+def _largest(
+    trajectory,  # noqa: ANN001
+    intervals: np.ndarray,
+    excess: Callable[[np.ndarray], np.ndarray],
+) -> np.ndarray:
+    """The largest ``excess`` of ``trajectory``'s values at ``4 n + 1`` even times over each
+    of its ``intervals`` (from its first support node to its last, n of them), the trajectory
+    called once on them all (it was called once per interval: a sixth of the shuttle's
+    solves' read-back). The times are ``np.linspace``'s, to the bit.
+
+    >>> import numpy as np
+    >>> from judo.interesso.switching.guards import _largest
+    >>> from judo.interesso.transcription.solution import PiecewisePolynomial
+    >>> line = PiecewisePolynomial([0.0, 1.0, 2.0], [np.array([0.0, 1.0]), np.array([1.0, 2.0])],
+    ...                            [np.array([0.0, 1.0]), np.array([1.0, 4.0])])
+    >>> _largest(line, np.array([0, 1]), lambda values: values).tolist()
+    [1.0, 4.0]
+    """
+    supports = trajectory.supports
+    counts = np.array([4 * supports[k].size + 1 for k in intervals], dtype=int)
+    if not intervals.size:
+        return np.zeros(0)
+    firsts = np.array([supports[k][0] for k in intervals])
+    lasts = np.array([supports[k][-1] for k in intervals])
+    # np.linspace's arithmetic, row by row: start + i * ((stop - start) / (num - 1)), the last
+    # time the stop.
+    offsets = np.concatenate(([0], np.cumsum(counts)))
+    steps = np.arange(offsets[-1]) - np.repeat(offsets[:-1], counts)
+    deltas = lasts - firsts
+    step = np.repeat(deltas / (counts - 1), counts)
+    times = steps * step
+    # (Where a step is zero, np.linspace scales the counts by the span instead: the same but
+    # for a span too small to divide.)
+    zero = step == 0.0
+    times[zero] = (
+        steps[zero] / np.repeat(counts - 1, counts)[zero] * np.repeat(deltas, counts)[zero]
+    )
+    times += np.repeat(firsts, counts)
+    times[offsets[1:] - 1] = lasts
+    return np.maximum.reduceat(excess(trajectory(times)), offsets[:-1])
 
 
 def _around(edges: np.ndarray, times: np.ndarray, t0: float, tf: float) -> set[int]:
