@@ -233,3 +233,66 @@ def test_the_nodes_are_those_of_a_loop_over_the_intervals(family) -> None:  # no
         assert np.array_equal(grid.collocation_index, np.concatenate(index))
         assert grid.defect_tau.tobytes() == np.concatenate(defect).tobytes()
         assert (grid.state_slices, grid.collocation_slices) == slices
+
+
+def _scipy_assembled(parts, shape):  # noqa: ANN001, ANN202
+    """The matrix by SciPy's conversion of the triplets (duplicates summed, zeros dropped):
+    what :func:`_assemble` must give to the bit."""
+    from scipy import sparse
+
+    data, row, col = (np.concatenate([part[k].ravel() for part in parts]) for k in range(3))
+    matrix = sparse.csr_matrix((data, (row, col)), shape=shape)
+    matrix.eliminate_zeros()
+    return matrix
+
+
+def _same_csr(a, b) -> bool:  # noqa: ANN001
+    a.sort_indices()
+    b.sort_indices()  # (SciPy's own conversion sorts them; a no-op on both)
+    return (
+        a.shape == b.shape
+        and np.array_equal(a.indptr, b.indptr)
+        and np.array_equal(a.indices, b.indices)
+        and np.array_equal(a.data, b.data)
+    )
+
+
+@pytest.mark.parametrize("seed", range(30))
+def test_assemble_matches_scipy_on_unsorted_entries(seed: int) -> None:
+    from judo.interesso.transcription.grid import _assemble
+
+    rng = np.random.default_rng(seed)
+    shape = (int(rng.integers(1, 30)), int(rng.integers(1, 30)))
+    size = int(rng.integers(1, shape[0] * shape[1] + 1))
+    flat = rng.choice(shape[0] * shape[1], size=size, replace=bool(seed % 3 == 0))
+    values = np.where(rng.uniform(size=size) < 0.2, 0.0, rng.normal(size=size))
+    cut = int(rng.integers(0, size + 1))
+    parts = [
+        (values[a:b], flat[a:b] // shape[1], flat[a:b] % shape[1])
+        for a, b in ((cut, size), (0, cut))
+    ]
+    matrix = _assemble(parts, shape)
+    assert _same_csr(matrix, _scipy_assembled(parts, shape))
+    assert matrix.has_sorted_indices
+
+
+@pytest.mark.parametrize("family", [Radau, Lobatto, Gauss])
+def test_mixed_degree_matrices_match_scipy(family) -> None:  # noqa: ANN001
+    # The grid's matrices on a mesh of several degrees (entries one degree after another).
+    from judo.interesso.transcription import grid as grids
+
+    mesh = Mesh([0.0, 0.1, 0.35, 0.4, 0.7, 1.0], [3, 5, 2, 5, 4])
+    built = Grid(mesh, family)
+    original = grids._assemble
+    grids._assemble = _scipy_assembled
+    try:
+        reference = Grid(mesh, family)
+        expected = [*reference.defects, *_rule_matrices(reference.assessment())]
+    finally:
+        grids._assemble = original
+    found = [*built.defects, *_rule_matrices(built.assessment())]
+    assert all(_same_csr(a, b) for a, b in zip(found, expected))
+
+
+def _rule_matrices(rule):  # noqa: ANN001, ANN202
+    return [rule.state, rule.derivative, rule.control]

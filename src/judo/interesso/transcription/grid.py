@@ -486,11 +486,14 @@ def _assemble(parts: list[tuple[np.ndarray, ...]], shape: tuple[int, int]) -> sp
     data, row, col = (np.concatenate([part[k].ravel() for part in parts]) for k in range(3))
     key = row.astype(np.int64) * shape[1] + col
     if key.size > 1 and not np.all(key[1:] > key[:-1]):
-        matrix = sparse.csr_matrix((data, (row, col)), shape=shape)  # duplicates summed
-        matrix.eliminate_zeros()
-        return matrix
-    # Already in a CSR matrix's order, each entry once (the blocks of a mesh of one degree):
-    # the matrix from its rows' counts, at half the cost of SciPy's conversion of triplets.
+        order = np.argsort(key, kind="stable")  # several degrees: one after another
+        if not np.all(key[order][1:] > key[order][:-1]):
+            matrix = sparse.csr_matrix((data, (row, col)), shape=shape)  # duplicates summed
+            matrix.eliminate_zeros()
+            return matrix
+        data, row, col = data[order], row[order], col[order]
+    # In a CSR matrix's order (SciPy's too), each entry once: the matrix from its rows'
+    # counts, at half the cost of SciPy's conversion of triplets.
     kept = data != 0.0
     pointers = np.zeros(shape[0] + 1, dtype=np.int32)
     np.cumsum(np.bincount(row[kept], minlength=shape[0]), out=pointers[1:])
