@@ -296,3 +296,36 @@ def test_mixed_degree_matrices_match_scipy(family) -> None:  # noqa: ANN001
 
 def _rule_matrices(rule):  # noqa: ANN001, ANN202
     return [rule.state, rule.derivative, rule.control]
+
+
+def _looped_weights(grid: Grid) -> np.ndarray:
+    """The quadrature weights interval by interval (the loop the grid's arrays replaced)."""
+    widths = grid.mesh.widths()
+    weights = np.zeros(grid.collocation_count)
+    for k, points in enumerate(grid.intervals):
+        weights[slice(*grid.collocation_slices[k])] += points.quadrature_weights() * widths[k] / 2.0
+    return weights
+
+
+def _looped_differentiation(grid: Grid) -> np.ndarray:
+    widths = grid.mesh.widths()
+    rows = []
+    for k, points in enumerate(grid.intervals):
+        block = np.zeros((points.differentiation().shape[0], grid.state_count))
+        first = grid.state_slices[k][0]
+        derivative = points.differentiation() * (2.0 / widths[k])
+        block[:, first : first + derivative.shape[1]] = derivative
+        rows.append(block)
+    return np.vstack(rows)
+
+
+@pytest.mark.parametrize("family", [Radau, RadauIIA, Lobatto, Gauss])
+def test_weights_and_differentiation_as_interval_by_interval(family) -> None:  # noqa: ANN001
+    rng = np.random.default_rng(7)
+    for _ in range(50):
+        count = int(rng.integers(1, 20))
+        edges = np.concatenate(([0.0], np.sort(rng.uniform(0, 1, count - 1)), [1.0]))
+        degrees = [int(d) for d in rng.integers(family.minimum_degree, 9, count)]
+        grid = Grid(Mesh(list(edges), degrees), family)
+        assert np.array_equal(grid.weights, _looped_weights(grid))  # to the bit
+        assert np.array_equal(grid.differentiation.toarray(), _looped_differentiation(grid))

@@ -102,15 +102,16 @@ class Grid:
         self.mesh = mesh
         self.family = family
         edges = np.asarray(mesh.boundaries)
-        # Each interval's point family at its degree: its nodes, weights and differentiation.
-        self.intervals = [family(degree) for degree in mesh.degrees]
+        # Each interval's point family at its degree (one object per degree, immutable): its
+        # nodes, weights and differentiation.
+        own = {degree: family(degree) for degree in set(mesh.degrees)}
+        self.intervals = [own[degree] for degree in mesh.degrees]
         # The last state node is the next one's first (all but Gauss).
         self._shared_state = self.intervals[0].shares_state_ends
         # The last collocation node is the next one's first (Lobatto).
         shared_control = self.intervals[0].shares_control_ends
         # Every interval's nodes at once, in the intervals' order (a loop over the intervals
         # cost 8 us each).
-        own = {degree: family(degree) for degree in set(mesh.degrees)}
         support = [own[degree].state_nodes() for degree in mesh.degrees]
         positions = [own[degree].collocation_positions() for degree in mesh.degrees]
         sizes = np.array([nodes.size for nodes in support])
@@ -135,6 +136,8 @@ class Grid:
         once = _once(position.size, _firsts(counts), shared_control)
         self.collocation_tau = self._collocation_all[once]
         self.collocation_index = (state_first[node_owner] + position)[once]
+        self._counts = counts  # each interval's collocation nodes (and differentiation rows)
+        self._control_first = control_first
 
     @property
     def state_count(self) -> int:
@@ -172,13 +175,16 @@ class Grid:
         >>> D.shape, bool(np.allclose(D @ grid.state_tau, 1.0))  # d/dtau of tau is 1
         ((6, 7), True)
         """
-        widths = self.mesh.widths()
-        blocks, row = [], 0
-        for k, points in enumerate(self.intervals):
-            derivative = points.differentiation()
-            blocks.append((derivative * (2.0 / widths[k]), row, self.state_slices[k][0]))
-            row += derivative.shape[0]
-        return _stack(blocks, row, self.state_count)
+        widths, degrees = self.mesh.widths(), np.asarray(self.mesh.degrees)
+        rows, state_first = _firsts(self._counts), np.array(self.state_slices)[:, 0]
+        parts = []
+        for degree in sorted(set(self.mesh.degrees)):  # the intervals of one degree at once
+            members = np.flatnonzero(degrees == degree)
+            derivative = self.family(degree).differentiation()
+            scaled = derivative[None, :, :] * (2.0 / widths[members])[:, None, None]
+            block_rows = rows[members][:, None] + np.arange(derivative.shape[0])[None, :]
+            parts.append(_block_entries(scaled, block_rows, state_first[members]))
+        return _assemble(parts, (int(self._counts.sum()), self.state_count))
 
     @cached_property
     def defects(self) -> tuple[sparse.csr_matrix, sparse.csr_matrix]:
@@ -197,7 +203,7 @@ class Grid:
         ((6, 7), (6, 4))
         """
         widths, degrees = self.mesh.widths(), np.asarray(self.mesh.degrees)
-        counts = np.array([points.differentiation().shape[0] for points in self.intervals])
+        counts = self._counts
         continuity = 0 if self._shared_state else 1
         rows = np.concatenate(([0], np.cumsum(counts + continuity)))
         state_first = np.array([first for first, _ in self.state_slices])
@@ -235,7 +241,7 @@ class Grid:
         """
         if self._shared_state:
             return self._collocation_all
-        ends = np.cumsum([points.collocation_positions().size for points in self.intervals])
+        ends = np.cumsum(self._counts)
         return np.insert(self._collocation_all, ends, np.asarray(self.mesh.boundaries)[1:])
 
     @cached_property
@@ -248,12 +254,12 @@ class Grid:
         >>> round(float(grid.weights @ grid.collocation_tau**2), 12)  # the integral of tau^2
         0.333333333333
         """
-        widths = self.mesh.widths()
+        counts = self._counts
+        rule = np.concatenate([points.quadrature_weights() for points in self.intervals])
+        positions = np.arange(rule.size) - np.repeat(_firsts(counts) - self._control_first, counts)
         weights = np.zeros(self.collocation_count)
-        for k, points in enumerate(self.intervals):
-            weights[slice(*self.collocation_slices[k])] += (
-                points.quadrature_weights() * widths[k] / 2.0
-            )
+        # Interval by interval: a node shared by two (Lobatto) sums theirs in that order.
+        np.add.at(weights, positions, rule * np.repeat(self.mesh.widths(), counts) / 2.0)
         return weights
 
     def control_end_rows(self) -> tuple[np.ndarray, np.ndarray]:
@@ -443,38 +449,11 @@ def _reference_rule(family: type[Points], degree: int, count: int) -> tuple[np.n
     return arrays
 
 
-def _stack(blocks: list[tuple[np.ndarray, int, int]], rows: int, cols: int) -> sparse.csr_matrix:
-    """A sparse matrix from dense blocks placed at (row, column) offsets (summed if they meet).
-
-    The blocks' zeros are dropped: CasADi takes a stored zero for a structural nonzero, and
-    with them each defect depended on every input of f at its node (the shuttle's Jacobian on
-    40 x Radau(3) had 12156 nonzeros instead of 6434, and IPOPT's factorisations were slower).
-
-    >>> import numpy as np
-    >>> from judo.interesso.transcription.grid import _stack
-    >>> _stack([(np.eye(2), 0, 0)], 2, 2).nnz
-    2
-    """
-    # The blocks of one shape at once (the shapes repeat: one per degree): one array
-    # operation per shape instead of a few per block.
-    groups: dict[tuple[int, ...], tuple[list[np.ndarray], list[int], list[int]]] = {}
-    for block, row, col in blocks:
-        group = groups.setdefault(block.shape, ([], [], []))
-        group[0].append(block)
-        group[1].append(row)
-        group[2].append(col)
-    values, row_index, col_index = [], [], []
-    for shape, (arrays, block_rows, block_cols) in groups.items():
-        indices = np.indices(shape)
-        values.append(np.asarray(arrays, dtype=float).ravel())
-        row_index.append((np.asarray(block_rows)[:, None] + indices[0].ravel()[None, :]).ravel())
-        col_index.append((np.asarray(block_cols)[:, None] + indices[1].ravel()[None, :]).ravel())
-    return _assemble(list(zip(values, row_index, col_index)), (rows, cols))
-
-
 def _assemble(parts: list[tuple[np.ndarray, ...]], shape: tuple[int, int]) -> sparse.csr_matrix:
     """The CSR matrix of the entries ``values`` at ``(rows, cols)`` of each part (three arrays
-    of any one shape), duplicates summed and zeros dropped (see :func:`_stack`).
+    of any one shape), duplicates summed and zeros dropped: CasADi takes a stored zero for a
+    structural nonzero, and with them each defect depended on every input of f at its node
+    (the shuttle's Jacobian on 40 x Radau(3) had 12156 nonzeros instead of 6434).
 
     >>> import numpy as np
     >>> from judo.interesso.transcription.grid import _assemble

@@ -444,12 +444,13 @@ def _integral_values(
 ) -> list[casadi.MX]:
     """A phase's integrals: the method's own (``own``), else the grid's quadrature of the
     integrands, its weights scaled with free boundaries' widths (``ratio``)."""
+    if own is not None or not functions.integrals:
+        return [own[k] for k in range(len(functions.integrals))] if own is not None else []
     weights: casadi.DM | casadi.MX = casadi.DM(grid.weights)
     if ratio is not None:
         weights = scaled_columns(casadi.MX(weights.T), ratio).T
     return [
-        duration * casadi.mtimes(integrands[k, :], weights) if own is None else own[k]
-        for k in range(len(functions.integrals))
+        duration * casadi.mtimes(integrands[k, :], weights) for k in range(len(functions.integrals))
     ]
 
 
