@@ -97,3 +97,31 @@ def test_trajectories_of_one_degree_and_of_mixed_degrees_equal_unshared_ones_to_
             np.testing.assert_array_equal(mine, theirs)
             assert mine.dtype == theirs.dtype == np.float64
         assert [s.tolist() for s in shared.supports] == [s.tolist() for s in alone.supports]
+
+
+def test_trajectories_of_one_layout_share_their_plans_and_equal_unshared_ones() -> None:
+    # The second trajectory at the same times reuses the first one's plan (its barycentric
+    # terms), and gives the unshared trajectory's values to the bit; new times make new plans.
+    from judo.interesso.transcription import solution
+
+    rng = np.random.default_rng(5)
+    grid = Grid(Mesh((0.0, 0.1, 0.5, 0.55, 1.0), (3, 1, 6, 2)))
+    values = rng.normal(size=(4, grid.collocation_count))
+    shared = [PiecewisePolynomial.for_control(grid, row, 0.0, 2.0) for row in values]
+    node_times = 2.0 * grid.collocation_tau
+    alone = [
+        PiecewisePolynomial(
+            2.0 * np.asarray(grid.mesh.boundaries),
+            [node_times[i:j] for i, j in grid.collocation_slices],
+            [row[i:j] for i, j in grid.collocation_slices],
+        )
+        for row in values
+    ]
+    layout = shared[0]._layout
+    for count in range(3 * solution._PLANS_KEPT):
+        times = np.sort(np.concatenate([rng.uniform(0.0, 2.0, 50 + count), node_times[::3]]))
+        for mine, theirs in zip(shared, alone):
+            np.testing.assert_array_equal(mine(times), theirs(times))
+        assert 1 <= len(layout._plans) <= solution._PLANS_KEPT
+    plan = layout.plan(times)
+    assert layout.plan(times.copy()) is plan  # kept by the times' bytes

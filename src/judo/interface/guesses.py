@@ -98,8 +98,8 @@ def evaluate_guess(variable: VariableData, times: np.ndarray) -> np.ndarray | No
 def _check_returned(returned: Any, name: str, function: Any, time: float) -> None:
     """Refuse what a guess function returns that is not a number: None (a function that
     forgot its ``return``) and text (``"0.5"`` is not read as 0.5, as bounds are not)."""
-    label = getattr(function, "__qualname__", None) or repr(function)
     if returned is None:
+        label = _label(function)
         raise WarmstartError(
             f"the warm start of {name!r}, {label}, returned None at t = {time:g}; does it "
             f"end with `return ...`? It must map a time to a number"
@@ -108,10 +108,17 @@ def _check_returned(returned: Any, name: str, function: Any, time: float) -> Non
     if kind in "USO" and (
         kind != "O" or any(v is None or isinstance(v, (str, bytes)) for v in np.ravel(returned))
     ):
+        label = _label(function)
         raise WarmstartError(
             f"the warm start of {name!r}, {label}, returned {_short(returned)} at t = {time:g}, "
             "not a number; return a number (e.g. float(text) of a value read as text)"
         )
+
+
+def _label(function: Any) -> str:
+    """A guess function's name for a message (made only for one: a trajectory's ``repr``, a
+    warm start's, cost a tenth of reading it)."""
+    return getattr(function, "__qualname__", None) or repr(function)
 
 
 def _short(value: Any) -> str:

@@ -153,6 +153,10 @@ class PiecewisePolynomial(Trajectory):
         return np.unique(np.concatenate(self.supports))
 
     def evaluate(self, t: np.ndarray) -> np.ndarray:
+        if self._layout is not None and self._flat is not None:
+            # The trajectories of one layout are evaluated at the same times (a phase's
+            # states at the next mesh's nodes): what the times alone decide, once.
+            return self._layout.plan(t).apply(self._flat)
         last = len(self.supports) - 1
         interval = np.minimum(np.maximum(np.searchsorted(self.edges, t, side="right") - 1, 0), last)
         groups = self._groups()
@@ -207,6 +211,18 @@ class _Layout:
         self.slices = slices
         self._groups: list[tuple[np.ndarray, ...]] | None = None
         self._index: list[np.ndarray] | None = None
+        self._plans: dict[tuple[str, bytes], _Plan] = {}
+
+    def plan(self, t: np.ndarray) -> _Plan:
+        """The :class:`_Plan` of an evaluation at the times ``t`` (kept for a few arrays of
+        times, by their bytes)."""
+        key = (t.dtype.str, t.tobytes())
+        found = self._plans.get(key)
+        if found is None:
+            if len(self._plans) >= _PLANS_KEPT:
+                self._plans.clear()
+            found = self._plans[key] = _Plan(self, t)
+        return found
 
     def groups(self) -> list[tuple[np.ndarray, ...]]:
         """:func:`_group` of the supports, once."""
@@ -223,6 +239,62 @@ class _Layout:
                 for members, _, stacked, _ in self.groups()
             ]
         return self._index
+
+
+# Plans kept per layout: the arrays of times its trajectories are evaluated at (the next
+# mesh's state and collocation nodes, the guards' samples).
+_PLANS_KEPT = 8
+
+
+class _Plan:
+    """An evaluation at the times ``t`` of any trajectory on ``layout``, less its values: per
+    group of intervals of one size, the times' mask (None: every time, one group), the
+    positions of their intervals' values in the flat node values, and the second barycentric
+    formula's terms, their sums and the exact hits (``_barycentric_rows``' arithmetic, so
+    that :meth:`apply` gives its results to the bit)."""
+
+    def __init__(self, layout: _Layout, t: np.ndarray) -> None:
+        last = len(layout.supports) - 1
+        interval = np.minimum(
+            np.maximum(np.searchsorted(layout.edges, t, side="right") - 1, 0), last
+        )
+        groups = layout.groups()
+        self.size = t.shape
+        self.steps: list[tuple[np.ndarray | None, np.ndarray, tuple[np.ndarray, ...] | None]] = []
+        for (_, rows, supports, weights), index in zip(groups, layout.index()):
+            mask, times = None, t
+            row = interval
+            if len(groups) > 1:
+                mask = rows[interval] >= 0
+                if not mask.any():
+                    continue
+                row, times = rows[interval[mask]], t[mask]
+            positions = index[row]
+            if supports.shape[1] == 1:
+                self.steps.append((mask, positions[:, 0], None))
+                continue
+            difference = times[:, None] - supports[row]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                terms = weights[row] / difference
+            hit_rows, hit_cols = np.nonzero(difference == 0.0)
+            formula = (terms, np.add.reduce(terms, axis=1), hit_rows, positions[hit_rows, hit_cols])
+            self.steps.append((mask, positions, formula))
+
+    def apply(self, flat: np.ndarray) -> np.ndarray:
+        """The values at the plan's times of the trajectory with node values ``flat``."""
+        result = np.empty(self.size)
+        for mask, positions, formula in self.steps:
+            if formula is None:
+                part = flat[positions]
+            else:
+                terms, sums, hit_rows, hits = formula
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    part = np.add.reduce(terms * flat[positions], axis=1) / sums
+                part[hit_rows] = flat[hits]
+            if mask is None:
+                return part
+            result[mask] = part
+        return result
 
 
 def _group(supports: list[np.ndarray]) -> list[tuple[np.ndarray, ...]]:
