@@ -236,21 +236,27 @@ def test_the_nodes_are_those_of_a_loop_over_the_intervals(family) -> None:  # no
 
 
 def _scipy_assembled(parts, shape):  # noqa: ANN001, ANN202
-    """The matrix by SciPy's conversion of the triplets (duplicates summed, zeros dropped):
-    what :func:`_assemble` must give to the bit."""
+    """The matrix of the blocks by SciPy's conversion of their triplets (duplicates summed,
+    zeros dropped): what :func:`_block_rows` must give to the bit."""
     from scipy import sparse
 
-    data, row, col = (np.concatenate([part[k].ravel() for part in parts]) for k in range(3))
-    matrix = sparse.csr_matrix((data, (row, col)), shape=shape)
+    data, row, col = [], [], []
+    for values, rows, first in parts:
+        full = (rows.shape[0], *values.shape[-2:])
+        data.append(np.broadcast_to(values, full).ravel())
+        row.append(np.broadcast_to(rows[:, :, None], full).ravel())
+        col.append(np.broadcast_to(first[:, None, None] + np.arange(full[2]), full).ravel())
+    triplets = (np.concatenate(data), (np.concatenate(row), np.concatenate(col)))
+    matrix = sparse.csr_matrix(triplets, shape=shape)
     matrix.eliminate_zeros()
     return matrix
 
 
 def _same_csr(a, b) -> bool:  # noqa: ANN001
-    a.sort_indices()
-    b.sort_indices()  # (SciPy's own conversion sorts them; a no-op on both)
+    b.sort_indices()  # (SciPy's own conversion sorts them)
     return (
         a.shape == b.shape
+        and a.indices.dtype == b.indices.dtype
         and np.array_equal(a.indptr, b.indptr)
         and np.array_equal(a.indices, b.indices)
         and np.array_equal(a.data, b.data)
@@ -258,39 +264,45 @@ def _same_csr(a, b) -> bool:  # noqa: ANN001
 
 
 @pytest.mark.parametrize("seed", range(30))
-def test_assemble_matches_scipy_on_unsorted_entries(seed: int) -> None:
-    from judo.interesso.transcription.grid import _assemble
+def test_block_rows_match_scipy(seed: int) -> None:
+    # Blocks of a few widths on rows of their own, in any order, some rows empty, some zeros.
+    from judo.interesso.transcription.grid import _block_rows
 
     rng = np.random.default_rng(seed)
-    shape = (int(rng.integers(1, 30)), int(rng.integers(1, 30)))
-    size = int(rng.integers(1, shape[0] * shape[1] + 1))
-    flat = rng.choice(shape[0] * shape[1], size=size, replace=bool(seed % 3 == 0))
-    values = np.where(rng.uniform(size=size) < 0.2, 0.0, rng.normal(size=size))
-    cut = int(rng.integers(0, size + 1))
-    parts = [
-        (values[a:b], flat[a:b] // shape[1], flat[a:b] % shape[1])
-        for a, b in ((cut, size), (0, cut))
-    ]
-    matrix = _assemble(parts, shape)
-    assert _same_csr(matrix, _scipy_assembled(parts, shape))
+    rows = rng.permutation(int(rng.integers(2, 40)))
+    cols = 30
+    parts, start = [], 0
+    while start < rows.size - 1:
+        count, height = int(rng.integers(1, 4)), int(rng.integers(1, 3))
+        block_rows = rows[start : start + count * height]
+        if block_rows.size < count * height:
+            break
+        values = rng.normal(size=(count, height, int(rng.integers(1, 6))))
+        values[rng.uniform(size=values.shape) < 0.2] = 0.0
+        first = rng.integers(0, cols - values.shape[2], size=count)
+        parts.append((values, block_rows.reshape(count, height), first))
+        start += count * height
+    matrix = _block_rows(parts, (rows.size, cols))
+    assert _same_csr(matrix, _scipy_assembled(parts, (rows.size, cols)))
     assert matrix.has_sorted_indices
 
 
 @pytest.mark.parametrize("family", [Radau, Lobatto, Gauss])
 def test_mixed_degree_matrices_match_scipy(family) -> None:  # noqa: ANN001
-    # The grid's matrices on a mesh of several degrees (entries one degree after another).
+    # The grid's matrices on a mesh of several degrees (blocks one degree after another).
     from judo.interesso.transcription import grid as grids
 
     mesh = Mesh([0.0, 0.1, 0.35, 0.4, 0.7, 1.0], [3, 5, 2, 5, 4])
     built = Grid(mesh, family)
-    original = grids._assemble
-    grids._assemble = _scipy_assembled
+    original = grids._block_rows
+    grids._block_rows = _scipy_assembled
     try:
         reference = Grid(mesh, family)
-        expected = [*reference.defects, *_rule_matrices(reference.assessment())]
+        expected = [*reference.defects, reference.differentiation]
+        expected += _rule_matrices(reference.assessment())
     finally:
-        grids._assemble = original
-    found = [*built.defects, *_rule_matrices(built.assessment())]
+        grids._block_rows = original
+    found = [*built.defects, built.differentiation, *_rule_matrices(built.assessment())]
     assert all(_same_csr(a, b) for a, b in zip(found, expected))
 
 

@@ -183,8 +183,8 @@ class Grid:
             derivative = self.family(degree).differentiation()
             scaled = derivative[None, :, :] * (2.0 / widths[members])[:, None, None]
             block_rows = rows[members][:, None] + np.arange(derivative.shape[0])[None, :]
-            parts.append(_block_entries(scaled, block_rows, state_first[members]))
-        return _assemble(parts, (int(self._counts.sum()), self.state_count))
+            parts.append((scaled, block_rows, state_first[members]))
+        return _block_rows(parts, (int(self._counts.sum()), self.state_count))
 
     @cached_property
     def defects(self) -> tuple[sparse.csr_matrix, sparse.csr_matrix]:
@@ -208,26 +208,24 @@ class Grid:
         rows = np.concatenate(([0], np.cumsum(counts + continuity)))
         state_first = np.array([first for first, _ in self.state_slices])
         control_first = np.array([first for first, _ in self.collocation_slices])
-        state: list[tuple[np.ndarray, ...]] = []
-        dynamics: list[tuple[np.ndarray, ...]] = []
+        state: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
+        dynamics: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
         # The intervals of one degree at once: their blocks are the degree's, placed.
         for degree in sorted(set(self.mesh.degrees)):
             members = np.flatnonzero(degrees == degree)
             derivative, end = _reference_defects(self.family, degree)
             count = derivative.shape[0]
             block_rows = rows[members][:, None] + np.arange(count)[None, :]
-            state.append(_block_entries(derivative, block_rows, state_first[members]))
+            state.append((derivative, block_rows, state_first[members]))
             diagonal = np.eye(count)[None, :, :] * (widths[members] / 2.0)[:, None, None]
-            dynamics.append(_block_entries(diagonal, block_rows, control_first[members]))
-            if continuity:
+            dynamics.append((diagonal, block_rows, control_first[members]))
+            if continuity:  # the next interval's first node is the column after the block
                 last = rows[members][:, None] + count
-                state.append(_block_entries(-end, last, state_first[members]))
-                next_first = state_first[members] + derivative.shape[1]
-                state.append(_block_entries(np.ones((1, 1)), last, next_first))
+                state.append((np.hstack((-end, np.ones((1, 1)))), last, state_first[members]))
         shape = int(rows[-1])
         return (
-            _assemble(state, (shape, self.state_count)),
-            _assemble(dynamics, (shape, self.collocation_count)),
+            _block_rows(state, (shape, self.state_count)),
+            _block_rows(dynamics, (shape, self.collocation_count)),
         )
 
     @cached_property
@@ -348,7 +346,7 @@ class Grid:
             "state": np.array([first for first, _ in self.state_slices]),
             "control": np.array([first for first, _ in self.collocation_slices]),
         }
-        entries: dict[str, list[tuple[np.ndarray, ...]]] = {
+        entries: dict[str, list[tuple[np.ndarray, np.ndarray, np.ndarray]]] = {
             "state": [],
             "derivative": [],
             "control": [],
@@ -365,14 +363,14 @@ class Grid:
                 ("derivative", scaled, starts["state"][members]),
                 ("control", control, starts["control"][members]),
             ):
-                entries[name].append(_block_entries(values, rows, first))
+                entries[name].append((values, rows, first))
         shapes = {
             "state": self.state_count,
             "derivative": self.state_count,
             "control": self.collocation_count,
         }
         matrices = {
-            name: _assemble(parts, (tau.size, shapes[name])) for name, parts in entries.items()
+            name: _block_rows(parts, (tau.size, shapes[name])) for name, parts in entries.items()
         }
         owners = np.repeat(np.arange(self.mesh.intervals), counts)
         for array in (tau, weights, owners, *(m.data for m in matrices.values())):
@@ -393,18 +391,36 @@ def _once(size: int, firsts: np.ndarray, shared: bool) -> np.ndarray:
     return keep
 
 
-def _block_entries(
-    values: np.ndarray, rows: np.ndarray, first: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The entries of a block per interval (``values``: one block, or one per interval), the
-    intervals' rows ``rows`` (intervals x block rows) and first columns ``first``."""
-    shape = (rows.shape[0], *values.shape[-2:])
-    columns = first[:, None, None] + np.arange(shape[2])[None, None, :]
-    return (
-        np.broadcast_to(values, shape),
-        np.broadcast_to(rows[:, :, None], shape),
-        np.broadcast_to(columns, shape),
-    )
+def _block_rows(
+    blocks: list[tuple[np.ndarray, np.ndarray, np.ndarray]], shape: tuple[int, int]
+) -> sparse.csr_matrix:
+    """The CSR matrix of blocks that each fill rows of their own, every row one block's:
+    per part, the blocks' values (one block, or one per interval), their rows (intervals x
+    block rows) and first columns. Placed row by row at once; zeros dropped: CasADi takes a
+    stored zero for a structural nonzero, and with them each defect depended on every input
+    of f at its node (the shuttle's Jacobian on 40 x Radau(3) had 12156 nonzeros, not 6434).
+
+    >>> import numpy as np
+    >>> from judo.interesso.transcription.grid import _block_rows
+    >>> part = (np.array([[1.0, 0.0], [2.0, 3.0]]), np.array([[2, 0]]), np.array([1]))
+    >>> _block_rows([part], (3, 3)).toarray().tolist()  # the zero dropped
+    [[0.0, 2.0, 3.0], [0.0, 0.0, 0.0], [0.0, 1.0, 0.0]]
+    """
+    widths = np.zeros(shape[0], dtype=np.int64)
+    for values, rows, _ in blocks:
+        widths[rows] = values.shape[-1]
+    pointers = np.concatenate(([0], np.cumsum(widths)))
+    data, col = np.empty(pointers[-1]), np.empty(pointers[-1], dtype=np.int32)
+    for values, rows, first in blocks:
+        step = np.arange(values.shape[-1])
+        at = pointers[rows][:, :, None] + step
+        data[at] = values
+        col[at] = (first[:, None] + step)[:, None, :]
+    kept = data != 0.0
+    if not kept.all():
+        pointers = np.concatenate(([0], np.cumsum(kept)))[pointers]
+        data, col = data[kept], col[kept]
+    return sparse.csr_matrix((data, col, pointers.astype(np.int32)), shape=shape)
 
 
 @cache
@@ -447,33 +463,3 @@ def _reference_rule(family: type[Points], degree: int, count: int) -> tuple[np.n
     for array in arrays:
         array.flags.writeable = False
     return arrays
-
-
-def _assemble(parts: list[tuple[np.ndarray, ...]], shape: tuple[int, int]) -> sparse.csr_matrix:
-    """The CSR matrix of the entries ``values`` at ``(rows, cols)`` of each part (three arrays
-    of any one shape), duplicates summed and zeros dropped: CasADi takes a stored zero for a
-    structural nonzero, and with them each defect depended on every input of f at its node
-    (the shuttle's Jacobian on 40 x Radau(3) had 12156 nonzeros instead of 6434).
-
-    >>> import numpy as np
-    >>> from judo.interesso.transcription.grid import _assemble
-    >>> part = (np.array([2.0, 0.0, 1.0, 3.0]), np.array([1, 0, 0, 1]), np.array([0, 1, 2, 0]))
-    >>> matrix = _assemble([part], (2, 3))  # (1, 0) summed, the zero dropped
-    >>> matrix.toarray().tolist(), matrix.nnz
-    ([[0.0, 0.0, 1.0], [5.0, 0.0, 0.0]], 2)
-    """
-    data, row, col = (np.concatenate([part[k].ravel() for part in parts]) for k in range(3))
-    key = row.astype(np.int64) * shape[1] + col
-    if key.size > 1 and not np.all(key[1:] > key[:-1]):
-        order = np.argsort(key, kind="stable")  # several degrees: one after another
-        if not np.all(key[order][1:] > key[order][:-1]):
-            matrix = sparse.csr_matrix((data, (row, col)), shape=shape)  # duplicates summed
-            matrix.eliminate_zeros()
-            return matrix
-        data, row, col = data[order], row[order], col[order]
-    # In a CSR matrix's order (SciPy's too), each entry once: the matrix from its rows'
-    # counts, at half the cost of SciPy's conversion of triplets.
-    kept = data != 0.0
-    pointers = np.zeros(shape[0] + 1, dtype=np.int32)
-    np.cumsum(np.bincount(row[kept], minlength=shape[0]), out=pointers[1:])
-    return sparse.csr_matrix((data[kept], col[kept].astype(np.int32), pointers), shape=shape)
