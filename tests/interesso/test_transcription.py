@@ -149,3 +149,27 @@ def test_sparse_dm_of_a_csr_matrix_is_that_of_its_compressed_columns() -> None:
         assert ours.sparsity() == theirs.sparsity()
         assert ours.nonzeros() == theirs.nonzeros()
     assert sparse_dm(stored_zero).nnz() == 3
+
+
+def test_the_objective_with_other_integrals_is_the_functions_own_value() -> None:
+    # Read through CasADi's buffers: the plain call's value to the bit, at several points.
+    nlp, inverse = transcribe(model(), [Mesh.uniform(4, 3)])
+    rng = np.random.default_rng(2)
+    for _ in range(5):
+        z = rng.normal(size=nlp.z.numel())
+        integral_value = float(rng.normal())
+        values = {id(node): integral_value for node in inverse.integrals}
+        parts = [z[block.start : block.stop] for block in inverse.columns]
+        plain = float(inverse.objective_of_integrals(*parts, np.array([integral_value])))
+        assert inverse.objective_with(z, values) == plain
+    assert inverse.objective_with(z, {}) is None  # an integral not given
+
+
+def test_a_scalar_of_a_structural_zero_is_called_plainly() -> None:
+    import casadi
+
+    from judo.interesso.transcription.mapping import _scalar_of
+
+    x = casadi.MX.sym("x", 2)
+    zero = casadi.Function("zero", [x], [casadi.MX(1, 1)])
+    assert _scalar_of(zero, [np.ones(2)]) == 0.0

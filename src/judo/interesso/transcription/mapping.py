@@ -250,8 +250,8 @@ class Transcription:
             return None
         # The function's inputs are the NLP's variable blocks, the ones ``columns`` records.
         parts = [np.asarray(z[block.start : block.stop], dtype=float) for block in self.columns]
-        integrals = np.array([values[id(node)] for node in self.integrals])
-        return float(self.objective_of_integrals(*parts, integrals))  # in the user's sense
+        integrals = np.array([values[id(node)] for node in self.integrals], dtype=float)
+        return _scalar_of(self.objective_of_integrals, [*parts, integrals])  # the user's sense
 
     def spans(self, z: np.ndarray) -> dict[int, tuple[float, float]]:
         """Each phase's initial and final times at ``z``, by phase index.
@@ -305,3 +305,28 @@ class Transcription:
         -3.0
         """
         return -f if self.sense is ObjectiveSense.MAX else f
+
+
+def _scalar_of(function: casadi.Function, arguments: list[np.ndarray]) -> float:
+    """``function``'s first output, a number, at the dense ``arguments``: through CasADi's
+    buffers on their memory (converted to DMs, the shuttle's node values cost 0.1 ms a call,
+    a tenth of that so), else (a structural zero in or out) by a plain call.
+
+    >>> import casadi
+    >>> import numpy as np
+    >>> from judo.interesso.transcription.mapping import _scalar_of
+    >>> x, y = casadi.MX.sym("x", 2), casadi.MX.sym("y")
+    >>> _scalar_of(casadi.Function("f", [x, y], [x[0] * y + x[1]]), [np.ones(2), np.full(1, 3.0)])
+    4.0
+    """
+    dense = function.sparsity_out(0).is_dense() and function.numel_out(0) == 1
+    if not dense or not all(function.sparsity_in(k).is_dense() for k in range(len(arguments))):
+        return float(function(*arguments))
+    buffer, evaluate = function.buffer()
+    kept = [np.ascontiguousarray(argument, dtype=float) for argument in arguments]
+    for k, argument in enumerate(kept):
+        buffer.set_arg(k, memoryview(argument))  # type: ignore[call-arg, arg-type]
+    out = np.empty(1)
+    buffer.set_res(0, memoryview(out))  # type: ignore[call-arg, arg-type]
+    evaluate()
+    return float(out[0])
