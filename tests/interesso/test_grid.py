@@ -233,3 +233,111 @@ def test_the_nodes_are_those_of_a_loop_over_the_intervals(family) -> None:  # no
         assert np.array_equal(grid.collocation_index, np.concatenate(index))
         assert grid.defect_tau.tobytes() == np.concatenate(defect).tobytes()
         assert (grid.state_slices, grid.collocation_slices) == slices
+
+
+def _scipy_assembled(parts, shape):  # noqa: ANN001, ANN202
+    """The matrix of the blocks by SciPy's conversion of their triplets (duplicates summed,
+    zeros dropped): what :func:`_block_rows` must give to the bit."""
+    from scipy import sparse
+
+    data, row, col = [], [], []
+    for values, rows, first in parts:
+        full = (rows.shape[0], *values.shape[-2:])
+        data.append(np.broadcast_to(values, full).ravel())
+        row.append(np.broadcast_to(rows[:, :, None], full).ravel())
+        col.append(np.broadcast_to(first[:, None, None] + np.arange(full[2]), full).ravel())
+    triplets = (np.concatenate(data), (np.concatenate(row), np.concatenate(col)))
+    matrix = sparse.csr_matrix(triplets, shape=shape)
+    matrix.eliminate_zeros()
+    return matrix
+
+
+def _same_csr(a, b) -> bool:  # noqa: ANN001
+    b.sort_indices()  # (SciPy's own conversion sorts them)
+    return (
+        a.shape == b.shape
+        and a.indices.dtype == b.indices.dtype
+        and np.array_equal(a.indptr, b.indptr)
+        and np.array_equal(a.indices, b.indices)
+        and np.array_equal(a.data, b.data)
+    )
+
+
+@pytest.mark.parametrize("seed", range(30))
+def test_block_rows_match_scipy(seed: int) -> None:
+    # Blocks of a few widths on rows of their own, in any order, some rows empty, some zeros.
+    from judo.interesso.transcription.grid import _block_rows
+
+    rng = np.random.default_rng(seed)
+    rows = rng.permutation(int(rng.integers(2, 40)))
+    cols = 30
+    parts, start = [], 0
+    while start < rows.size - 1:
+        count, height = int(rng.integers(1, 4)), int(rng.integers(1, 3))
+        block_rows = rows[start : start + count * height]
+        if block_rows.size < count * height:
+            break
+        values = rng.normal(size=(count, height, int(rng.integers(1, 6))))
+        values[rng.uniform(size=values.shape) < 0.2] = 0.0
+        first = rng.integers(0, cols - values.shape[2], size=count)
+        parts.append((values, block_rows.reshape(count, height), first))
+        start += count * height
+    matrix = _block_rows(parts, (rows.size, cols))
+    assert _same_csr(matrix, _scipy_assembled(parts, (rows.size, cols)))
+    assert matrix.has_sorted_indices
+
+
+@pytest.mark.parametrize("family", [Radau, Lobatto, Gauss])
+def test_mixed_degree_matrices_match_scipy(family) -> None:  # noqa: ANN001
+    # The grid's matrices on a mesh of several degrees (blocks one degree after another).
+    from judo.interesso.transcription import grid as grids
+
+    mesh = Mesh([0.0, 0.1, 0.35, 0.4, 0.7, 1.0], [3, 5, 2, 5, 4])
+    built = Grid(mesh, family)
+    original = grids._block_rows
+    grids._block_rows = _scipy_assembled
+    try:
+        reference = Grid(mesh, family)
+        expected = [*reference.defects, reference.differentiation]
+        expected += _rule_matrices(reference.assessment())
+    finally:
+        grids._block_rows = original
+    found = [*built.defects, built.differentiation, *_rule_matrices(built.assessment())]
+    assert all(_same_csr(a, b) for a, b in zip(found, expected))
+
+
+def _rule_matrices(rule):  # noqa: ANN001, ANN202
+    return [rule.state, rule.derivative, rule.control]
+
+
+def _looped_weights(grid: Grid) -> np.ndarray:
+    """The quadrature weights interval by interval (the loop the grid's arrays replaced)."""
+    widths = grid.mesh.widths()
+    weights = np.zeros(grid.collocation_count)
+    for k, points in enumerate(grid.intervals):
+        weights[slice(*grid.collocation_slices[k])] += points.quadrature_weights() * widths[k] / 2.0
+    return weights
+
+
+def _looped_differentiation(grid: Grid) -> np.ndarray:
+    widths = grid.mesh.widths()
+    rows = []
+    for k, points in enumerate(grid.intervals):
+        block = np.zeros((points.differentiation().shape[0], grid.state_count))
+        first = grid.state_slices[k][0]
+        derivative = points.differentiation() * (2.0 / widths[k])
+        block[:, first : first + derivative.shape[1]] = derivative
+        rows.append(block)
+    return np.vstack(rows)
+
+
+@pytest.mark.parametrize("family", [Radau, RadauIIA, Lobatto, Gauss])
+def test_weights_and_differentiation_as_interval_by_interval(family) -> None:  # noqa: ANN001
+    rng = np.random.default_rng(7)
+    for _ in range(50):
+        count = int(rng.integers(1, 20))
+        edges = np.concatenate(([0.0], np.sort(rng.uniform(0, 1, count - 1)), [1.0]))
+        degrees = [int(d) for d in rng.integers(family.minimum_degree, 9, count)]
+        grid = Grid(Mesh(list(edges), degrees), family)
+        assert np.array_equal(grid.weights, _looped_weights(grid))  # to the bit
+        assert np.array_equal(grid.differentiation.toarray(), _looped_differentiation(grid))

@@ -102,15 +102,16 @@ class Grid:
         self.mesh = mesh
         self.family = family
         edges = np.asarray(mesh.boundaries)
-        # Each interval's point family at its degree: its nodes, weights and differentiation.
-        self.intervals = [family(degree) for degree in mesh.degrees]
+        # Each interval's point family at its degree (one object per degree, immutable): its
+        # nodes, weights and differentiation.
+        own = {degree: family(degree) for degree in set(mesh.degrees)}
+        self.intervals = [own[degree] for degree in mesh.degrees]
         # The last state node is the next one's first (all but Gauss).
         self._shared_state = self.intervals[0].shares_state_ends
         # The last collocation node is the next one's first (Lobatto).
         shared_control = self.intervals[0].shares_control_ends
         # Every interval's nodes at once, in the intervals' order (a loop over the intervals
         # cost 8 us each).
-        own = {degree: family(degree) for degree in set(mesh.degrees)}
         support = [own[degree].state_nodes() for degree in mesh.degrees]
         positions = [own[degree].collocation_positions() for degree in mesh.degrees]
         sizes = np.array([nodes.size for nodes in support])
@@ -135,6 +136,8 @@ class Grid:
         once = _once(position.size, _firsts(counts), shared_control)
         self.collocation_tau = self._collocation_all[once]
         self.collocation_index = (state_first[node_owner] + position)[once]
+        self._counts = counts  # each interval's collocation nodes (and differentiation rows)
+        self._control_first = control_first
 
     @property
     def state_count(self) -> int:
@@ -172,13 +175,16 @@ class Grid:
         >>> D.shape, bool(np.allclose(D @ grid.state_tau, 1.0))  # d/dtau of tau is 1
         ((6, 7), True)
         """
-        widths = self.mesh.widths()
-        blocks, row = [], 0
-        for k, points in enumerate(self.intervals):
-            derivative = points.differentiation()
-            blocks.append((derivative * (2.0 / widths[k]), row, self.state_slices[k][0]))
-            row += derivative.shape[0]
-        return _stack(blocks, row, self.state_count)
+        widths, degrees = self.mesh.widths(), np.asarray(self.mesh.degrees)
+        rows, state_first = _firsts(self._counts), np.array(self.state_slices)[:, 0]
+        parts = []
+        for degree in sorted(set(self.mesh.degrees)):  # the intervals of one degree at once
+            members = np.flatnonzero(degrees == degree)
+            derivative = self.family(degree).differentiation()
+            scaled = derivative[None, :, :] * (2.0 / widths[members])[:, None, None]
+            block_rows = rows[members][:, None] + np.arange(derivative.shape[0])[None, :]
+            parts.append((scaled, block_rows, state_first[members]))
+        return _block_rows(parts, (int(self._counts.sum()), self.state_count))
 
     @cached_property
     def defects(self) -> tuple[sparse.csr_matrix, sparse.csr_matrix]:
@@ -197,31 +203,29 @@ class Grid:
         ((6, 7), (6, 4))
         """
         widths, degrees = self.mesh.widths(), np.asarray(self.mesh.degrees)
-        counts = np.array([points.differentiation().shape[0] for points in self.intervals])
+        counts = self._counts
         continuity = 0 if self._shared_state else 1
         rows = np.concatenate(([0], np.cumsum(counts + continuity)))
         state_first = np.array([first for first, _ in self.state_slices])
         control_first = np.array([first for first, _ in self.collocation_slices])
-        state: list[tuple[np.ndarray, ...]] = []
-        dynamics: list[tuple[np.ndarray, ...]] = []
+        state: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
+        dynamics: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
         # The intervals of one degree at once: their blocks are the degree's, placed.
         for degree in sorted(set(self.mesh.degrees)):
             members = np.flatnonzero(degrees == degree)
             derivative, end = _reference_defects(self.family, degree)
             count = derivative.shape[0]
             block_rows = rows[members][:, None] + np.arange(count)[None, :]
-            state.append(_block_entries(derivative, block_rows, state_first[members]))
+            state.append((derivative, block_rows, state_first[members]))
             diagonal = np.eye(count)[None, :, :] * (widths[members] / 2.0)[:, None, None]
-            dynamics.append(_block_entries(diagonal, block_rows, control_first[members]))
-            if continuity:
+            dynamics.append((diagonal, block_rows, control_first[members]))
+            if continuity:  # the next interval's first node is the column after the block
                 last = rows[members][:, None] + count
-                state.append(_block_entries(-end, last, state_first[members]))
-                next_first = state_first[members] + derivative.shape[1]
-                state.append(_block_entries(np.ones((1, 1)), last, next_first))
+                state.append((np.hstack((-end, np.ones((1, 1)))), last, state_first[members]))
         shape = int(rows[-1])
         return (
-            _assemble(state, (shape, self.state_count)),
-            _assemble(dynamics, (shape, self.collocation_count)),
+            _block_rows(state, (shape, self.state_count)),
+            _block_rows(dynamics, (shape, self.collocation_count)),
         )
 
     @cached_property
@@ -235,7 +239,7 @@ class Grid:
         """
         if self._shared_state:
             return self._collocation_all
-        ends = np.cumsum([points.collocation_positions().size for points in self.intervals])
+        ends = np.cumsum(self._counts)
         return np.insert(self._collocation_all, ends, np.asarray(self.mesh.boundaries)[1:])
 
     @cached_property
@@ -248,12 +252,12 @@ class Grid:
         >>> round(float(grid.weights @ grid.collocation_tau**2), 12)  # the integral of tau^2
         0.333333333333
         """
-        widths = self.mesh.widths()
+        counts = self._counts
+        rule = np.concatenate([points.quadrature_weights() for points in self.intervals])
+        positions = np.arange(rule.size) - np.repeat(_firsts(counts) - self._control_first, counts)
         weights = np.zeros(self.collocation_count)
-        for k, points in enumerate(self.intervals):
-            weights[slice(*self.collocation_slices[k])] += (
-                points.quadrature_weights() * widths[k] / 2.0
-            )
+        # Interval by interval: a node shared by two (Lobatto) sums theirs in that order.
+        np.add.at(weights, positions, rule * np.repeat(self.mesh.widths(), counts) / 2.0)
         return weights
 
     def control_end_rows(self) -> tuple[np.ndarray, np.ndarray]:
@@ -342,7 +346,7 @@ class Grid:
             "state": np.array([first for first, _ in self.state_slices]),
             "control": np.array([first for first, _ in self.collocation_slices]),
         }
-        entries: dict[str, list[tuple[np.ndarray, ...]]] = {
+        entries: dict[str, list[tuple[np.ndarray, np.ndarray, np.ndarray]]] = {
             "state": [],
             "derivative": [],
             "control": [],
@@ -359,14 +363,14 @@ class Grid:
                 ("derivative", scaled, starts["state"][members]),
                 ("control", control, starts["control"][members]),
             ):
-                entries[name].append(_block_entries(values, rows, first))
+                entries[name].append((values, rows, first))
         shapes = {
             "state": self.state_count,
             "derivative": self.state_count,
             "control": self.collocation_count,
         }
         matrices = {
-            name: _assemble(parts, (tau.size, shapes[name])) for name, parts in entries.items()
+            name: _block_rows(parts, (tau.size, shapes[name])) for name, parts in entries.items()
         }
         owners = np.repeat(np.arange(self.mesh.intervals), counts)
         for array in (tau, weights, owners, *(m.data for m in matrices.values())):
@@ -387,18 +391,36 @@ def _once(size: int, firsts: np.ndarray, shared: bool) -> np.ndarray:
     return keep
 
 
-def _block_entries(
-    values: np.ndarray, rows: np.ndarray, first: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The entries of a block per interval (``values``: one block, or one per interval), the
-    intervals' rows ``rows`` (intervals x block rows) and first columns ``first``."""
-    shape = (rows.shape[0], *values.shape[-2:])
-    columns = first[:, None, None] + np.arange(shape[2])[None, None, :]
-    return (
-        np.broadcast_to(values, shape),
-        np.broadcast_to(rows[:, :, None], shape),
-        np.broadcast_to(columns, shape),
-    )
+def _block_rows(
+    blocks: list[tuple[np.ndarray, np.ndarray, np.ndarray]], shape: tuple[int, int]
+) -> sparse.csr_matrix:
+    """The CSR matrix of blocks that each fill rows of their own, every row one block's:
+    per part, the blocks' values (one block, or one per interval), their rows (intervals x
+    block rows) and first columns. Placed row by row at once; zeros dropped: CasADi takes a
+    stored zero for a structural nonzero, and with them each defect depended on every input
+    of f at its node (the shuttle's Jacobian on 40 x Radau(3) had 12156 nonzeros, not 6434).
+
+    >>> import numpy as np
+    >>> from judo.interesso.transcription.grid import _block_rows
+    >>> part = (np.array([[1.0, 0.0], [2.0, 3.0]]), np.array([[2, 0]]), np.array([1]))
+    >>> _block_rows([part], (3, 3)).toarray().tolist()  # the zero dropped
+    [[0.0, 2.0, 3.0], [0.0, 0.0, 0.0], [0.0, 1.0, 0.0]]
+    """
+    widths = np.zeros(shape[0], dtype=np.int64)
+    for values, rows, _ in blocks:
+        widths[rows] = values.shape[-1]
+    pointers = np.concatenate(([0], np.cumsum(widths)))
+    data, col = np.empty(pointers[-1]), np.empty(pointers[-1], dtype=np.int32)
+    for values, rows, first in blocks:
+        step = np.arange(values.shape[-1])
+        at = pointers[rows][:, :, None] + step
+        data[at] = values
+        col[at] = (first[:, None] + step)[:, None, :]
+    kept = data != 0.0
+    if not kept.all():
+        pointers = np.concatenate(([0], np.cumsum(kept)))[pointers]
+        data, col = data[kept], col[kept]
+    return sparse.csr_matrix((data, col, pointers.astype(np.int32)), shape=shape)
 
 
 @cache
@@ -441,57 +463,3 @@ def _reference_rule(family: type[Points], degree: int, count: int) -> tuple[np.n
     for array in arrays:
         array.flags.writeable = False
     return arrays
-
-
-def _stack(blocks: list[tuple[np.ndarray, int, int]], rows: int, cols: int) -> sparse.csr_matrix:
-    """A sparse matrix from dense blocks placed at (row, column) offsets (summed if they meet).
-
-    The blocks' zeros are dropped: CasADi takes a stored zero for a structural nonzero, and
-    with them each defect depended on every input of f at its node (the shuttle's Jacobian on
-    40 x Radau(3) had 12156 nonzeros instead of 6434, and IPOPT's factorisations were slower).
-
-    >>> import numpy as np
-    >>> from judo.interesso.transcription.grid import _stack
-    >>> _stack([(np.eye(2), 0, 0)], 2, 2).nnz
-    2
-    """
-    # The blocks of one shape at once (the shapes repeat: one per degree): one array
-    # operation per shape instead of a few per block.
-    groups: dict[tuple[int, ...], tuple[list[np.ndarray], list[int], list[int]]] = {}
-    for block, row, col in blocks:
-        group = groups.setdefault(block.shape, ([], [], []))
-        group[0].append(block)
-        group[1].append(row)
-        group[2].append(col)
-    values, row_index, col_index = [], [], []
-    for shape, (arrays, block_rows, block_cols) in groups.items():
-        indices = np.indices(shape)
-        values.append(np.asarray(arrays, dtype=float).ravel())
-        row_index.append((np.asarray(block_rows)[:, None] + indices[0].ravel()[None, :]).ravel())
-        col_index.append((np.asarray(block_cols)[:, None] + indices[1].ravel()[None, :]).ravel())
-    return _assemble(list(zip(values, row_index, col_index)), (rows, cols))
-
-
-def _assemble(parts: list[tuple[np.ndarray, ...]], shape: tuple[int, int]) -> sparse.csr_matrix:
-    """The CSR matrix of the entries ``values`` at ``(rows, cols)`` of each part (three arrays
-    of any one shape), duplicates summed and zeros dropped (see :func:`_stack`).
-
-    >>> import numpy as np
-    >>> from judo.interesso.transcription.grid import _assemble
-    >>> part = (np.array([2.0, 0.0, 1.0, 3.0]), np.array([1, 0, 0, 1]), np.array([0, 1, 2, 0]))
-    >>> matrix = _assemble([part], (2, 3))  # (1, 0) summed, the zero dropped
-    >>> matrix.toarray().tolist(), matrix.nnz
-    ([[0.0, 0.0, 1.0], [5.0, 0.0, 0.0]], 2)
-    """
-    data, row, col = (np.concatenate([part[k].ravel() for part in parts]) for k in range(3))
-    key = row.astype(np.int64) * shape[1] + col
-    if key.size > 1 and not np.all(key[1:] > key[:-1]):
-        matrix = sparse.csr_matrix((data, (row, col)), shape=shape)  # duplicates summed
-        matrix.eliminate_zeros()
-        return matrix
-    # Already in a CSR matrix's order, each entry once (the blocks of a mesh of one degree):
-    # the matrix from its rows' counts, at half the cost of SciPy's conversion of triplets.
-    kept = data != 0.0
-    pointers = np.zeros(shape[0] + 1, dtype=np.int32)
-    np.cumsum(np.bincount(row[kept], minlength=shape[0]), out=pointers[1:])
-    return sparse.csr_matrix((data[kept], col[kept].astype(np.int32), pointers), shape=shape)
