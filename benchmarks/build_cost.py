@@ -25,7 +25,7 @@ from typing import Any
 
 from judo import interesso
 from judo.interesso.solvers import ipopt, nlpsol
-from judo.interesso.solving import meshsolve
+from judo.interesso.solving import _readout, meshsolve
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
@@ -54,7 +54,7 @@ def split(name: str, repeats: int) -> dict[str, float]:
     patched = [
         (meshsolve, "transcribe", "transcribe"),
         (ipopt, "derivative_options", "derivatives"),
-        (meshsolve, "_read", "read and assess"),
+        (_readout, "_read", "read and assess"),
         (meshsolve, "solve_nlp", "solve_nlp"),
         (nlpsol.CasadiNlpsol, "create", "nlpsol create"),
     ]

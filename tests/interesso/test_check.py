@@ -314,3 +314,71 @@ def test_the_hamiltonians_slopes_are_made_only_where_a_time_is_free(free) -> Non
     solved.transcription.make_integral_slopes(lambda: made.append(1) or maker())
     found = deviations(dop._problem, solved)
     assert bool(found) is free and len(made) == int(free)
+
+
+def _spy_checks(monkeypatch) -> tuple[list, list]:
+    """Each check's decision, and each trajectory read back while a check runs."""
+    import judo.interesso.refinement.check as check
+    from judo.interesso.transcription.solution import PiecewisePolynomial
+
+    decisions, reads, inside = [], [], []
+    after, for_state = check.Check.after, PiecewisePolynomial.for_state
+
+    def spied_after(self, *arguments, **keywords):
+        inside.append(True)
+        try:
+            decisions.append(after(self, *arguments, **keywords))
+        finally:
+            inside.pop()
+        return decisions[-1]
+
+    def spied_for_state(*arguments, **keywords):
+        reads.append(bool(inside))
+        return for_state(*arguments, **keywords)
+
+    monkeypatch.setattr(check.Check, "after", spied_after)
+    monkeypatch.setattr(PiecewisePolynomial, "for_state", staticmethod(spied_for_state))
+    return decisions, reads
+
+
+def test_a_passing_check_reads_nothing_back_from_its_solve(monkeypatch) -> None:
+    # Where the objectives agree, the check's status and objective decide: its trajectories,
+    # costates and accuracy are not read (issue 28: the check's cost), and the solve stands.
+    decisions, reads = _spy_checks(monkeypatch)
+    dop = problem("brachistochrone").build(Optimizer())
+    dop.optimize()
+    checks = [decision for decision in decisions if decision is not None]
+    assert len(checks) == 1 and checks[0].solved.checked is not None  # the check's NLP kept
+    assert any(reads) is False and reads  # the solves' trajectories, not the check's
+    notes = dop.summary().notes
+    assert any("the solve stands (the check's own accuracy not assessed" in n for n in notes)
+    assert 0.0 <= dop.summary().accuracy.errors["check"] <= 1e-6
+
+
+def test_a_failing_check_goes_on_from_its_solve_read_back_with_the_change(monkeypatch) -> None:
+    # The brachistochrone's check made to fail (its change counted 1 larger): the refinement
+    # goes on from the check's solve, read back and assessed, the objective's change on the
+    # halved mesh in its accuracy exactly as the check measured it (here 3e-13: met, that
+    # solve is reported).
+    import judo.interesso.refinement.check as check
+
+    decisions, reads = _spy_checks(monkeypatch)
+    measured, changes = check._objective_change, []
+
+    def moved(again, objective):
+        changes.append(measured(again, objective))
+        return changes[-1] + (1.0 if len(changes) == 1 else 0.0)
+
+    monkeypatch.setattr(check, "_objective_change", moved)
+    dop = problem("brachistochrone").build(Optimizer())
+    dop.optimize()
+    failed = [decision for decision in decisions if decision is not None and decision.append]
+    assert len(failed) == 1 and any(reads) and len(changes) == 1
+    accuracy = failed[0].solved.solution.accuracy
+    assert accuracy.objective_change == accuracy.errors["objective"] == changes[0] < 1e-6
+    assert failed[0].solved.solution.trajectories and failed[0].solved.accuracy
+    assert failed[0].state.checks == (changes[0] + 1.0,)
+    summary = dop.summary()
+    assert any("not met, the refinement goes on" in note for note in summary.notes)
+    assert summary.refinement[-1].intervals == 40 and summary.accuracy.met  # the check's solve
+    assert math.isclose(dop.objective_value(), problem("brachistochrone").optimum, rel_tol=1e-6)

@@ -142,13 +142,13 @@ def test_warm_solves_start_from_carried_multipliers_and_reach_the_optimum() -> N
 
 def test_the_checks_first_solve_is_given_the_solves_multipliers(monkeypatch) -> None:
     calls = []
-    original = check.Loop.solve
+    original = check.Loop.pending  # the check's solves (read back only where it fails)
 
-    def solve(self, state, **kwargs):  # noqa: ANN001, ANN003, ANN202
+    def pending(self, state, **kwargs):  # noqa: ANN001, ANN003, ANN202
         calls.append(kwargs)
         return original(self, state, **kwargs)
 
-    monkeypatch.setattr(check.Loop, "solve", solve)
+    monkeypatch.setattr(check.Loop, "pending", pending)
     dop = bryson_denham(Optimizer())
     dop.optimize()
     checks = [call for call in calls if "max_wall_time" in (call.get("options") or {})]

@@ -13,7 +13,10 @@ it (but those at a kink's crossing, see :func:`halved`). The solve is met where 
 objectives agree within the tolerance (relative to ``max(1, |J|)``, as the objective's
 change between meshes) and its own accuracy meets it, the change counted in its accuracy
 (``check``); the solve stays the one reported, with its mesh, its free boundaries and pins.
-Where they disagree, the solve is not met and refinement goes on from the check's solve.
+Where they disagree, the solve is not met and refinement goes on from the check's solve. Only
+then is the check's solve read back and assessed (its trajectories, costates and accuracy:
+:class:`~judo.interesso.solving.meshsolve.Pending`); where they agree, its status and
+objective decide alone.
 
 >>> from judo.interesso.mesh import Mesh
 >>> from judo.interesso.refinement.check import halved
@@ -39,7 +42,7 @@ from judo.interesso.refinement.context import Loop
 from judo.interesso.refinement.state import Decision, Entry, LoopState
 from judo.interesso.solvers.ipopt import Ipopt
 from judo.interesso.solving import progress
-from judo.interesso.solving.meshsolve import Cost, MeshSolve
+from judo.interesso.solving.meshsolve import Cost, MeshSolve, Pending
 from judo.interesso.transcription.starts import warm_started
 from judo.interface.status import TerminationStatus
 
@@ -132,16 +135,18 @@ class Check:
         change = _objective_change(again, objective)
         note += f", the objective moved by {change:.1e}"
         if again.usable:
-            checked = checked.replace(last_objective=again.solution.objective_value)
+            checked = checked.replace(last_objective=again.objective)
         # The change counts in the solve's accuracy.
         solved.solution.accuracy = with_error(
             accuracy, "check", change, "the objective's change on the check's halved mesh"
         )
         if accuracy.tolerance is not None and change <= accuracy.tolerance:
             # The solve stands, confirmed; a re-solve with new parameter values checks on the
-            # check's NLP, built once.
-            own = "met" if again.solution.accuracy.met else "not met"  # type: ignore[union-attr]
-            note += f": the solve stands (the check's own accuracy {own})"
+            # check's NLP, built once. The objectives decided: the check's solve is not read
+            # back nor assessed (its trajectories, costates, accuracy), as it is where it fails.
+            note += (
+                ": the solve stands (the check's own accuracy not assessed: the objectives decide)"
+            )
             confirmed = dataclasses.replace(solved, checked=again.built)
             return Decision(state, confirmed, cost, (note,), proceed=True)
         # Past it, the solve is not met, and refinement goes on from the check's solve (its
@@ -160,8 +165,9 @@ class Check:
         checks = (*state.checks, change)
         if not again.usable or other is not None:  # (not from another family's solve)
             return Decision(state.replace(checks=checks), cost=cost, notes=(note,), proceed=True)
+        read = _read(again, objective)
         return Decision(
-            checked.replace(checks=checks), again, cost, (note,), append=True, proceed=True
+            checked.replace(checks=checks), read, cost, (note,), append=True, proceed=True
         )
 
 
@@ -171,13 +177,13 @@ def _check_solve(
     budget: dict[str, float],
     near: dict[str, Any],
     duals: MeshSolve | None = None,
-) -> tuple[MeshSolve, Cost]:
+) -> tuple[Pending, Cost]:
     """The check's solve on the halved meshes, from the solution and the multipliers of the
     solve ``duals``, carried (with the NLP solver's ``near_options`` and ``dual_options``, and
     the options ``near``: the ``budget`` and ``Loop.near_options``); again from other starts,
     with the solver's own options and the ``budget``, if that one fails within it; and what
-    they cost."""
-    again, cost = loop.solve(checked, reuse=loop.check_reuse, options=near, duals=duals)
+    they cost. Each is :class:`~judo.interesso.solving.meshsolve.Pending`: not read back."""
+    again, cost = loop.pending(checked, reuse=loop.check_reuse, options=near, duals=duals)
     # A warm start at a point that is already optimal can stall IPOPT (SLOW_PROGRESS on a
     # Zermelo problem in a time unit of 4e-3, from the solution's guesses with a small
     # barrier or its own): then from the user's guesses, as the first solve was. Not
@@ -185,24 +191,34 @@ def _check_solve(
     for start, warm in ((None, False), (loop.problem, False)):
         if again.status.is_success or again.status in OUT_OF_BUDGET:
             break
-        again, spent = loop.solve(checked, start=start, warm=warm, options=budget)
+        again, spent = loop.pending(checked, start=start, warm=warm, options=budget)
         cost += spent
     return again, cost
 
 
-def _objective_change(again: MeshSolve, objective: float | None) -> float:
-    """The check's relative change of the objective (written into its accuracy), or inf if
-    it has no usable solution or the change is unknown."""
-    if not again.usable:
+def _objective_change(again: Pending, objective: float | None) -> float:
+    """The check's relative change of the objective, as ``with_objective_change`` measures it
+    (relative to ``max(1, |J|)`` of the check's ``J``), or inf if it has no usable solution or
+    the change is unknown (an objective not finite)."""
+    if not again.usable or objective is None:
         return math.inf
-    again.solution.accuracy = with_objective_change(again.solution, objective)
-    moved = again.solution.accuracy.objective_change
-    return math.inf if moved is None else moved
+    moved = again.objective
+    if not (math.isfinite(objective) and math.isfinite(moved)):
+        return math.inf
+    return abs(moved - objective) / max(1.0, abs(moved))
+
+
+def _read(again: Pending, objective: float | None) -> MeshSolve:
+    """The check's solve read back, to go on from, the objective's change since the solve it
+    checked (``objective``) in its accuracy."""
+    read = again.read()
+    read.solution.accuracy = with_objective_change(read.solution, objective)
+    return read
 
 
 def _on_other_family(
     solved: MeshSolve, state: LoopState, loop: Loop, near: dict[str, Any]
-) -> tuple[type[Points], MeshSolve, Cost]:
+) -> tuple[type[Points], Pending, Cost]:
     """The check made on the other point family, on the solve's own meshes without their
     pins: the family, its solve and what it cost."""
     # The halved mesh's NLP can be one the linear solver cannot factor in time (on
@@ -215,7 +231,7 @@ def _on_other_family(
         start=warm_started(loop.problem, solved.solution),
         warm=True,
     )
-    again, spent = loop.solve(alternative, family=other, options=near)
+    again, spent = loop.pending(alternative, family=other, options=near)
     return other, again, spent
 
 

@@ -19,7 +19,7 @@ from judo.interesso.points import Points
 from judo.interesso.refinement.ph import MANY_STATES, Refinement
 from judo.interesso.refinement.state import LoopState
 from judo.interesso.solving import progress
-from judo.interesso.solving.meshsolve import Built, Cost, MeshSolve, MeshSolver
+from judo.interesso.solving.meshsolve import Built, Cost, MeshSolve, MeshSolver, Pending
 from judo.interface.problem import Problem
 
 __all__ = ["Loop", "guarded_intervals"]
@@ -70,6 +70,40 @@ class Loop:
     ) -> tuple[MeshSolve, Cost]:
         """The method's solve(s) on the state's meshes (or those given), with what they cost;
         ``duals``: a solve whose multipliers start the first, if warm (the check's)."""
+        arguments = (meshes, family, start, warm, options, reuse, duals)
+        return self._solve(state, False, *arguments)
+
+    def pending(
+        self,
+        state: LoopState,
+        *,
+        family: type[Points] | None = None,
+        start: Problem | None = None,
+        warm: bool | None = None,
+        options: Mapping[str, Any] | None = None,
+        reuse: Built | None = None,
+        duals: MeshSolve | None = None,
+    ) -> tuple[Pending, Cost]:
+        """As :meth:`solve`, the solve's read-back and assessment left until asked
+        (:class:`~judo.interesso.solving.meshsolve.Pending`) where the method makes one plain
+        solve a mesh (``OneSolve``); another scheme's solves are read, as it reads them."""
+        one = type(state.method.scheme) is OneSolve
+        solved, cost = self._solve(state, one, None, family, start, warm, options, reuse, duals)
+        return (solved if one else Pending.of(solved)), cost
+
+    def _solve(
+        self,
+        state: LoopState,
+        pending: bool,
+        meshes: list[Mesh] | tuple[Mesh, ...] | None,
+        family: type[Points] | None,
+        start: Problem | None,
+        warm: bool | None,
+        options: Mapping[str, Any] | None,
+        reuse: Built | None,
+        duals: MeshSolve | None,
+    ) -> tuple[Any, Cost]:
+        """The solve(s) of :meth:`solve`, each a Pending one if ``pending``."""
         on = self.solver.on(
             list(state.meshes if meshes is None else meshes),
             state.tolerance,
@@ -77,6 +111,7 @@ class Loop:
             reuse,
             options,
             duals,
+            pending=pending,
         )
         solved = state.method.solve_on_mesh(
             state.start if start is None else start, on, state.warm if warm is None else warm

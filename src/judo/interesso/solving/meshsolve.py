@@ -22,6 +22,13 @@ returning a :class:`MeshSolve` with its own :class:`Cost`.
 >>> solved = solver.on([Mesh.uniform(2, 2)], Tolerance(1e-6), Radau)(problem, Collocation())
 >>> solved.status.name, solved.size, round(solved.max_error, 12)
 ('LOCALLY_SOLVED', (5, 4), 0.0)
+
+A :class:`Pending` solve is read back when asked, once:
+
+>>> on = solver.on([Mesh.uniform(2, 2)], Tolerance(1e-6), Radau, pending=True)
+>>> pending = on(problem, Collocation())
+>>> pending.objective == pending.read().solution.objective_value, pending.read() is pending.read()
+(True, True)
 """
 
 from __future__ import annotations
@@ -34,34 +41,26 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from judo.interesso import solvers
-from judo.interesso.assessment.accuracy import PhaseAccuracy, assess_phase, summarise
-from judo.interesso.assessment.diagnose import non_finite, worst_violations
+from judo.interesso.assessment.accuracy import PhaseAccuracy
 from judo.interesso.assessment.tolerance import Tolerance
 from judo.interesso.mesh import Mesh
 from judo.interesso.points import Points
-from judo.interesso.sensitivity import trajectories as sensitivity
 from judo.interesso.solvers import NLPSolver
 from judo.interesso.solvers.nlp import NLPResult, solve_nlp
+from judo.interesso.solving._readout import read_out, usable
 from judo.interesso.solving.built import Built
 from judo.interesso.transcription.duals import start_duals
 from judo.interesso.transcription.grid import Grid
 from judo.interesso.transcription.periodic import unwrap_angles
-from judo.interesso.transcription.readback import (
-    read_costates,
-    read_duals,
-    read_parameter_duals,
-    read_solution,
-)
 from judo.interesso.transcription.transcribe import NLP, Transcription, transcribe
 from judo.interface.problem import Problem
-from judo.interface.records import IntervalErrors
 from judo.interface.solution import Solution
-from judo.interface.status import TerminationStatus
+from judo.interface.status import ResultStatus, TerminationStatus
 
 if TYPE_CHECKING:
     from judo.interesso.methods.discretisation import Discretisation
 
-__all__ = ["Cost", "MeshSolve", "MeshSolver", "OnMesh", "SolverSettings", "usable"]
+__all__ = ["Cost", "MeshSolve", "MeshSolver", "OnMesh", "Pending", "SolverSettings", "usable"]
 
 
 @dataclass(frozen=True)
@@ -141,16 +140,81 @@ class MeshSolve:
         return max((phase.max_error for phase in self.accuracy), default=0.0)
 
 
-def usable(status: TerminationStatus) -> bool:
-    """Whether a solve's point can be assessed and refined from: a local optimum, or one to
-    IPOPT's relaxed ('acceptable') tolerances.
+@dataclass
+class Pending:
+    """A solve on a mesh with its NLP solved and its point not yet read back: the status, the
+    objective, the NLP (``built``) and the cost at once; the solution, its assessed accuracy
+    and multipliers (the :class:`MeshSolve`) when first :meth:`read`. The certificate's check
+    decides on the objective and reads its solve only where refinement goes on from it
+    (:mod:`judo.interesso.refinement.check`).
 
-    >>> from judo import TerminationStatus
-    >>> from judo.interesso.solving.meshsolve import usable
-    >>> usable(TerminationStatus.ALMOST_LOCALLY_SOLVED), usable(TerminationStatus.INFEASIBLE)
-    (True, False)
+    See the module's example; what a pending solve holds:
+
+    >>> import dataclasses
+    >>> from judo.interesso.solving.meshsolve import Pending
+    >>> [field.name for field in dataclasses.fields(Pending)]
+    ['status', 'objective', 'built', 'cost', 'reading']
     """
-    return status.is_success or status is TerminationStatus.ALMOST_LOCALLY_SOLVED
+
+    status: TerminationStatus
+    objective: float  # the user's objective at the point (nan where the NLP gave none)
+    built: Built | None
+    cost: Cost
+    reading: _Reading | MeshSolve  # the MeshSolve once read
+
+    @classmethod
+    def of(cls, solved: MeshSolve) -> Pending:
+        """A solve already read, as a Pending."""
+        objective = solved.solution.objective_value
+        return cls(solved.status, objective, solved.built, solved.cost, solved)
+
+    @property
+    def usable(self) -> bool:
+        """Whether the point can be assessed and refined from (see :func:`usable`)."""
+        return usable(self.status)
+
+    def read(self) -> MeshSolve:
+        """The solve read back and assessed (the first call reads it)."""
+        if isinstance(self.reading, _Reading):
+            self.reading = self.reading.read(self.built, self.cost)
+        return self.reading
+
+
+@dataclass(frozen=True)
+class _Reading:
+    """What a :class:`Pending` solve is read back from."""
+
+    problem: Problem
+    method: Discretisation
+    tolerance: Tolerance
+    family: type[Points]
+    nlp: NLP
+    transcription: Transcription
+    result: NLPResult
+    meshes: list[Mesh]  # as solved
+
+    @property
+    def objective(self) -> float:
+        """The user's objective at the point, as ``read_solution`` reads it."""
+        if self.result.primal_status is ResultStatus.NO_SOLUTION:
+            return float("nan")
+        return float(self.transcription.objective(self.result.f))
+
+    def read(self, built: Built | None, cost: Cost) -> MeshSolve:
+        """The :class:`MeshSolve`, with ``built`` and ``cost``."""
+        nlp, transcription, result = self.nlp, self.transcription, self.result
+        solution, accuracy = read_out(
+            self.problem, nlp, transcription, result, self.method, self.tolerance, self.meshes
+        )
+        size = (nlp.z.numel(), nlp.g.numel())
+        lam_z, lam_g = (
+            None if m is None else np.asarray(m, float) for m in (result.lam_z, result.lam_g)
+        )
+        meshes, family = self.meshes, self.family
+        return MeshSolve(
+            solution, accuracy, transcription, result.z, size, meshes, lam_z, built, cost, family,
+            lam_g=lam_g,
+        )  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -197,13 +261,16 @@ class MeshSolver:
         reuse: Built | None = None,
         options: Mapping[str, Any] | None = None,
         duals: MeshSolve | None = None,
+        *,
+        pending: bool = False,
     ) -> OnMesh:
         """The solves on ``meshes``, as a method's scheme calls them; ``reuse``: an NLP built
         before, for the first of them if it is the same; ``options``: solver options for
         these solves beyond the optimizer's; ``duals``: a solve whose multipliers start the
-        first of them, if warm."""
+        first of them, if warm; ``pending``: each returned as :class:`Pending`, not read."""
         firsts = ([reuse] if reuse else [], [duals] if duals else [])
-        return OnMesh(self, list(meshes), tolerance, family, dict(options or {}), [], *firsts)
+        options = dict(options or {})
+        return OnMesh(self, list(meshes), tolerance, family, options, [], *firsts, pending)
 
     def nlp_options(self, tolerance: Tolerance) -> dict[str, Any]:
         """The solver options: the user's, over what the NLP solver takes from the tolerance,
@@ -245,7 +312,7 @@ class MeshSolver:
             options = {**nlp_solver.options({}, warm=True), **options}
         return options
 
-    def solve(
+    def pending(
         self,
         problem: Problem,
         meshes: list[Mesh],
@@ -258,8 +325,9 @@ class MeshSolver:
         extra_options: Mapping[str, Any] | None = None,
         reuse: Built | None = None,
         duals: MeshSolve | None = None,
-    ) -> MeshSolve:
-        """Transcribe ``problem`` on ``meshes`` with ``method``, solve, read back and assess.
+    ) -> Pending:
+        """Transcribe ``problem`` on ``meshes`` with ``method`` and solve: the solve with its
+        read-back and assessment pending (:meth:`Pending.read`; :meth:`solve` reads at once).
 
         ``warm``: the guesses are a solution on an earlier mesh, and a solver with a
         ``warm_barrier`` starts with a small barrier (keeping it near that point instead of
@@ -289,27 +357,18 @@ class MeshSolver:
         cost = Cost(
             (transcribed - started) + result.build_time, result.solve_time, result.iterations
         )
-        solution, accuracy = _read(problem, transcription, result, method, tolerance)
-        _read_sensitivities(solution, problem, nlp, transcription, result, method)
-        _describe(solution, problem, nlp, transcription, result, solved_meshes)
-        size = (nlp.z.numel(), nlp.g.numel())
-        lam_z, lam_g = (
-            None if m is None else np.asarray(m, float) for m in (result.lam_z, result.lam_g)
-        )
         built = Built(method, family, list(meshes), nlp, transcription, result.function, result.z)
-        return MeshSolve(
-            solution,
-            accuracy,
-            transcription,
-            result.z,
-            size,
-            solved_meshes,
-            lam_z,
-            built if plain else None,
-            cost,
-            family,
-            lam_g=lam_g,
+        read = _Reading(
+            problem, method, tolerance, family, nlp, transcription, result, solved_meshes
         )
+        return Pending(result.status, read.objective, built if plain else None, cost, read)
+
+    def solve(
+        self, problem: Problem, meshes: list[Mesh], method: Discretisation, **arguments: Any
+    ) -> MeshSolve:
+        """Transcribe ``problem`` on ``meshes`` with ``method``, solve, read back and assess
+        (the keyword ``arguments`` are :meth:`pending`'s)."""
+        return self.pending(problem, meshes, method, **arguments).read()
 
 
 def _start_duals(
@@ -360,64 +419,6 @@ def _solved_meshes(transcription: Transcription, z: Any, family: type[Points]) -
     return solved_meshes
 
 
-def _describe(
-    solution: Solution,
-    problem: Problem,
-    nlp: NLP,
-    transcription: Transcription,
-    result: NLPResult,
-    solved_meshes: list[Mesh],
-) -> None:
-    """Write the mesh solved on and the NLP's size into the solution's summary, and, after a
-    failed or only almost successful solve, the diagnosis."""
-    summary = solution.summary
-    summary.mesh = {data.name: mesh.describe() for data, mesh in zip(problem.phases, solved_meshes)}
-    summary.variables, summary.constraints = nlp.z.numel(), nlp.g.numel()
-    if not result.status.is_success or result.status is TerminationStatus.ALMOST_LOCALLY_SOLVED:
-        _diagnose(solution, nlp, transcription, result)
-
-
-def _read(
-    problem: Problem,
-    transcription: Transcription,
-    result: NLPResult,
-    method: Discretisation,
-    tolerance: Tolerance,
-) -> tuple[Solution, list[PhaseAccuracy]]:
-    """The results read back from the NLP's point, with their costates, duals and assessed
-    accuracy, and each phase's assessed errors."""
-    solution = read_solution(problem, transcription, result)
-    solution.costates = read_costates(transcription, result, method)
-    solution.duals = read_duals(problem, transcription, result, method)
-    accuracy = _assess(problem, transcription, result.z, method)
-    solution.summary.interval_errors = {
-        phase.phase: IntervalErrors(phase.edges, phase.names, phase.table) for phase in accuracy
-    }
-    estimate = transcription.objective_with(
-        result.z, {key: value for phase in accuracy for key, value in phase.integrals.items()}
-    )
-    solution.accuracy = summarise(accuracy, tolerance.value, estimate)
-    return solution, accuracy
-
-
-def _read_sensitivities(
-    solution: Solution,
-    problem: Problem,
-    nlp: NLP,
-    transcription: Transcription,
-    result: NLPResult,
-    method: Discretisation,
-) -> None:
-    """The parameters' duals, and what computes the solution's sensitivities when asked
-    (:mod:`judo.interesso.sensitivity.trajectories`): at a local optimum of the user's objective
-    only."""
-    priced = method.prices_objective and sensitivity.objective_is_users(nlp)
-    if priced and usable(result.status):
-        solution.parameter_duals = read_parameter_duals(problem, transcription, result, True)
-        columns = transcription.parameter_columns(problem)
-        solution.sensitivities = sensitivity.attach(nlp, transcription, result, columns)
-
-
 @dataclass(frozen=True)
 class OnMesh:
     """The solves on one refinement iteration's meshes, family and tolerance: what a method's
@@ -442,6 +443,7 @@ class OnMesh:
     costs: list[Cost] = field(default_factory=list)
     reuse: list[Built] = field(default_factory=list)
     duals: list[MeshSolve] = field(default_factory=list)
+    pending: bool = False  # each solve returned as a Pending, not read back
 
     @property
     def cost(self) -> Cost:
@@ -455,11 +457,13 @@ class OnMesh:
         *,
         data: object = None,
         warm: bool = False,
-    ) -> MeshSolve:
-        """One solve of ``problem`` on these meshes (see :meth:`MeshSolver.solve`)."""
+    ) -> MeshSolve | Pending:
+        """One solve of ``problem`` on these meshes (see :meth:`MeshSolver.solve`), a
+        :class:`Pending` one if ``pending``."""
         reuse = self.reuse.pop() if self.reuse else None
         duals = self.duals.pop() if self.duals else None
-        solved = self.solver.solve(
+        solve = self.solver.pending if self.pending else self.solver.solve
+        solved = solve(
             problem,
             self.meshes,
             method,
@@ -473,28 +477,3 @@ class OnMesh:
         )
         self.costs.append(solved.cost)
         return solved
-
-
-def _assess(
-    problem: Problem, transcription: Transcription, z: np.ndarray, method: Discretisation
-) -> list[PhaseAccuracy]:
-    """Each phase's errors on the method's finer Gauss rule, against its own quadrature."""
-    statics = np.array(list(transcription.static_values(z).values()))
-    quadrature = method.quadrature_points if method.quadrature_points(3) is not None else None
-    return [
-        assess_phase(problem, phase, z, statics, method.assessment_points, quadrature)  # type: ignore[arg-type]
-        for phase in transcription.phases
-    ]
-
-
-def _diagnose(
-    solution: Solution, nlp: NLP, transcription: Transcription, result: NLPResult
-) -> None:
-    """Name, in the summary, the worst violated constraints and any function not finite."""
-    summary = solution.summary
-    if result.g is not None and result.status is not TerminationStatus.INTERRUPTED:
-        summary.violations = worst_violations(transcription, nlp, result.z, result.g)
-    if result.status is TerminationStatus.NUMERICAL_ERROR:
-        found = non_finite(nlp, transcription, nlp.z0, "at the start point")
-        found = found or non_finite(nlp, transcription, result.z, "at the last iterate")
-        summary.notes.extend(found)
