@@ -48,3 +48,20 @@ def test_infeasible_nlp_reports_an_infeasible_point() -> None:
     result = solve_nlp(_rosenbrock(20.0), "ipopt", {}, expand=False)
     assert result.status is TerminationStatus.LOCALLY_INFEASIBLE
     assert result.primal_status is ResultStatus.INFEASIBLE_POINT
+
+
+def test_ipopts_solver_builds_no_lagrangian_gradient_and_solves_as_with_it(monkeypatch) -> None:
+    # nlpsol's nlp_grad serves lam_p only (judo's NLPs have no parameters): IPOPT's solver
+    # goes without it, its iterates and multipliers the same to the bit.
+    from judo.interesso.solvers import nlpsol
+
+    nlp = _rosenbrock(1.5)
+    lean = solve_nlp(nlp, "ipopt", {}, expand=False)
+    assert "nlp_grad" not in lean.function.get_function()
+    monkeypatch.setattr(nlpsol.CasadiNlpsol, "oracle_options", {})
+    whole = solve_nlp(nlp, "ipopt", {}, expand=False)
+    assert "nlp_grad" in whole.function.get_function()
+    assert lean.status is whole.status is TerminationStatus.LOCALLY_SOLVED
+    assert lean.iterations == whole.iterations
+    for field in ("z", "lam_g", "lam_z"):
+        assert np.array_equal(getattr(lean, field), getattr(whole, field)), field

@@ -45,11 +45,13 @@ __all__ = ["KKTSensitivities", "attach", "objective_is_users", "solution_derivat
 def lagrangian_derivatives(nlp: NLP, function: Any) -> Derivatives:
     """The Hessian of the Lagrangian (whole), the constraints' Jacobian and the Lagrangian's
     gradient with the constraints' values, from the solver ``function`` when it is CasADi's
-    ``nlpsol`` (which has them built), else made from the NLP."""
+    ``nlpsol`` (which has them built: IPOPT's solver has the objective's gradient and no
+    Lagrangian's, ``CasadiNlpsol.oracle_options``), else made from the NLP."""
     try:
         hess = function.get_function("nlp_hess_l")
         jac = function.get_function("nlp_jac_g")
-        grad = function.get_function("nlp_grad")
+        names = function.get_function()
+        grad = function.get_function("nlp_grad" if "nlp_grad" in names else "nlp_grad_f")
     except (AttributeError, RuntimeError):
         functions = nlp_functions(nlp)
 
@@ -71,7 +73,12 @@ def lagrangian_derivatives(nlp: NLP, function: Any) -> Derivatives:
         return scipy.sparse.csc_matrix(jac(z, empty)[1].sparse())
 
     def gradient(z: np.ndarray, lam_g: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        _, g, lagrangian, _ = grad(z, empty, 1.0, lam_g)
+        if grad.name() == "nlp_grad_f":  # grad f + jac_g^T lam_g
+            g, jac_g = jac(z, empty)
+            lagrangian = np.asarray(grad(z, empty)[1], dtype=float).ravel()
+            lagrangian = lagrangian + jac_g.sparse().T @ np.asarray(lam_g, dtype=float).ravel()
+        else:
+            _, g, lagrangian, _ = grad(z, empty, 1.0, lam_g)
         return np.asarray(lagrangian, dtype=float).ravel(), np.asarray(g, dtype=float).ravel()
 
     return Derivatives(hessian, jacobian, gradient)

@@ -114,6 +114,10 @@ class CasadiPlugin(CasadiNlpsol):
     ('sqpmethod', False, {'error_on_fail': False})
     """
 
+    # nlpsol's own functions, all of them: fatrop evaluates the Lagrangian's gradient
+    # ``nlp_grad`` that IPOPT does without ("No function nlp_grad" and an abort without it).
+    oracle_options: Mapping[str, Any] = {}
+
     def __init__(self, name: str) -> None:
         self.name = name
 

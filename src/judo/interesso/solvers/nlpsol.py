@@ -86,6 +86,15 @@ class CasadiNlpsol(NLPSolver):
 
     captures_output: bool = True
 
+    # What ``nlpsol`` would build and evaluate besides the NLP's derivatives: the Lagrangian's
+    # gradient ``nlp_grad`` (a reverse sweep through the whole graph) serves ``lam_p``, and
+    # judo's NLPs have no parameters. Without it the brachistochrone's first solver is built
+    # in 1.7 ms instead of 2.1 (its second in 1.2 instead of 2.5), the iterates the same to
+    # the bit; the sensitivities take grad f + jac_g^T lam_g instead
+    # (``sensitivity.trajectories.lagrangian_derivatives``). Under the backend's and the
+    # user's options.
+    oracle_options: Mapping[str, Any] = {"no_nlp_grad": True, "calc_lam_p": False}
+
     def casadi_options(self, user: Mapping[str, Any], expand: bool) -> dict[str, Any]:
         """The options of ``casadi.nlpsol``, the ``user``'s among them."""
         return {"expand": expand, "error_on_fail": False, **user}
@@ -151,7 +160,7 @@ class CasadiNlpsol(NLPSolver):
             # A constant objective (a feasibility problem) is a structural zero, which CasADi's
             # plugins refuse ("Expected a dense 'f'"): make it dense.
             problem = {"x": nlp.z, "f": casadi.densify(nlp.f), "g": nlp.g}
-            made = {**self.casadi_options(options, expand), **reporting}
+            made = {**self.oracle_options, **self.casadi_options(options, expand), **reporting}
             function = self.create(problem, {**made, **self.derivatives(nlp, expand)}, options)
         built = time.perf_counter()
         arguments = {"x0": start, "lbx": nlp.lbz, "ubx": nlp.ubz, "lbg": nlp.lbg, "ubg": nlp.ubg}
