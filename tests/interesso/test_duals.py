@@ -17,7 +17,7 @@ from judo.interesso.refinement import check
 from judo.interesso.refinement.check import halved
 from judo.interesso.solving import meshsolve
 from judo.interesso.solving.meshsolve import MeshSolver, SolverSettings
-from judo.interesso.transcription.duals import carried_duals, density_weights
+from judo.interesso.transcription.duals import carried_duals, density_weights, start_duals
 from judo.interesso.transcription.transcribe import transcribe
 from judo.problems import problem as library_problem
 
@@ -239,3 +239,27 @@ def test_add_at_sums_repeated_indices_as_numpy_does() -> None:
         np.add.at(expected, index, values)
         duals._add_at(found, index, values)
         assert found.tobytes() == expected.tobytes()
+
+
+def test_the_guards_multipliers_are_carried_onto_the_nodes_of_a_mesh_without_guards() -> None:
+    # Bryson-Denham's x <= 1/9 guarded between the nodes on the arc's intervals; the check's
+    # meshes (halved) have no guards. The reference is the halved mesh's own solve: the x
+    # bound's multipliers at its interior nodes sum to 36.006 (scaled); carried as densities
+    # the nodes' alone came to 10.99, without the guards' share.
+    problem = bryson_denham(Optimizer()).problem
+    edges = (0.0, 0.2, 0.4, 0.6, 0.8, 1.0)
+    coarse = solve_on(problem, Mesh(edges, (4,) * 5, guards=(1, 2, 3)))
+    fine = solve_on(problem, Mesh(tuple(np.linspace(0.0, 1.0, 11)), (4,) * 10))
+    assert coarse.status.is_success and fine.status.is_success
+    nlp = fine.built.nlp
+    assert start_duals(
+        nlp, fine.transcription, coarse.transcription, coarse.lam_g, coarse.lam_z, True
+    )
+    states = fine.transcription.phases[0].x_slice
+    x_nodes = np.arange(states.start, states.stop).reshape((2, -1), order="F")[0, 1:-1]
+    carried, reference = nlp.lam_z0[x_nodes].sum(), fine.lam_z[x_nodes].sum()
+    assert carried == pytest.approx(reference, rel=0.01), (carried, reference)
+    # node by node (an atom split between the two nodes around it): observed 6.5 off at most,
+    # of the largest 15.0; as densities 15.0
+    error = np.max(np.abs(nlp.lam_z0[x_nodes] - fine.lam_z[x_nodes]))
+    assert error < 0.5 * np.max(np.abs(fine.lam_z[x_nodes])), error

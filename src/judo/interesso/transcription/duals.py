@@ -28,6 +28,7 @@ from collections.abc import Sequence
 import numpy as np
 import scipy.sparse as sparse
 
+from judo.interesso.transcription.guard_duals import folded_guards
 from judo.interesso.transcription.mapping import NLP, PhaseMap, Transcription
 from judo.interesso.transcription.rows import RowBlock
 
@@ -289,11 +290,12 @@ def start_duals(
 ) -> bool:
     """Set ``nlp``'s starting multipliers (``NLP.lam_z0``, ``lam_g0``; ``new`` its
     transcription) to those of ``old``'s solve (``lam_g``, ``lam_z``: zeros if None), carried
-    by :func:`carried_duals`, where every defect row of both is a collocation row; whether it
-    did. A Gauss grid's continuity rows carry the costates' jumps between intervals, which
-    are not carried: started without them, IPOPT's iterations on the shuttle at 1e-8 cost
-    three times as much and its check on 11163 variables did not end in 300 s (18
-    iterations, 12 s, from the solution alone).
+    by :func:`carried_duals` (and a state's bounds' at its guard points onto nodes without
+    guards: :func:`~judo.interesso.transcription.guard_duals.folded_guards`), where every
+    defect row of both is a collocation row; whether it did. A Gauss grid's continuity rows
+    carry the costates' jumps between intervals, which are not carried: started without them,
+    IPOPT's iterations on the shuttle at 1e-8 cost three times as much and its check on 11163
+    variables did not end in 300 s (18 iterations, 12 s, from the solution alone).
 
     >>> import numpy as np
     >>> from judo.interesso.mesh import Mesh
@@ -313,9 +315,10 @@ def start_duals(
         return False
     zeros = np.zeros(sum(block.stop - block.start for block in old.columns))
     sizes = (nlp.z.numel(), nlp.g.numel())
-    nlp.lam_z0, nlp.lam_g0 = carried_duals(
-        old, lam_g, zeros if lam_z is None else lam_z, new, sizes, costates
-    )
+    lam_z = zeros if lam_z is None else lam_z
+    nlp.lam_z0, nlp.lam_g0 = carried_duals(old, lam_g, lam_z, new, sizes, costates)
+    # A state's bound multipliers at its guard points, where the new mesh has none.
+    folded_guards(old, lam_g, lam_z, new, nlp.lam_z0)
     return True
 
 
