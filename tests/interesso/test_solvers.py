@@ -91,7 +91,7 @@ def test_options_put_judos_settings_under_the_users() -> None:
     ipopt = Ipopt()
     assert ipopt.options({}) == {}
     assert ipopt.options({}, adaptive=True) == {"mu_strategy": "adaptive"}
-    assert ipopt.options({}, warm=True) == {"mu_init": 1e-9, "bound_push": 1e-6, "bound_frac": 1e-6}
+    assert ipopt.options({}, warm=True) == {"mu_init": 1e-6}
     # at a nearby mesh's solution, MUMPS without its matching; the user's own choice wins
     assert ipopt.near_linear_options({}) == {"mumps_permuting_scaling": 0}
     assert ipopt.near_linear_options({"linear_solver": "ma27"}) == {}

@@ -5,10 +5,6 @@ import math
 import numpy as np
 import pytest
 
-from judo.interesso.mesh import Mesh
-from judo.interesso.points import Lobatto, Radau, RadauIIA
-from judo.interesso.transcription.grid import Grid
-from judo.interesso.transcription.solution import PiecewisePolynomial
 from judo.interesso.transcription.starts import (
     evaluate_guess,
     node_guess,
@@ -112,26 +108,3 @@ def test_final_time_guess_before_initial_time_is_an_invalid_model() -> None:
 )
 def test_scales_come_from_bounds_or_guesses(data: VariableData, expected: float) -> None:
     assert variable_scale(data, TIMES, (0.0, 2.0)) == expected
-
-
-@pytest.mark.parametrize("family", [RadauIIA, Radau, Lobatto])
-def test_a_warm_start_keeps_the_old_nodes_values_at_the_mesh_edges(family) -> None:
-    # A bang-bang control that switches at the middle edge, solved on two intervals: on the
-    # halved mesh each node that the old mesh had starts at its old value. RadauIIA's node
-    # at the edge is the first interval's; the second interval's polynomial, extrapolated
-    # there, gave its other side of the switch.
-    grid = Grid(Mesh.uniform(2, 3), family)
-    values = np.where(grid.collocation_tau <= 0.5, 1.0, 0.0)
-    if family is Lobatto:  # the shared edge node is one value of both intervals
-        values = np.where(grid.collocation_tau < 0.5, 1.0, 0.0)
-    control = PiecewisePolynomial.for_control(grid, values, 0.0, 2.0)
-    halved = Grid(Mesh.uniform(4, 3), family)
-    times = 2.0 * halved.collocation_tau
-    started = evaluate_guess(variable(control), times)
-    old = 2.0 * grid.collocation_tau
-    shared = np.isclose(times[:, None], old[None, :], rtol=0, atol=1e-12)
-    at, of = np.nonzero(shared)
-    assert at.size >= 2
-    assert np.array_equal(started[at], values[of])
-    elsewhere = ~shared.any(axis=1)
-    assert np.allclose(started[elsewhere], control(times[elsewhere]))

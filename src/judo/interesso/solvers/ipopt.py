@@ -1,19 +1,17 @@
 """IPOPT through CasADi: the default backend, its options and its table of statuses.
 
 IPOPT takes judo's NLP tolerance as its ``tol``, starts a warm solve with a small barrier
-(``mu_init``) and the start pushed little into its bounds, near a solution on another mesh
-without MUMPS' matching (:data:`MUMPS_WARM_PERMUTING_SCALING`), has an adaptive barrier
-update (``mu_strategy``) for the rescue, and stops an iterate 1e10 times its scale as
-diverging when the variables are scaled (``diverging_iterates_tol``), and orders MUMPS'
-pivots by QAMD (``mumps_pivot_order`` 6, :data:`MUMPS_QAMD`), made for a matrix with a few
-dense rows such as a free time's. It is given the Jacobian and Hessian split into the NLP's
-linear part and the rest (:func:`~judo.interesso.solvers.functions.derivative_options`).
+(``mu_init``), near a solution on another mesh without MUMPS' matching
+(:data:`MUMPS_WARM_PERMUTING_SCALING`), has an adaptive barrier update (``mu_strategy``) for
+the rescue, and stops an iterate 1e10 times its scale as diverging when the variables are
+scaled (``diverging_iterates_tol``), and orders MUMPS' pivots by QAMD (``mumps_pivot_order``
+6, :data:`MUMPS_QAMD`), made for a matrix with a few dense rows such as a free time's. It is
+given the Jacobian and Hessian split into the NLP's linear part and the rest
+(:func:`~judo.interesso.solvers.functions.derivative_options`).
 
 >>> from judo.interesso.solvers.ipopt import Ipopt
 >>> Ipopt().options({"max_iter": 50}, 1e-8, warm=True, scaled=True)
-... # doctest: +NORMALIZE_WHITESPACE
-{'mu_init': 1e-09, 'bound_push': 1e-06, 'bound_frac': 1e-06, 'tol': 1e-08,
- 'diverging_iterates_tol': 10000000000.0, 'max_iter': 50}
+{'mu_init': 1e-06, 'tol': 1e-08, 'diverging_iterates_tol': 10000000000.0, 'max_iter': 50}
 """
 
 from __future__ import annotations
@@ -69,19 +67,8 @@ IPOPT_STATUS: dict[str, TerminationStatus] = {
 }
 
 # The small initial barrier of a warm start: measured, the shuttle's second solve fell from 21
-# to 10 iterations, the cart-pole's from 13 to 4 (1e-6, before the refinements' solves carried
-# multipliers). What is left of the warm solves without multipliers (the chattering remedy's
-# penalised solves on the next meshes, the policies' re-solves of another problem) starts at
-# 1e-9, as the near solves do (NEAR_OPTIONS), with the start pushed into the bounds by 1e-6
-# instead of IPOPT's 1e-2 (WARM_BOUND_PUSH): their starts sit on the controls' bounds of a
-# bang-bang or singular arc. Measured (python benchmarks/warm_solves.py --fast, those solves'
-# IPOPT iterations) with the starts at the old nodes' own values (transcription/starts.py,
-# at_nodes): 261 in 32 solves to 133 in 25 (singular_arc 77 to 23, catalyst_mixing 53 to 47,
-# steep_ramp 60 to 49, schwartz_two_phase 44 to 26); mu_init 1e-9 alone 162, pushes 1e-4,
-# 1e-5, 1e-8 with it 146, 134, 163 (with mu_init 1e-8: 172, 163, 163; 1e-7: 191); before
-# at_nodes the same options gave 245 to 213 only (a start on the wrong side of a switch).
-WARM_MU_INIT = 1e-9
-WARM_BOUND_PUSH = 1e-6
+# to 10 iterations, the cart-pole's from 13 to 4.
+WARM_MU_INIT = 1e-6
 # A start that is a solution on a nearby mesh, with its multipliers carried
 # (transcription/duals.py: the refinement's warm solves of the user's own problem, and the
 # certificate's check): a barrier below the NLP's tolerance, the point kept on its active
@@ -236,8 +223,7 @@ class Ipopt(CasadiNlpsol):
         scaled: bool = False,
         verbose: bool = False,
     ) -> dict[str, Any]:
-        """IPOPT's options: ``print_level`` 5 if verbose, ``mu_init`` 1e-9 and ``bound_push``,
-        ``bound_frac`` 1e-6 if warm (:data:`WARM_MU_INIT`, :data:`WARM_BOUND_PUSH`),
+        """IPOPT's options: ``print_level`` 5 if verbose, ``mu_init`` 1e-6 if warm,
         ``mu_strategy`` adaptive if asked, ``tol`` from the tolerance and, scaled,
         ``diverging_iterates_tol`` 1e10, each unless the user gives it (see the module's
         example)."""
@@ -246,7 +232,6 @@ class Ipopt(CasadiNlpsol):
             options.update(print_level=5, sb="no")
         if warm:
             options["mu_init"] = WARM_MU_INIT
-            options["bound_push"] = options["bound_frac"] = WARM_BOUND_PUSH
         if adaptive:
             options["mu_strategy"] = "adaptive"
         if tolerance is not None:

@@ -20,9 +20,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from judo.interesso.transcription.solution import PiecewisePolynomial
-from judo.interface import guesses
-from judo.interface.guesses import phase_time_guess
+from judo.interface.guesses import evaluate_guess, phase_time_guess
 from judo.interface.problem import Problem, VariableData
 from judo.interface.solution import Solution
 
@@ -38,74 +36,6 @@ __all__ = [
     "variable_scale",
     "warm_started",
 ]
-
-
-def evaluate_guess(variable: VariableData, times: np.ndarray) -> np.ndarray | None:
-    """The starting values of ``variable`` at ``times``: its guess evaluated there
-    (:func:`judo.interface.guesses.evaluate_guess`), where the guess is a solution's
-    trajectory (a warm start, :func:`warm_started`) its own node values at the times of its
-    nodes (:func:`at_nodes`).
-
-    >>> import numpy as np
-    >>> from judo.interesso.transcription.solution import PiecewisePolynomial
-    >>> from judo.interesso.transcription.starts import evaluate_guess
-    >>> from judo.interface import VariableData
-    >>> u = PiecewisePolynomial([0.0, 1.0, 2.0], [np.array([0.5, 1.0]), np.array([1.5, 2.0])],
-    ...                         [np.array([1.0, 1.0]), np.array([0.0, 0.0])])
-    >>> evaluate_guess(VariableData(0, "u", phase=0, start=u), np.array([1.0, 1.25, 2.0]))
-    array([1., 0., 0.])
-    """
-    values = guesses.evaluate_guess(variable, times)
-    if isinstance(variable.start, PiecewisePolynomial) and values is not None:
-        _at_own_nodes(variable.start, np.asarray(times, dtype=float), values)
-    return values
-
-
-#: Times within this fraction of a trajectory's span of one of its nodes are at that node
-#: (the new mesh's nodes are computed from its normalised times and the phase's span, so
-#: that a node the old mesh had comes back within rounding of it).
-NODE_MATCH = 1e-11
-
-
-def at_nodes(trajectory: PiecewisePolynomial, times: np.ndarray) -> np.ndarray:
-    """``trajectory`` at ``times``, but the value of its own node at a time within rounding
-    (:data:`NODE_MATCH`) of one: at an interval's edge the trajectory takes the polynomial of
-    the interval that starts there, whose node the edge is not where the collocation nodes
-    include the intervals' right ends (RadauIIA's controls: that interval's polynomial
-    extrapolated to its left end), so that a control that switches at the edge started on the
-    wrong side of its switch there (the check of min_fuel_double_integrator started 5.4e-2
-    infeasible, now 6.6e-9: 18 IPOPT iterations to 14), and any control a little off its
-    node's value at every edge.
-
-    >>> import numpy as np
-    >>> from judo.interesso.transcription.solution import PiecewisePolynomial
-    >>> from judo.interesso.transcription.starts import at_nodes
-    >>> u = PiecewisePolynomial([0.0, 1.0, 2.0], [np.array([0.5, 1.0]), np.array([1.5, 2.0])],
-    ...                         [np.array([1.0, 1.0]), np.array([0.0, 0.0])])
-    >>> u(np.array([1.0])), at_nodes(u, np.array([1.0 - 1e-15, 1.0]))
-    (array([0.]), array([1., 1.]))
-    """
-    values = np.array(trajectory(times), dtype=float)
-    _at_own_nodes(trajectory, times, values)
-    return values
-
-
-def _at_own_nodes(trajectory: PiecewisePolynomial, times: np.ndarray, values: np.ndarray) -> None:
-    """Set ``values`` (the trajectory at ``times``) to the trajectory's node values at the
-    times within rounding of its nodes (see :func:`at_nodes`)."""
-    nodes = np.concatenate(trajectory.supports)
-    if nodes.size == 0 or times.size == 0:
-        return
-    order = np.argsort(nodes, kind="stable")
-    nodes = nodes[order]
-    node_values = np.concatenate(trajectory.node_values)[order]
-    span = max(abs(trajectory.t_final - trajectory.t_initial), abs(trajectory.t_initial), 1.0)
-    tolerance = NODE_MATCH * span
-    after = np.clip(np.searchsorted(nodes, times), 0, nodes.size - 1)
-    before = np.clip(after - 1, 0, nodes.size - 1)
-    nearest = np.where(np.abs(nodes[before] - times) < np.abs(nodes[after] - times), before, after)
-    matched = np.abs(nodes[nearest] - times) <= tolerance
-    values[matched] = node_values[nearest[matched]]
 
 
 #: What evaluates a variable's guess at times: :func:`evaluate_guess`, or a memo of it.
