@@ -26,18 +26,9 @@ import numpy as np
 
 from judo.interesso.transcription.mapping import Transcription
 from judo.interesso.transcription.rows import RowBlock
+from judo.interesso.transcription.switch_points import guard_name, is_guard_name
 
-__all__ = ["folded_guards", "guard_name", "split_masses"]
-
-
-def guard_name(state: str) -> str:
-    """The name of a state's guard rows (as ``guard_rows`` writes it).
-
-    >>> from judo.interesso.transcription.guard_duals import guard_name
-    >>> guard_name("x")
-    'the bounds of x between the nodes'
-    """
-    return f"the bounds of {state} between the nodes"
+__all__ = ["folded_guards", "split_masses"]
 
 
 def split_masses(at: np.ndarray, masses: np.ndarray, nodes: np.ndarray) -> np.ndarray:
@@ -141,6 +132,5 @@ def _guards(transcription: Transcription, phase: int) -> list[RowBlock]:
         if block.phase == phase
         and block.taus is not None
         and block.names
-        and all(name.startswith("the bounds of ") for name in block.names)
-        and all(name.endswith(" between the nodes") for name in block.names)
+        and all(is_guard_name(name) for name in block.names)
     ]

@@ -32,7 +32,9 @@ if TYPE_CHECKING:
 
 __all__ = [
     "control_joins",
+    "guard_name",
     "guard_rows",
+    "is_guard_name",
     "knot_nodes",
     "moves_knots",
     "node_pins",
@@ -114,6 +116,27 @@ def control_joins(grid: Grid, U: casadi.MX, names: list[str]) -> list[tuple[casa
     return joins
 
 
+# A variable's guard rows are named so (:func:`guard_name`); the multipliers carried off them
+# find them by it (transcription/guard_duals.py).
+_GUARD_PREFIX, _GUARD_SUFFIX = "the bounds of ", " between the nodes"
+
+
+def guard_name(variable: str) -> str:
+    """The name of ``variable``'s guard rows (:func:`guard_rows`): its bounds held between
+    the nodes.
+
+    >>> from judo.interesso.transcription.switch_points import guard_name, is_guard_name
+    >>> guard_name("x"), is_guard_name(guard_name("x")), is_guard_name("the dynamics of x")
+    ('the bounds of x between the nodes', True, False)
+    """
+    return f"{_GUARD_PREFIX}{variable}{_GUARD_SUFFIX}"
+
+
+def is_guard_name(name: str) -> bool:
+    """Whether ``name`` is a guard row's, as :func:`guard_name` makes it (see its example)."""
+    return name.startswith(_GUARD_PREFIX) and name.endswith(_GUARD_SUFFIX)
+
+
 def guard_rows(
     grid: Grid,
     X: casadi.MX,
@@ -154,7 +177,7 @@ def guard_rows(
     count = points.size
     low = np.repeat((lower[rows][:, None] / size), count, axis=1).ravel(order="F")
     high = np.repeat((upper[rows][:, None] / size), count, axis=1).ravel(order="F")
-    names = tuple(f"the bounds of {variables[r].name} between the nodes" for r in rows)
+    names = tuple(guard_name(variables[r].name) for r in rows)
     return values, low, high, Label(names, rule.tau[points], phase, True)
 
 
