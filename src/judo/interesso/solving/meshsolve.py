@@ -52,10 +52,11 @@ from judo.interesso.solving.built import Built
 from judo.interesso.transcription.duals import start_duals
 from judo.interesso.transcription.grid import Grid
 from judo.interesso.transcription.periodic import unwrap_angles
+from judo.interesso.transcription.readback import objective_at
 from judo.interesso.transcription.transcribe import NLP, Transcription, transcribe
 from judo.interface.problem import Problem
 from judo.interface.solution import Solution
-from judo.interface.status import ResultStatus, TerminationStatus
+from judo.interface.status import TerminationStatus
 
 if TYPE_CHECKING:
     from judo.interesso.methods.discretisation import Discretisation
@@ -196,9 +197,7 @@ class _Reading:
     @property
     def objective(self) -> float:
         """The user's objective at the point, as ``read_solution`` reads it."""
-        if self.result.primal_status is ResultStatus.NO_SOLUTION:
-            return float("nan")
-        return float(self.transcription.objective(self.result.f))
+        return float(objective_at(self.transcription, self.result))
 
     def read(self, built: Built | None, cost: Cost) -> MeshSolve:
         """The :class:`MeshSolve`, with ``built`` and ``cost``."""

@@ -41,7 +41,7 @@ from judo.interface.solution import Solution, SolveSummary
 from judo.interface.status import ResultStatus
 from judo.interface.trajectory import Trajectory
 
-__all__ = ["read_costates", "read_duals", "read_parameter_duals", "read_solution"]
+__all__ = ["objective_at", "read_costates", "read_duals", "read_parameter_duals", "read_solution"]
 
 
 def read_solution(problem: Problem, transcription: Transcription, result: NLPResult) -> Solution:
@@ -59,7 +59,6 @@ def read_solution(problem: Problem, transcription: Transcription, result: NLPRes
             trajectories[index] = PiecewisePolynomial.for_control(
                 phase_map.grid, controls[row], t0, tf
             )
-    has_point = result.primal_status is not ResultStatus.NO_SOLUTION
     summary = SolveSummary(
         phase_times={p.name: (a, b) for p, a, b in zip(problem.phases, initial, final)},
         iterations=result.iterations,
@@ -68,13 +67,30 @@ def read_solution(problem: Problem, transcription: Transcription, result: NLPRes
     return Solution(
         termination_status=result.status,
         primal_status=result.primal_status,
-        objective_value=transcription.objective(result.f) if has_point else float("nan"),
+        objective_value=objective_at(transcription, result),
         phase_initial=initial,
         phase_final=final,
         trajectories=trajectories,
         static_values=transcription.static_values(z),
         summary=summary,
     )
+
+
+def objective_at(transcription: Transcription, result: NLPResult) -> float:
+    """The user's objective (in the user's sense) at the NLP's point ``result``, nan where the
+    NLP gave no point: what :func:`read_solution` reads, and a solve pending its read-back
+    decides on (``solving.meshsolve.Pending``).
+
+    >>> from types import SimpleNamespace
+    >>> from judo.interesso.transcription.readback import objective_at
+    >>> from judo.interface.status import ResultStatus
+    >>> maximised = SimpleNamespace(objective=lambda f: -f)  # the NLP minimises -J
+    >>> objective_at(maximised, SimpleNamespace(primal_status=ResultStatus.FEASIBLE_POINT, f=-2.0))
+    2.0
+    """
+    if result.primal_status is ResultStatus.NO_SOLUTION:
+        return float("nan")
+    return transcription.objective(result.f)
 
 
 def read_costates(
