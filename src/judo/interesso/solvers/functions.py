@@ -130,9 +130,13 @@ def derivative_options(nlp: NLP) -> dict[str, casadi.Function]:
     """
     if nlp.linear is None:
         return {}
-    # The Hessian from per-node blocks; the Jacobian stays the graph's: its rounding, in
-    # another order, changed the path of fragile refinements (the bioreactor's default solve,
-    # tests/interesso/test_refinement_growth.py, ended OTHER_LIMIT) where the Hessian's did not.
+    # The Hessian from per-node blocks; the Jacobian stays the graph's. The per-node one is
+    # faster on heavy models (the shuttle's solve 0.87 of the CPU) but its rounding, in
+    # another order, sends the bioreactor's default solve (tests/interesso/
+    # test_refinement_growth.py) to OTHER_LIMIT: its first NLP's IPOPT run (regularised in
+    # 96 of 113 iterations) carries a last-bit difference into another local optimum of the
+    # 20-interval NLP (32.79 instead of 33.81), from which the refinement ends at 3.5e-6
+    # (benchmarks/rounding_paths.py).
     heavy = _heavy_model(nlp)
     options = node_derivatives.node_derivative_options(nlp, ("hess_lag",)) if heavy else None
     if options is None:
