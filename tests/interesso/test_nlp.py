@@ -2,6 +2,7 @@
 
 import casadi
 import numpy as np
+import pytest
 
 from judo.interesso.solvers.nlp import IPOPT_STATUS, solve_nlp
 from judo.interesso.transcription.transcribe import NLP
@@ -65,3 +66,77 @@ def test_ipopts_solver_builds_no_lagrangian_gradient_and_solves_as_with_it(monke
     assert lean.iterations == whole.iterations
     for field in ("z", "lam_g", "lam_z"):
         assert np.array_equal(getattr(lean, field), getattr(whole, field)), field
+
+
+def _fixed_rosenbrock() -> NLP:
+    # z2 fixed at 0.5 (lbz == ubz): IPOPT makes it a parameter and recovers its bound
+    # multiplier from the objective's gradient whenever it is asked for the iterate.
+    z = casadi.MX.sym("z", 3)
+    f = (1 - z[0]) ** 2 + 100 * (z[1] - z[0] ** 2) ** 2 + z[2] * z[0]
+    return NLP(
+        z,
+        f,
+        z[0] + z[1],
+        np.array([-5.0, -5.0, 0.5]),
+        np.array([5.0, 5.0, 0.5]),
+        np.array([1.5]),
+        np.array([np.inf]),
+        np.array([-1.0, 2.0, 0.5]),
+    )
+
+
+def test_the_buffered_call_gives_what_nlpsols_own_call_gives() -> None:
+    # CasADi's FunctionBuffer reads NumPy's memory instead of converting each array to a DM:
+    # the same numbers to the bit, the multipliers' start and the defaults included.
+    from judo.interesso.solvers.nlpsol import buffered_call
+
+    nlp = _fixed_rosenbrock()
+    function = solve_nlp(nlp, "ipopt", {}, expand=False).function
+    arguments = {"x0": nlp.z0, "lbx": nlp.lbz, "ubx": nlp.ubz, "lbg": nlp.lbg}
+    warm = {**arguments, "lam_x0": np.array([0.0, 0.0, 2.0]), "lam_g0": np.array([-0.5])}
+    for given in (arguments, warm):
+        called = function(**given)
+        buffered, stats = buffered_call(function, given)
+        assert stats["return_status"] == function.stats()["return_status"] == "Solve_Succeeded"
+        assert stats["iter_count"] == function.stats()["iter_count"]
+        for name in ("x", "f", "g", "lam_x", "lam_g"):
+            assert np.array_equal(buffered[name], np.asarray(called[name]).ravel()), name
+    with pytest.raises(RuntimeError, match="has 2 values, not 3"):
+        buffered_call(function, {"x0": np.zeros(2)})
+
+
+def test_an_unwatched_ipopt_solve_evaluates_the_gradient_once_an_iteration() -> None:
+    # Without live progress CasADi's per-iteration callback is skipped, and with it IPOPT's
+    # recovery of the fixed variable's multiplier from a gradient evaluation: the same
+    # iterates, multipliers and status.
+    from judo.interesso.solvers.ipopt import Ipopt
+
+    nlp = _fixed_rosenbrock()
+    unwatched = solve_nlp(nlp, "ipopt", {}, expand=False)
+
+    class Watched(Ipopt):
+        unwatched_options = {}
+
+    watched = solve_nlp(nlp, Watched(), {}, expand=False)
+    assert unwatched.status is watched.status is TerminationStatus.LOCALLY_SOLVED
+    assert unwatched.iterations == watched.iterations > 3
+    for field in ("z", "lam_g", "lam_z", "g"):
+        assert np.array_equal(getattr(unwatched, field), getattr(watched, field)), field
+    assert unwatched.lam_z[2] != 0.0  # the fixed variable's multiplier, recovered at the end
+    calls = unwatched.stats["n_call_nlp_grad_f"], watched.stats["n_call_nlp_grad_f"]
+    assert calls[1] - calls[0] == unwatched.iterations, calls  # one an iteration after the 0th
+
+
+def test_the_users_objective_is_read_by_the_solvers_own_function_to_the_bit() -> None:
+    # Where the NLP's objective is the user's expression the solver's nlp_f evaluates it; a
+    # function made of it (the rule where the two differ) gives the same number.
+    from judo.interesso.solvers.base import user_objective_at
+
+    nlp = _fixed_rosenbrock()
+    result = solve_nlp(nlp, "ipopt", {}, expand=False)
+    nlp.user_objective = nlp.f
+    made = casadi.Function("objective", [nlp.z], [nlp.f])
+    point = result.z + np.array([1e-3, -2e-3, 0.0])
+    assert user_objective_at(nlp, point, result.function) == float(made(point))
+    nlp.user_objective = 2 * nlp.f  # another expression: its own function
+    assert user_objective_at(nlp, point, result.function) == 2 * float(made(point))

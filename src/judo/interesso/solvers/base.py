@@ -22,7 +22,7 @@ if TYPE_CHECKING:
     from judo.interesso.transcription.mapping import NLP
     from judo.interface.problem import Problem
 
-__all__ = ["NLPResult", "NLPSolver", "primal_status"]
+__all__ = ["NLPResult", "NLPSolver", "primal_status", "user_objective_at"]
 
 
 @dataclass
@@ -52,6 +52,41 @@ class NLPResult:
     solve_time: float
     g: np.ndarray | None = None  # the constraint values at z
     function: Any = None  # what the solver built for this NLP, to solve the same NLP again
+    stats: dict[str, Any] | None = None  # what the solver reported of this solve (CasADi's)
+
+
+def user_objective_at(nlp: NLP, z: np.ndarray, function: Any = None) -> float:
+    """The user's objective (``nlp.user_objective``, signed as the NLP minimises it) at the NLP
+    point ``z``: by the solver ``function``'s own objective (CasADi's ``nlp_f``) where the
+    NLP's objective is the user's expression and that function evaluates the same MX graph
+    (the same operations on the same values: the same number), else by a function made of
+    it. Making that function cost about 0.26 ms a solve (three or four a default solve of a
+    small problem).
+
+    >>> import casadi
+    >>> import numpy as np
+    >>> from judo.interesso.solvers.base import user_objective_at
+    >>> from judo.interesso.transcription.mapping import NLP
+    >>> z = casadi.MX.sym("z"); bounds = -np.ones(1), np.ones(1), np.zeros(0), np.zeros(0)
+    >>> nlp = NLP(z, z**2, casadi.MX(0, 1), *bounds, z0=np.ones(1))
+    >>> nlp.user_objective = 3 * z
+    >>> user_objective_at(nlp, np.full(1, 2.0))
+    6.0
+    """
+    objective: Any = nlp.user_objective
+    if _same_graph(function, nlp.f, objective):
+        return float(function.get_function("nlp_f")(z, np.zeros(0)))
+    return float(casadi.Function("objective", [nlp.z], [objective])(z))
+
+
+def _same_graph(function: Any, nlp_objective: casadi.MX, objective: Any) -> bool:
+    """Whether ``function`` is an ``nlpsol`` whose objective function is the MX graph of
+    ``nlp_objective`` and that is the expression ``objective`` (equal node for node)."""
+    if not isinstance(function, casadi.Function) or not function.has_function("nlp_f"):
+        return False
+    if not isinstance(objective, casadi.MX) or not casadi.is_equal(nlp_objective, objective, 4):
+        return False
+    return function.get_function("nlp_f").class_name() == "MXFunction"
 
 
 def primal_status(status: TerminationStatus) -> ResultStatus:
@@ -231,7 +266,7 @@ class NLPSolver(ABC):
         """The :class:`NLPResult` of a solve that ended at ``z`` (with the NLP's objective
         ``f`` there): the user's objective where the NLP's differs, the primal status from
         ``status``, zero multipliers unless ``given`` (``lam_g``, ``lam_z``, ``g``,
-        ``iterations``, ``build_time``, ``solve_time``, ``function``).
+        ``iterations``, ``build_time``, ``solve_time``, ``function``, ``stats``).
 
         >>> import casadi
         >>> import numpy as np
@@ -248,7 +283,7 @@ class NLPSolver(ABC):
         z = np.asarray(z, dtype=float).ravel()
         if nlp.user_objective is not None:
             # The user's objective, which differs from f for residual-minimising methods.
-            f = float(casadi.Function("objective", [nlp.z], [nlp.user_objective])(z))
+            f = user_objective_at(nlp, z, given.get("function"))
         zeros_g, zeros_z = np.zeros(nlp.g.numel()), np.zeros(nlp.z.numel())
         return NLPResult(
             z=z,
@@ -263,6 +298,7 @@ class NLPSolver(ABC):
             solve_time=float(given.get("solve_time", 0.0)),
             g=given.get("g"),
             function=given.get("function"),
+            stats=given.get("stats"),
         )
 
     def __eq__(self, other: object) -> bool:

@@ -38,6 +38,7 @@ __all__ = [
     "MANY_STATES_OBJECTIVE_SCALING",
     "NEAR_OPTIONS",
     "NEW_GUARDS_BARRIER",
+    "UNWATCHED_OPTIONS",
     "Ipopt",
     "states_options",
 ]
@@ -192,6 +193,16 @@ MANY_STATES_OBJECTIVE_SCALING = 1000.0
 # (states_options): heat_bounded_boundary at 30 states took 16.1 s of CPU without the
 # matching, 8.75 s with it. The rule is refinement/context.py's Loop.near_options.
 MUMPS_WARM_PERMUTING_SCALING = 0
+# CasADi's options for an IPOPT solve whose iterations nobody watches (no live progress):
+# its intermediate callback only at iteration 0 (``iter % step``), not at every iteration.
+# CasADi's callback asks IPOPT for the current iterate unscaled (``get_curr_iterate``), and
+# with fixed variables (made parameters, IPOPT's default) IPOPT recovers their bound
+# multipliers from the objective's gradient, one more evaluation of it an iteration (the
+# shuttle's first NLP: 138 gradient evaluations in 67 iterations, 71 with this; the
+# cart-pole's 34 in 15, 19). The iterates, multipliers and statuses are the same to the bit;
+# CasADi's per-iteration lists in the stats (``iterations``), which judo does not read, keep
+# the first iteration only.
+UNWATCHED_OPTIONS: dict[str, Any] = {"iteration_callback_step": 1_000_000_000}
 
 
 class Ipopt(CasadiNlpsol):
@@ -212,6 +223,7 @@ class Ipopt(CasadiNlpsol):
     tolerance_name = "IPOPT's tol"
     adaptive_name = "IPOPT's adaptive barrier (mu_strategy adaptive)"
     captures_output = False  # print_level 0 and sb silence it
+    unwatched_options = UNWATCHED_OPTIONS
 
     def options(
         self,
