@@ -51,7 +51,7 @@ def evaluations(stats: dict[str, Any]) -> float:
 def _solve(nlp: Any, result: Any, cpu: float) -> dict[str, float]:
     """A judo NLP solve as :func:`profile.recording` gives it here: ``variables``,
     ``iterations``, ``cpu`` (the whole solve_nlp call) and ``evaluations``."""
-    stats = result.stats or {}  # the solve's own (CasADi's FunctionBuffer, solvers/nlpsol.py)
+    stats = result.stats or {}  # the solve's own (CasADi's stats after it)
     return dict(
         variables=nlp.z.numel(), iterations=result.iterations, cpu=cpu,
         evaluations=evaluations(stats),

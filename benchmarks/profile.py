@@ -40,7 +40,7 @@ EVALUATIONS = ("nlp_f", "nlp_g", "nlp_grad_f", "nlp_jac_g", "nlp_hess_l")
 def _wall_times(nlp: object, result: NLPResult, cpu: float) -> tuple[int, NLPResult, dict]:
     """A solve as :func:`recording` keeps it by default: the NLP's number of variables, the
     solve's result, and CasADi's wall time in each evaluation (EVALUATIONS)."""
-    stats = result.stats or {}  # the solve's own (CasADi's FunctionBuffer, solvers/nlpsol.py)
+    stats = result.stats or {}  # the solve's own (CasADi's stats after it)
     evaluations = {key: float(stats.get(f"t_wall_{key}", 0.0)) for key in EVALUATIONS}
     return nlp.z.numel(), result, evaluations  # type: ignore[attr-defined]
 

@@ -2,7 +2,6 @@
 
 import casadi
 import numpy as np
-import pytest
 
 from judo.interesso.solvers.nlp import IPOPT_STATUS, solve_nlp
 from judo.interesso.transcription.transcribe import NLP
@@ -83,26 +82,6 @@ def _fixed_rosenbrock() -> NLP:
         np.array([np.inf]),
         np.array([-1.0, 2.0, 0.5]),
     )
-
-
-def test_the_buffered_call_gives_what_nlpsols_own_call_gives() -> None:
-    # CasADi's FunctionBuffer reads NumPy's memory instead of converting each array to a DM:
-    # the same numbers to the bit, the multipliers' start and the defaults included.
-    from judo.interesso.solvers.nlpsol import buffered_call
-
-    nlp = _fixed_rosenbrock()
-    function = solve_nlp(nlp, "ipopt", {}, expand=False).function
-    arguments = {"x0": nlp.z0, "lbx": nlp.lbz, "ubx": nlp.ubz, "lbg": nlp.lbg}
-    warm = {**arguments, "lam_x0": np.array([0.0, 0.0, 2.0]), "lam_g0": np.array([-0.5])}
-    for given in (arguments, warm):
-        called = function(**given)
-        buffered, stats = buffered_call(function, given)
-        assert stats["return_status"] == function.stats()["return_status"] == "Solve_Succeeded"
-        assert stats["iter_count"] == function.stats()["iter_count"]
-        for name in ("x", "f", "g", "lam_x", "lam_g"):
-            assert np.array_equal(buffered[name], np.asarray(called[name]).ravel()), name
-    with pytest.raises(RuntimeError, match="has 2 values, not 3"):
-        buffered_call(function, {"x0": np.zeros(2)})
 
 
 def test_an_unwatched_ipopt_solve_evaluates_the_gradient_once_an_iteration() -> None:

@@ -37,7 +37,7 @@ from judo.interface.status import ResultStatus, TerminationStatus
 if TYPE_CHECKING:
     from judo.interesso.transcription.mapping import NLP
 
-__all__ = ["CasadiNlpsol", "InterruptWatch", "InterruptedCall", "buffered_call", "quiet"]
+__all__ = ["CasadiNlpsol", "InterruptWatch", "quiet"]
 
 
 class InterruptWatch:
@@ -174,31 +174,29 @@ class CasadiNlpsol(NLPSolver):
             arguments.update(lam_x0=nlp.lam_z0, lam_g0=nlp.lam_g0)
         with InterruptWatch() as watch, quiet(self.captures_output and not verbose):
             try:
-                result, stats = buffered_call(function, arguments)
-            except InterruptedCall as stop:  # the last iterate, reported INTERRUPTED below
-                if not watch.interrupted:
-                    raise
-                result, stats = stop.outputs, stop.stats
+                result = function(**arguments)
             except RuntimeError as error:  # a plugin's failure inside its solve
                 if watch.interrupted:
                     raise KeyboardInterrupt from error
                 return self._raised(nlp, start, error, built - started, time.perf_counter() - built)
         solved = time.perf_counter()
+        stats = function.stats()
         status, message = self.status(stats), str(stats.get("return_status", "unknown"))
         if watch.interrupted:
             status = TerminationStatus.INTERRUPTED
             message = f"interrupted (Ctrl-C); the solver said {message}"
-        f, iterations = float(result["f"][0]), int(stats.get("iter_count", 0))
-        progress.solve_finished(callback, f, result["g"], iterations, z=result["x"])
+        g = np.asarray(result["g"]).ravel()
+        f, iterations = float(result["f"]), int(stats.get("iter_count", 0))
+        progress.solve_finished(callback, f, g, iterations, z=result["x"])
         return self.result(
             nlp,
-            result["x"],
+            np.asarray(result["x"]).ravel(),
             f,
             status,
             message,
-            lam_g=result["lam_g"],
-            lam_z=result["lam_x"],
-            g=result["g"],
+            lam_g=np.asarray(result["lam_g"]).ravel(),
+            lam_z=np.asarray(result["lam_x"]).ravel(),
+            g=g,
             iterations=iterations,
             build_time=built - started,
             solve_time=solved - built,
@@ -234,78 +232,6 @@ class CasadiNlpsol(NLPSolver):
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}({self.name!r})"
-
-
-class InterruptedCall(KeyboardInterrupt):
-    """Ctrl-C during :func:`buffered_call`: the solver's last ``outputs`` and its ``stats``.
-
-    >>> from judo.interesso.solvers.nlpsol import InterruptedCall
-    >>> InterruptedCall({}, {"return_status": "User_Requested_Stop"}).stats["return_status"]
-    'User_Requested_Stop'
-    """
-
-    def __init__(self, outputs: dict[str, np.ndarray], stats: dict) -> None:
-        super().__init__("interrupted (Ctrl-C)")
-        self.outputs, self.stats = outputs, stats
-
-
-def buffered_call(
-    function: Any, arguments: Mapping[str, Any]
-) -> tuple[dict[str, np.ndarray], dict]:
-    """Call the ``nlpsol`` ``function`` with ``arguments`` (its inputs by name, arrays; those
-    left out take ``nlpsol``'s defaults) through CasADi's ``FunctionBuffer``, which reads the
-    inputs from NumPy's memory and writes the outputs into NumPy arrays; the outputs by name
-    (flat float arrays) and the solve's stats.
-
-    The same numbers as ``function(**arguments)`` (the same C++ evaluation), without its
-    conversions: CasADi's Python layer turns a NumPy array into a DM element by element
-    (about 60 ns each) and back through a list. Measured on the cart-pole's check (1244
-    variables, one IPOPT iteration): 9.1 ms a call with the conversions, 8.1 through the
-    buffer; the brachistochrone's check (644), 4.1 and 3.4. The buffer's stats are its
-    memory's: a function solved again through it adds its evaluation counts and times to
-    the earlier solve's (its return status and iterations are the new solve's), and
-    ``function.stats()`` does not see them. A Ctrl-C raises :class:`InterruptedCall` with
-    the solver's last point.
-
-    >>> import casadi
-    >>> import numpy as np
-    >>> from judo.interesso.solvers.nlpsol import buffered_call
-    >>> z = casadi.MX.sym("z")
-    >>> options = {"print_time": False, "ipopt": {"print_level": 0, "sb": "yes"}}
-    >>> function = casadi.nlpsol("s", "ipopt", {"x": z, "f": (z - 2) ** 2, "g": z}, options)
-    >>> result, stats = buffered_call(function, {"x0": np.zeros(1), "ubg": np.ones(1)})
-    >>> round(float(result["x"][0]), 6), stats["return_status"]
-    (1.0, 'Solve_Succeeded')
-    """
-    inputs = []
-    for index, name in enumerate(function.name_in()):
-        size = function.nnz_in(index)
-        if name in arguments:
-            value = np.ascontiguousarray(arguments[name], dtype=float).ravel()
-            if value.size == 1 and size != 1:  # a scalar for every entry, as CasADi takes it
-                value = np.full(size, value[0])
-            if value.size != size:
-                raise RuntimeError(f"nlpsol input {name!r} has {value.size} values, not {size}")
-        else:
-            value = np.full(size, float(function.default_in(index)))
-        inputs.append(value)
-    outputs = {name: np.zeros(function.nnz_out(i)) for i, name in enumerate(function.name_out())}
-    buffer, evaluate = function.buffer()
-    for index, value in enumerate(inputs):
-        buffer.set_arg(index, value.data)
-    for index, value in enumerate(outputs.values()):
-        buffer.set_res(index, value.data)
-    try:
-        evaluate()
-    except SystemError as error:
-        # A Ctrl-C: CasADi stopped the solver, whose last iterate is written out, and left
-        # Python's KeyboardInterrupt pending, which the buffer's call reports so.
-        if not isinstance(error.__cause__, KeyboardInterrupt):
-            raise
-        raise InterruptedCall(outputs, buffer.stats()) from error.__cause__
-    if buffer.ret() != 0:
-        raise RuntimeError(f"nlpsol's call failed (CasADi's return code {buffer.ret()})")
-    return outputs, buffer.stats()
 
 
 @contextlib.contextmanager
