@@ -94,6 +94,10 @@ class CasadiNlpsol(NLPSolver):
     # (``sensitivity.trajectories.lagrangian_derivatives``). Under the backend's and the
     # user's options.
     oracle_options: Mapping[str, Any] = {"no_nlp_grad": True, "calc_lam_p": False}
+    # ``nlpsol``'s options for a solve whose iterations nobody watches (no live progress,
+    # :mod:`judo.interesso.solving.progress`): none here; IPOPT's skips its per-iteration
+    # callback (:data:`judo.interesso.solvers.ipopt.UNWATCHED_OPTIONS`).
+    unwatched_options: Mapping[str, Any] = {}
 
     def casadi_options(self, user: Mapping[str, Any], expand: bool) -> dict[str, Any]:
         """The options of ``casadi.nlpsol``, the ``user``'s among them."""
@@ -160,7 +164,9 @@ class CasadiNlpsol(NLPSolver):
             # A constant objective (a feasibility problem) is a structural zero, which CasADi's
             # plugins refuse ("Expected a dense 'f'"): make it dense.
             problem = {"x": nlp.z, "f": casadi.densify(nlp.f), "g": nlp.g}
-            made = {**self.oracle_options, **self.casadi_options(options, expand), **reporting}
+            unwatched = {} if reporting else self.unwatched_options
+            made = {**self.oracle_options, **unwatched, **self.casadi_options(options, expand)}
+            made.update(reporting)
             function = self.create(problem, {**made, **self.derivatives(nlp, expand)}, options)
         built = time.perf_counter()
         arguments = {"x0": start, "lbx": nlp.lbz, "ubx": nlp.ubz, "lbg": nlp.lbg, "ubg": nlp.ubg}
@@ -180,12 +186,12 @@ class CasadiNlpsol(NLPSolver):
             status = TerminationStatus.INTERRUPTED
             message = f"interrupted (Ctrl-C); the solver said {message}"
         g = np.asarray(result["g"]).ravel()
-        iterations = int(stats.get("iter_count", 0))
-        progress.solve_finished(callback, float(result["f"]), g, iterations, z=result["x"])
+        f, iterations = float(result["f"]), int(stats.get("iter_count", 0))
+        progress.solve_finished(callback, f, g, iterations, z=result["x"])
         return self.result(
             nlp,
             np.asarray(result["x"]).ravel(),
-            float(result["f"]),
+            f,
             status,
             message,
             lam_g=np.asarray(result["lam_g"]).ravel(),
@@ -195,6 +201,7 @@ class CasadiNlpsol(NLPSolver):
             build_time=built - started,
             solve_time=solved - built,
             function=function,
+            stats=stats,
         )
 
     def _raised(
