@@ -74,11 +74,14 @@ def test_the_shuttles_last_mesh_is_solved_below_the_nlp_solvers_floor() -> None:
     # (the bank angle barely moves the objective there; benchmarks/README.md, branch mesh6).
     # Its halves solved at 1e-8 met the tolerance at 9.5e-7 by that floor's chance (cold:
     # 1.88e-6, benchmarks/predictions.py --floor); at 1e-10 the error is the mesh's own.
+    # The raise to the cap is predicted at 7.8e-7, near the tolerance: its mesh is solved at
+    # 1e-10 at once (Refine, ph.near_cap_raises), 3 meshes where the miss seen first took 4.
     space_shuttle = load("space_shuttle")
     dop, _ = space_shuttle.build(Optimizer())
     dop.optimize()
     summary = dop.summary()
     assert dop.termination_status() is TerminationStatus.LOCALLY_SOLVED, str(summary)
-    assert any("degree cap" in note for note in summary.notes), str(summary)
+    assert any("predicted error within" in note for note in summary.notes), str(summary)
+    assert len(summary.refinement) == 3, str(summary)
     assert summary.accuracy is not None and summary.accuracy.max_error < 5e-7, str(summary)
     assert abs(dop.objective_value() - SHUTTLE_CROSSRANGE) < 1e-6 * SHUTTLE_CROSSRANGE

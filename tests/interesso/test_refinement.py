@@ -5,7 +5,7 @@ import pytest
 
 from judo.interesso.mesh import Mesh
 from judo.interesso.refinement import PHRefinement, Refinement
-from judo.interesso.refinement.ph import capped_misses
+from judo.interesso.refinement.ph import capped_misses, near_cap_raises
 from judo.interface.errors import InvalidOption
 
 
@@ -172,3 +172,45 @@ def test_capped_misses_count_nothing_for_another_strategy() -> None:
         Halving(), mesh, np.array([1e-8, 2.03e-6]), before, np.array([1e-3, 1.7e-3]), 1e-6
     )
     assert counted == (0, 1)
+
+
+def test_a_raise_to_the_degree_cap_predicted_near_the_tolerance_counts() -> None:
+    # The space shuttle's end piece: degree 3 at 1.7e-3 raised to 10, predicted
+    # 1.7e-3 / 3^7 = 7.8e-7, within NEAR_CAP (10) times under the tolerance 1e-6.
+    mesh, errors = Mesh.uniform(2, 3), np.array([1e-8, 1.7e-3])
+    planned = Mesh((0.0, 0.5, 1.0), (3, 10))
+    assert near_cap_raises(PHRefinement(), mesh, errors, planned, None, None, 1e-6) == 1
+
+
+@pytest.mark.parametrize(
+    "errors, planned",
+    [
+        ((1e-8, 1.7e-5), (3, 10)),  # predicted 7.8e-9: far under the tolerance
+        ((1e-8, 1.7e-3), (3, 9)),  # not raised to the cap
+    ],
+)
+def test_raises_predicted_far_under_or_below_the_cap_count_nothing(errors, planned) -> None:
+    mesh = Mesh.uniform(2, 3)
+    refined = Mesh((0.0, 0.5, 1.0), planned)
+    counted = near_cap_raises(PHRefinement(), mesh, np.array(errors), refined, None, None, 1e-6)
+    assert counted == 0
+
+
+def test_a_split_interval_over_the_tolerance_counts_nothing() -> None:
+    # The next mesh is not likely the last where an interval over the tolerance is split.
+    mesh, errors = Mesh((0.0, 0.5, 1.0), (3, 3)), np.array([3e-6, 1.7e-3])
+    refined = Mesh((0.0, 0.25, 0.5, 1.0), (3, 3, 10))
+    assert near_cap_raises(PHRefinement(), mesh, errors, refined, None, None, 1e-6) == 0
+
+
+def test_a_second_raise_is_predicted_at_the_rate_the_first_fell_at() -> None:
+    # 1e-2 at degree 3 to 1e-4 at 6: a fall of log(100) / 3 = 1.54 per degree, so 10 predicts
+    # 1e-4 * exp(-4 * 1.54) = 2.2e-7 (near) where log(6) per degree would predict 7.7e-8.
+    before, mesh = Mesh((0.0, 0.5, 1.0), (3, 3)), Mesh((0.0, 0.5, 1.0), (3, 6))
+    errors, planned = np.array([1e-8, 1e-4]), Mesh((0.0, 0.5, 1.0), (3, 10))
+    refinement = PHRefinement()
+    assert near_cap_raises(refinement, mesh, errors, planned, None, None, 1e-6) == 0
+    counted = near_cap_raises(
+        refinement, mesh, errors, planned, before, np.array([1e-8, 1e-2]), 1e-6
+    )
+    assert counted == 1

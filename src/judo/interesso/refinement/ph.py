@@ -20,7 +20,7 @@ import numpy as np
 from judo.interesso.mesh import Mesh
 from judo.interface.errors import InvalidOption
 
-__all__ = ["MANY_STATES", "Refinement", "PHRefinement", "capped_misses"]
+__all__ = ["MANY_STATES", "Refinement", "PHRefinement", "capped_misses", "near_cap_raises"]
 
 # The number of states from which a phase counts as many-state: its KKT system's dense blocks
 # grow like states x degree (see PHRefinement). The one constant for every rule that reads it:
@@ -319,6 +319,68 @@ def capped_misses(
         capped = _capped_rate(before, error_before, degree, error, tolerance, refinement.max_degree)
         narrow += capped is not None
     return narrow, over
+
+
+# A raise to the degree cap whose predicted error is within this factor under the tolerance
+# is likely decided by the NLP solver's floor (near_cap_raises).
+NEAR_CAP = 10.0
+
+
+def near_cap_raises(
+    refinement: Refinement,
+    mesh: Mesh,
+    errors: np.ndarray,
+    refined: Mesh,
+    previous: Mesh | None,
+    previous_errors: np.ndarray | None,
+    tolerance: float,
+) -> int:
+    """How many of a phase's intervals over ``tolerance`` the next mesh ``refined`` raises to
+    ``max_degree`` with a predicted error over ``tolerance / NEAR_CAP``, where it raises every
+    interval over the tolerance (splits or cuts none); else 0, and 0 for a strategy other than
+    ph. The prediction is the rule's own: the error falling by ``1 / N`` per degree from
+    degree N, or at the rate it fell at in the last raise (``previous``, ``previous_errors``)
+    where it was raised then.
+
+    Such a mesh is likely the last but for the NLP solver's part of the error, which at the
+    cap is as large as the mesh's: on the space shuttle the end piece raised from degree 3
+    (1.7e-3) to 10 was predicted at 7.8e-7 and measured 2.03e-6 at IPOPT's tol 1e-8 (2.2e-8
+    at 1e-10 on the same mesh), and the miss cost a mesh.
+
+    >>> import numpy as np
+    >>> from judo.interesso.mesh import Mesh
+    >>> from judo.interesso.refinement import PHRefinement
+    >>> from judo.interesso.refinement.ph import near_cap_raises
+    >>> mesh, errors = Mesh.uniform(2, 3), np.array([1e-8, 1.7e-3])
+    >>> near_cap_raises(PHRefinement(), mesh, errors, Mesh((0.0, 0.5, 1.0), (3, 10)), None, None,
+    ...                 1e-6)
+    1
+    >>> near_cap_raises(PHRefinement(), mesh, errors, Mesh.uniform(2, 3).split_at((0.75,)),
+    ...                 None, None, 1e-6)
+    0
+    """
+    if not isinstance(refinement, PHRefinement):
+        return 0
+    errors = np.asarray(errors, dtype=float)
+    planned = _by_interval(refined, None)
+    earlier = _by_interval(previous, previous_errors)
+    near = 0
+    for k, degree in enumerate(mesh.degrees):
+        error = float(errors[k])
+        if not error > tolerance:
+            continue
+        edges = (mesh.boundaries[k], mesh.boundaries[k + 1])
+        if edges not in planned or not math.isfinite(error):
+            return 0  # split or cut: the next mesh is not likely the last
+        raised = planned[edges][0]
+        if raised < refinement.max_degree:
+            continue
+        before, error_before = earlier.get(edges, (None, math.nan))
+        rate = math.log(max(degree, 2))
+        if before is not None and before < degree:
+            rate = _fall_rate(error_before, error, degree - before)
+        near += error * math.exp(-rate * (raised - degree)) > tolerance / NEAR_CAP
+    return near
 
 
 def _capped_rate(

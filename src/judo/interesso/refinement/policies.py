@@ -29,11 +29,12 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 
 from judo.interesso.assessment.accuracy import with_error, with_objective_change
+from judo.interesso.assessment.tolerance import Tolerance
 from judo.interesso.mesh import Mesh
 from judo.interesso.refinement.check import Check, Hamiltonian
 from judo.interesso.refinement.context import Loop
 from judo.interesso.refinement.meshes import next_meshes
-from judo.interesso.refinement.ph import NARROW_MISS, capped_misses
+from judo.interesso.refinement.ph import NARROW_MISS, NEAR_CAP, capped_misses, near_cap_raises
 from judo.interesso.refinement.rescue import Rescue
 from judo.interesso.refinement.state import Decision, Entry, LoopState
 from judo.interesso.solving.meshsolve import MeshSolve
@@ -376,7 +377,9 @@ class Refine:
     by the method the chattering remedy chooses
     (:func:`~judo.interesso.switching.smoothing.remedied`).
     An ALMOST solve that meets the tolerance is solved again from itself on the same mesh, for
-    a point that satisfies the NLP solver's own tolerances.
+    a point that satisfies the NLP solver's own tolerances. Next meshes that raise every
+    interval over the tolerance, some to the degree cap with a predicted error near it, are
+    solved at a tighter NLP tolerance (:func:`_near_cap_tolerance`).
 
     >>> from judo.interesso.refinement.policies import Refine
     >>> Refine().__class__.__name__
@@ -405,7 +408,13 @@ class Refine:
             )
         )
         errors = [phase.interval_errors for phase in solved.accuracy]
+        notes: tuple[str, ...] = () if remedy.note is None else (remedy.note,)
+        tolerance = state.tolerance
+        if not met and remedy.method is loop.user_method:
+            tighter, note = _near_cap_tolerance(solved, state, loop, meshes, record)
+            tolerance, notes = tighter or tolerance, notes + note
         next_state = state.replace(
+            tolerance=tolerance,
             method=remedy.method,
             shares=(*state.shares, remedy.share),
             meshes=meshes,
@@ -413,7 +422,46 @@ class Refine:
             start=warm_started(loop.problem, solution),
             warm=True,
         )
-        return Decision(next_state, notes=() if remedy.note is None else (remedy.note,))
+        return Decision(next_state, notes=notes)
+
+
+def _near_cap_tolerance(
+    solved: MeshSolve,
+    state: LoopState,
+    loop: Loop,
+    meshes: tuple[Mesh, ...],
+    record: Sequence[Entry],
+) -> tuple[Tolerance | None, tuple[str, ...]]:
+    """The tighter NLP tolerance, and its note, for next ``meshes`` that raise every interval
+    over the tolerance and some to the degree cap with a predicted error near the tolerance
+    (:func:`~judo.interesso.refinement.ph.near_cap_raises`): likely the last mesh, the NLP
+    solver's floor deciding it, as :class:`Stall`'s narrow misses at the cap show one mesh
+    later. After a refinement only, as :class:`Stall`'s floor, and not under the chattering
+    remedy's penalty; (None, ()) otherwise."""
+    if state.method is not loop.user_method or len(record) < 2:
+        return None, ()
+    if record[-1].step.nodes == record[-2].step.nodes:
+        return None, ()
+    value = float(state.tolerance.value)  # type: ignore[arg-type]
+    near = 0
+    for p, (mesh, phase, refined, (before, errors)) in enumerate(
+        zip(state.meshes, solved.accuracy, meshes, state.previous)
+    ):
+        refinement = loop.refinement.for_states(len(loop.problem.states(p)))
+        errors_now = np.asarray(phase.interval_errors, dtype=float)
+        counted = near_cap_raises(refinement, mesh, errors_now, refined, before, errors, value)
+        if not counted and bool(np.any(errors_now > value)):
+            return None, ()
+        near += counted
+    tighter = loop.solver.tightened(state.tolerance) if near else None
+    if tighter is None:
+        return None, ()
+    note = (
+        f"the next mesh raises every interval over the tolerance, {near} to the degree cap "
+        f"with a predicted error within {NEAR_CAP:g} times under it: "
+        f"{loop.solver.tolerance_name} tightened to {tighter.nlp_tol():.0e} for it"
+    )
+    return tighter, (note,)
 
 
 SETTLE = (Rescue(), Unpin())
