@@ -436,9 +436,12 @@ def _near_cap_tolerance(
     over the tolerance and some to the degree cap with a predicted error near the tolerance
     (:func:`~judo.interesso.refinement.ph.near_cap_raises`): likely the last mesh, the NLP
     solver's floor deciding it, as :class:`Stall`'s narrow misses at the cap show one mesh
-    later. After a refinement only, as :class:`Stall`'s floor, and not under the chattering
-    remedy's penalty; (None, ()) otherwise."""
-    if state.method is not loop.user_method or len(record) < 2:
+    later. After a refinement only, as :class:`Stall`'s floor, not under the chattering
+    remedy's penalty, and once, from the loop's own tol: where it was tightened already
+    (:class:`Stall`, in this round or before) it is left, as at robertson_temperature's last
+    mesh (its floor tightened the tol to 1e-10, and this rule then to 1e-12: the same
+    iterations, the error 2.9e-7 -> 3.1e-7); (None, ()) otherwise."""
+    if state.method is not loop.user_method or state.tolerance.tightened or len(record) < 2:
         return None, ()
     if record[-1].step.nodes == record[-2].step.nodes:
         return None, ()
