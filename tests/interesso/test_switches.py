@@ -117,6 +117,27 @@ def test_a_kink_on_a_boundary_where_the_control_was_held_stays_there_when_held()
     assert held.kind == "kink" and held.time == 1.0 and held.after < 1.0
 
 
+def test_a_kink_left_gradually_stays_on_its_held_boundary_past_the_arcs_first_interval() -> None:
+    # The control held at 1 on [0, 1], then leaving it so slowly (slope -4.5e-4) that the arc's
+    # first two intervals are within the labels' margin (1e-3), then faster: the estimate is
+    # in the arc's second interval, past the one beside the boundary (heat_bounded_boundary at
+    # 100 states); the control off the bound at every node from the boundary on, the kink
+    # stays on the boundary where the control was held.
+    edges = np.array([0.0, 1.0, 2.0, 3.0, 4.0, 5.0])
+    supports = _gauss_nodes(edges, 3)
+    slow = [1.0 - 4.5e-4 * (s - 1.0) for s in supports[1:3]]
+    fast = [1.0 - 9e-4 - 0.05 * (s - 3.0) for s in supports[3:]]
+    values = [np.ones(3), *slow, *fast]
+    (loose,) = find_switches(edges, supports, values, 0.0, 1.0, U)
+    (held,) = find_switches(edges, supports, values, 0.0, 1.0, U, held=True)
+    assert 2.0 < loose.time < 3.0
+    assert held.kind == "kink" and held.time == 1.0 and held.after < 1.0
+    # Back at the bound at a node of the arc's second interval: not held there.
+    values[2] = np.array([1.0 - 5e-4, 1.0, 1.0 - 9e-4])
+    (back,) = find_switches(edges, supports, values, 0.0, 1.0, U, held=True)
+    assert back.time > 2.0
+
+
 def test_jump_onto_an_interior_arc() -> None:
     # u = -1 up to t = 0.45, then 0 (a singular arc's entry): the transition interval
     # [0.4, 0.6] has its first node at the bound and the others at c, with the step's

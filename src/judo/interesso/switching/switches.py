@@ -45,7 +45,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from judo.interesso.points import barycentric_weights
+from judo.interesso.switching.held import held_boundary
+from judo.interesso.switching.polynomials import integral_of, interpolant
 from judo.interface.switches import Switch, SwitchKind, SwitchSource
 
 __all__ = ["Switch", "chattering", "find_switches", "total_variation"]
@@ -58,9 +59,6 @@ AT_BOUND = 1e-3
 KINK = 1e-3
 # The kind of an interval whose nodes do not share one label.
 MIXED = 2
-# A control at its bound to this fraction of the bounds' range is held there (a kink's free
-# boundary pins it: find_switches' ``held``).
-HELD = 1e-6
 
 
 def _labels(values: np.ndarray, lower: float, upper: float) -> np.ndarray:
@@ -70,30 +68,6 @@ def _labels(values: np.ndarray, lower: float, upper: float) -> np.ndarray:
     labels[values <= lower + AT_BOUND * span] = -1
     labels[values >= upper - AT_BOUND * span] = 1
     return labels
-
-
-def _polynomial(support: np.ndarray, values: np.ndarray, t: np.ndarray) -> np.ndarray:
-    """The interpolating polynomial through (support, values), evaluated anywhere (also
-    outside its interval, to continue an arc)."""
-    if support.size == 1:
-        return np.full(np.shape(t), float(values[0]))
-    weights = barycentric_weights(support)
-    t = np.atleast_1d(np.asarray(t, dtype=float))
-    difference = t[:, None] - support[None, :]
-    exact = difference == 0.0
-    with np.errstate(divide="ignore", invalid="ignore"):
-        terms = weights / difference
-        result = (terms @ values) / terms.sum(axis=1)
-    rows, columns = np.nonzero(exact)
-    result[rows] = values[columns]
-    return result
-
-
-def _integral(support: np.ndarray, values: np.ndarray, a: float, b: float) -> float:
-    """The integral of the interval's polynomial over [a, b], by Gauss-Legendre (exact)."""
-    x, w = np.polynomial.legendre.leggauss(max(support.size, 1) + 1)
-    t = 0.5 * (a + b) + 0.5 * (b - a) * x
-    return float(0.5 * (b - a) * w @ _polynomial(support, values, t))
 
 
 def find_switches(
@@ -116,7 +90,8 @@ def find_switches(
         source: what the values are of (a control, or a path constraint's slack), for the
             record.
         held: a bound left onto an interior arc from a boundary where the control was held
-            at it is a kink on that boundary (see :func:`_held_boundary`).
+            at it is a kink on that boundary (see
+            :func:`~judo.interesso.switching.held.held_boundary`).
 
     A transition that spans more than two intervals (a bound left gradually) is not a switch
     this looks for.
@@ -237,7 +212,7 @@ def _estimate(
     the integral over both intervals still sees it (and moves the switch on)."""
     value_a = upper if bound == 1 else lower
     first, last = float(edges[k]), float(edges[j + 1])
-    area = sum(_integral(supports[m], values[m], edges[m], edges[m + 1]) for m in range(k, j + 1))
+    area = sum(integral_of(supports[m], values[m], edges[m], edges[m + 1]) for m in range(k, j + 1))
     if following != 0:
         value_b = upper if following == 1 else lower
         share = (area - value_b * (last - first)) / (value_a - value_b)
@@ -259,11 +234,11 @@ def _estimate(
         kind = SwitchKind.JUMP
         time = _jump_time(supports[j : j + 2], values[j : j + 2], value_a, ends, area)
     if held:
-        boundary = _held_boundary(edges, supports, values, (value_a, upper - lower), (k, j), time)
+        boundary = held_boundary(edges, supports, values, (value_a, upper - lower), (k, j), time)
         if boundary is not None:  # the control was held at the bound up to there
             kind, time = SwitchKind.KINK, float(edges[boundary])
             support, arc = supports[boundary], np.asarray(values[boundary], dtype=float)
-    after = min(max(float(_polynomial(support, arc, np.array([time]))[0]), lower), upper)
+    after = min(max(float(interpolant(support, arc, np.array([time]))[0]), lower), upper)
     if kind is SwitchKind.KINK:
         after = _arc_side(after, value_a, lower, upper)
     # Chattering along the arc, past the interval next to the jump (which may ring until the
@@ -280,58 +255,6 @@ def _estimate(
         float(edges[j] - edges[k + 1]),
         chattering(nodes, lower, upper, 4),
     )
-
-
-def _held_boundary(
-    edges: np.ndarray,
-    supports: Sequence[np.ndarray],
-    values: Sequence[np.ndarray],
-    bounds: tuple[float, float],
-    span: tuple[int, int],
-    time: float,
-) -> int | None:
-    """The boundary between interval ``k - 2`` and the interior arc's interval ``j``
-    (``span``) after the last interval whose nodes are all at ``bound`` within ``HELD`` of
-    ``spread`` (``bounds``: the bound and the bounds' range), if the next interval's polynomial
-    starts there at the bound within the same and the estimate ``time`` lies inside an
-    interval beside it; else None. :func:`find_switches` (``held``) puts the kink there. The
-    estimate must lie inside an interval beside that boundary (not on its far end, where a
-    jump's estimate stops when its integral test has no root): at 30 states a boundary held at a
-    coarse mesh's estimate and kept against such an estimate (0.2; the boundary at 0.2148, the
-    kink at 0.2169) crept one interval a mesh towards the kink, 50 iterations instead of 37.
-
-    A kink's free boundary holds the control at its bound on the interval before it and the
-    arc's start at the bound (``Mesh.pins``), so that the NLP's junction is that boundary. The
-    node labels need not show it: on ``heat_bounded_boundary`` at 100 states the control
-    leaves its bound slowly on intervals 1e-4 wide, its first intervals on the arc within the
-    labels' margin of the bound, and after a solve with the kink's boundary free the kink was
-    estimated 6e-5 later and typed a jump, which is not placed; the next mesh lost the free
-    boundary and its error rose from 3.5e-6 to 1.6e-3. The next interval has no node at the
-    bound (else it holds the kink inside, the polynomial reaching the bound by its end: on the
-    many-state chain of ``benchmarks/references/_many_states.py`` that moved an entering kink
-    from 0.824 to a boundary at 0.85, 17 to 39 iterations); so an entering kink, whose arc's
-    last node is its boundary, is not kept this way.
-
-    >>> import numpy as np
-    >>> from judo.interesso.switching.switches import _held_boundary
-    >>> edges = np.array([0.0, 1.0, 2.0, 3.0])
-    >>> supports = [np.array([0.5, 1.0]), np.array([1.5, 2.0]), np.array([2.5, 3.0])]
-    >>> values = [np.ones(2), 1.0 - 0.1 * (supports[1] - 1.0), 0.8 * np.ones(2)]
-    >>> _held_boundary(edges, supports, values, (1.0, 2.0), (1, 2), 1.3)
-    1
-    """
-    (bound, spread), (k, j) = bounds, span
-    close = HELD * spread
-    for m in range(j - 1, max(k - 3, -1), -1):
-        if not np.all(np.abs(np.asarray(values[m], dtype=float) - bound) <= close):
-            continue
-        arc = np.asarray(values[m + 1], dtype=float)
-        if np.any(np.abs(arc - bound) <= close):
-            return None  # a node at the bound: the interval holds the kink, not its start
-        start = _polynomial(supports[m + 1], arc, edges[m + 1])
-        inside = edges[m] < time < edges[m + 2]
-        return m + 1 if inside and abs(float(start[0]) - bound) <= close else None
-    return None
 
 
 def _arc_side(value: float, bound: float, lower: float, upper: float) -> float:
@@ -395,10 +318,10 @@ def _kink_time(
         kinked = (
             value_a * (time - first)
             + continued_integral(time, start)
-            + _integral(support, arc, start, last)
+            + integral_of(support, arc, start, last)
         )
     else:
-        kinked = value_a * (time - first) + _integral(support, arc, time, last)
+        kinked = value_a * (time - first) + integral_of(support, arc, time, last)
     if abs(kinked - area) > KINK * spread * (last - first):
         return math.nan
     return float(time)
@@ -428,11 +351,11 @@ def _jump_time(
 
     def mismatch(ts: float) -> float:
         if ts >= start:
-            return value_a * (ts - first) + _integral(support, arc, ts, last) - area
+            return value_a * (ts - first) + integral_of(support, arc, ts, last) - area
         return (
             value_a * (ts - first)
             + line_integral(ts, start)
-            + _integral(support, arc, start, last)
+            + integral_of(support, arc, start, last)
             - area
         )
 
