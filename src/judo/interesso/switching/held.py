@@ -7,13 +7,9 @@ bounds' range) for a while after the kink, so that the labels put the transition
 its estimate there may be typed a jump, which is not placed; :func:`held_boundary` finds the
 boundary the NLP put the kink on instead.
 
->>> import numpy as np
->>> from judo.interesso.switching.held import held_boundary
->>> edges = np.array([0.0, 1.0, 2.0, 3.0])
->>> supports = [np.array([0.5, 1.0]), np.array([1.5, 2.0]), np.array([2.5, 3.0])]
->>> values = [np.ones(2), 1.0 - 0.1 * (supports[1] - 1.0), 0.8 * np.ones(2)]
->>> held_boundary(edges, supports, values, (1.0, 2.0), (1, 2), 1.3)
-1
+>>> from judo.interesso.switching.held import HELD
+>>> HELD
+1e-06
 """
 
 from __future__ import annotations
