@@ -203,11 +203,37 @@ class Transcription:
     # of a state's end node, which is a variable bound).
     constraint_rows: dict[int, ConstraintRows] = field(default_factory=dict)
     integrals: list = field(default_factory=list)  # the problem's Integral nodes, in NLP order
-    objective_of_integrals: casadi.Function | None = None  # (each column block, I) -> objective
     boundary_positions: list[int] = field(default_factory=list)
     # What makes integral_slopes when it is first read, and what it made.
     _slopes_maker: Callable[[], casadi.Function] | None = field(default=None, repr=False)
     _slopes: casadi.Function | None = field(default=None, repr=False)
+    # What makes objective_of_integrals when it is first read, and what it made.
+    _objective_maker: Callable[[], casadi.Function] | None = field(default=None, repr=False)
+    _objective: casadi.Function | None = field(default=None, repr=False)
+
+    @property
+    def objective_of_integrals(self) -> casadi.Function | None:
+        """``(each column block, I) ->`` the user's objective with the integrals I given;
+        made when first read (None if unknown).
+
+        >>> import casadi
+        >>> import numpy as np
+        >>> from judo.interesso.transcription.mapping import Transcription
+        >>> from judo.interface import ObjectiveSense
+        >>> inverse = Transcription([], [], slice(0, 0), np.ones(0), ObjectiveSense.MIN)
+        >>> I = casadi.MX.sym("I"); inverse.make_objective_of_integrals(
+        ...     lambda: casadi.Function("o", [I], [2 * I]))
+        >>> float(inverse.objective_of_integrals(1.5))
+        3.0
+        """
+        if self._objective is None and self._objective_maker is not None:
+            self._objective, self._objective_maker = self._objective_maker(), None
+        return self._objective
+
+    def make_objective_of_integrals(self, maker: Callable[[], casadi.Function]) -> None:
+        """Give what makes :attr:`objective_of_integrals` when it is first read (see its
+        example)."""
+        self._objective_maker, self._objective = maker, None
 
     @property
     def integral_slopes(self) -> casadi.Function | None:

@@ -18,6 +18,7 @@ from judo.interesso.methods.discretisation import (
     PhaseLimits,
 )
 from judo.interesso.switching.kinks import kink_arguments
+from judo.interesso.transcription._mx import divide, plus, times
 from judo.interesso.transcription.blocks import NLPBlocks
 from judo.interesso.transcription.ends import state_end
 from judo.interesso.transcription.grid import Grid
@@ -83,7 +84,7 @@ class PhaseRows(NLPBlocks):
             self.bounds.add(
                 np.array([lower / scale]), np.array([upper / scale]), np.array([start / scale])
             )
-            ends.append((symbol * scale, block.start, True, scale))
+            ends.append((times(symbol, scale), block.start, True, scale))
         return ends[0], ends[1], span, floor
 
     def _add_duration(self, phase: int, duration: casadi.MX, floor: float) -> None:
@@ -205,7 +206,9 @@ class PhaseRows(NLPBlocks):
         scales = self._row_scales(limits)
         size = casadi.DM(np.repeat(scales[:, None], nodes, axis=1))
         label = Label(limits.path_names, grid.collocation_tau, phase, bool(np.any(scales != 1.0)))
-        self._constrain(values / size, lower / scales[:, None], upper / scales[:, None], label)
+        self._constrain(
+            divide(values, size), lower / scales[:, None], upper / scales[:, None], label
+        )
         self._keyed(positions, scales)
 
     def _row_scales(self, limits: PhaseLimits) -> np.ndarray:
@@ -244,7 +247,7 @@ class PhaseRows(NLPBlocks):
                 continue
             values = functions.function(X[:, column], u, time, p)[1][control_free]
             label = Label(names, np.array([tau]), phase, bool(np.any(scales != 1.0)))
-            self._constrain(values / casadi.DM(scales), lower, upper, label)
+            self._constrain(divide(values, casadi.DM(scales)), lower, upper, label)
 
     def _add_control_joins(self, grid: Grid, U: casadi.MX, phase: int) -> None:
         """The mesh's ``"start"``/``"end"`` pins (see :func:`control_joins`)."""
@@ -274,7 +277,7 @@ class PhaseRows(NLPBlocks):
         for b, position in mesh.kink_pins:
             if position >= len(arguments):
                 continue
-            time = t0 + duration * knots[mesh.free.index(b)]
+            time = plus(t0, times(duration, knots[mesh.free.index(b)]))
             value = function(X[:, grid.state_slices[b][0]], time, p)[position]
             label = Label(
                 (f"{arguments[position].function} at its kink at the boundary {b} of {name}",)

@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING, Any
 import casadi
 import numpy as np
 
+from judo.interesso.transcription._mx import divide, minus, plus, times
 from judo.interesso.transcription.grid import Grid
 from judo.interesso.transcription.matrices import sparse_dm
 from judo.interesso.transcription.rows import Label
@@ -112,7 +113,7 @@ def control_joins(grid: Grid, U: casadi.MX, names: list[str]) -> list[tuple[casa
         at = casadi.DM(grid.control_row(k, 0 if part == "start" else 1)[columns])
         size = max(1.0, abs(value))
         label = Label((f"{names[row]} continuous at the kink at the {part} of interval {k}",))
-        joins.append(((casadi.mtimes(U[row, columns], at) - value) / size, label))
+        joins.append((divide(minus(casadi.mtimes(U[row, columns], at), value), size), label))
     return joins
 
 
@@ -173,7 +174,7 @@ def guard_rows(
     matrix = rule.control if controls else rule.state
     at = sparse_dm(matrix[points].T)  # nodes x points
     size = x_scale[rows][:, None]
-    values = casadi.mtimes(X[rows, :], at) / casadi.repmat(casadi.DM(size), 1, points.size)
+    values = divide(casadi.mtimes(X[rows, :], at), casadi.DM(np.repeat(size, points.size, axis=1)))
     count = points.size
     low = np.repeat((lower[rows][:, None] / size), count, axis=1).ravel(order="F")
     high = np.repeat((upper[rows][:, None] / size), count, axis=1).ravel(order="F")
@@ -206,11 +207,11 @@ def knot_nodes(grid: Grid, symbol: casadi.MX) -> tuple[casadi.MX, list[tuple[sli
     at = 0
     for k in sorted({k for b in mesh.free for k in (b - 1, b)}):  # beside a free boundary
         first, last = grid.collocation_slices[k]
-        share = (edges[k + 1] - edges[k]) / widths[k]
+        share = divide(minus(edges[k + 1], edges[k]), widths[k])
         if first > at:
             pieces.append(casadi.MX(base[:, at:first]))
         offsets = casadi.DM(grid.collocation_tau[first:last] - fixed[k]).T
-        pieces.append(edges[k] + offsets * share)
+        pieces.append(plus(edges[k], times(offsets, share)))
         ratio.append((slice(first, last), share))
         at = last
     if at < base.size2():
@@ -232,7 +233,7 @@ def scaled_columns(matrix: casadi.MX, ratio: list[tuple[slice, casadi.MX]]) -> c
     for columns, share in ratio:
         if columns.start > at:
             pieces.append(matrix[:, at : columns.start])
-        pieces.append(matrix[:, columns] * share)
+        pieces.append(times(matrix[:, columns], share))
         at = columns.stop
     if at < matrix.size2():
         pieces.append(matrix[:, at:])

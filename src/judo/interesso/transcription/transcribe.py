@@ -35,8 +35,10 @@ from judo.interesso.methods.discretisation import (
     PhaseLimits,
 )
 from judo.interesso.points import Points, Radau
+from judo.interesso.transcription._mx import minus, plus, times
 from judo.interesso.transcription.ends import ends, state_end, values_at
 from judo.interesso.transcription.grid import Grid
+from judo.interesso.transcription.integrals import integral_functions
 from judo.interesso.transcription.linear import linear_jacobian
 from judo.interesso.transcription.mapping import NLP, PhaseMap, Transcription
 from judo.interesso.transcription.node_inputs import NodeCall, NodeInputs, phase_inputs
@@ -98,37 +100,17 @@ def transcribe(
     sign = -1.0 if problem.objective.sense is ObjectiveSense.MAX else 1.0
     terms = casadi.MX(0.0)
     for term in builder.terms:
-        terms = terms + term
-    nlp_objective = method.nlp_objective(sign * objective, terms, builder._constrain, data)
+        terms = plus(terms, term)
+    signed = times(sign, objective)
+    nlp_objective = method.nlp_objective(signed, terms, builder._constrain, data)
     for penalty in builder.penalties:
-        nlp_objective = nlp_objective + penalty
+        nlp_objective = plus(nlp_objective, penalty)
     nlp = builder.finish(nlp_objective)
-    nlp.user_objective, nlp.sense_sign = sign * objective, sign
+    nlp.user_objective, nlp.sense_sign = signed, sign
     inverse = builder.transcription()
-    # The objective as a function of the NLP point and of its integrals' values, so that the
-    # assessment can evaluate it with the integrals on a finer rule.
-    free = casadi.MX.sym("I", len(integrals))
-    with_integrals, constraints_of_integrals = boundary.function(*boundary_args, statics, free)
     inverse.integrals = integrals
-    inverse.objective_of_integrals = casadi.Function(
-        "objective_of_integrals", [*builder.variables, free], [with_integrals]
-    )
-    # The boundary Lagrangian's slopes in the integrals: the weights of the integrands in the
-    # Hamiltonian (judo.interesso.assessment.hamiltonian), with the boundary constraints' duals.
-    # Made when first read: two symbolic Jacobians, about a tenth of a small transcription,
-    # which only the Hamiltonian's check reads.
     inverse.boundary_positions = list(boundary.constraints)
-    variables = list(builder.variables)
-    inverse.make_integral_slopes(
-        lambda: casadi.Function(
-            "integral_slopes",
-            [*variables, free],
-            [
-                casadi.jacobian(sign * with_integrals, free),
-                casadi.jacobian(constraints_of_integrals, free),
-            ],
-        )
-    )
+    integral_functions(inverse, boundary, [*boundary_args, statics], builder.variables, sign)
     return nlp, inverse
 
 
@@ -151,10 +133,10 @@ class _Builder(PhaseRows):
         )
         values = self._add_node_values(phase, grid, span)
         X, U, x_slice, u_slice, x_scale, u_scale = values[1:7]
-        duration = tf - t0
+        duration = minus(tf, t0)
         nodes = grid.collocation_count
         knots, (tau, ratio), knot_symbols = self._add_knots(phase, grid)
-        T = t0 + duration * tau
+        T = plus(t0, times(duration, tau))
         p = self.static_symbols if self.static_symbols.numel() else casadi.MX(0, 1)
         inputs = phase_inputs(
             grid, (x_slice, x_scale, u_slice, u_scale), (self.static_slice, self.static_scale),
@@ -370,7 +352,7 @@ class _Builder(PhaseRows):
         lbz, ubz, z0 = self.bounds.arrays()
         lbg, ubg = self.constraint_bounds.arrays()[:2]
         rows = [
-            block + self.linear[k] if k in self.linear else block
+            plus(block, self.linear[k]) if k in self.linear else block
             for k, block in enumerate(self.constraints)
         ]
         linear, constant = None, None
@@ -450,7 +432,8 @@ def _integral_values(
     if ratio is not None:
         weights = scaled_columns(casadi.MX(weights.T), ratio).T
     return [
-        duration * casadi.mtimes(integrands[k, :], weights) for k in range(len(functions.integrals))
+        times(duration, casadi.mtimes(integrands[k, :], weights))
+        for k in range(len(functions.integrals))
     ]
 
 
