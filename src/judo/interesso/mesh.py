@@ -83,10 +83,14 @@ class Mesh:
             raise InvalidOption(
                 f"Mesh: {edges.size - 1} intervals need as many degrees, got {len(self.degrees)}"
             )
-        if any(not isinstance(d, (int, np.integer)) or d < 1 for d in self.degrees):
+        # Python ints (the usual degrees) are checked at once, other kinds one by one.
+        degrees = self.degrees
+        plain = set(map(type, degrees)) <= {int} and min(degrees, default=1) >= 1
+        if not plain and any(not isinstance(d, (int, np.integer)) or d < 1 for d in degrees):
             raise InvalidOption(f"Mesh: degrees must be integers >= 1, got {self.degrees}")
-        object.__setattr__(self, "boundaries", tuple(float(b) for b in edges))
-        object.__setattr__(self, "degrees", tuple(int(d) for d in self.degrees))
+        object.__setattr__(self, "boundaries", tuple(edges.tolist()))
+        degrees = tuple(degrees) if plain else tuple(int(d) for d in degrees)
+        object.__setattr__(self, "degrees", degrees)
         free = tuple(sorted({int(b) for b in self.free}))
         if any(not 0 < b < edges.size - 1 for b in free):
             raise InvalidOption(f"Mesh: free boundaries must be interior indices, got {self.free}")

@@ -55,12 +55,19 @@ _FUNCTIONS = {name: _casadi(function.casadi) for name, function in FUNCTIONS.ite
 
 _OPERATORS = {symbol: _casadi(operator.casadi) for symbol, operator in OPERATORS.items()}
 
+# The arithmetic operators' own nodes: CasADi's plus(x, y) is SX.binary(OP_ADD, x, y) once
+# SWIG has picked the overload, which costs 20 us of the 24 a call.
+_ARITHMETIC = {"+": casadi.OP_ADD, "-": casadi.OP_SUB, "*": casadi.OP_MUL, "/": casadi.OP_DIV}
+
 
 def _binary(node: Binary, values: tuple[casadi.SX, ...]) -> casadi.SX:
     exponent = node.right
     # An integer exponent compiles to repeated products (exact derivatives at base <= 0).
     if node.operator == "**" and isinstance(exponent, Constant) and exponent.value.is_integer():
         return casadi.constpow(values[0], int(exponent.value))
+    operation = _ARITHMETIC.get(node.operator)
+    if operation is not None and all(isinstance(value, casadi.SX) for value in values):
+        return casadi.SX.binary(operation, *values)
     return _OPERATORS[node.operator](*values)
 
 

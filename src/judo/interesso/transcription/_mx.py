@@ -20,7 +20,7 @@ from typing import Any
 
 import casadi
 
-__all__ = ["divide", "minus", "plus", "times"]
+__all__ = ["column", "divide", "minus", "plus", "times"]
 
 _binary = casadi.MX.binary
 
@@ -60,3 +60,15 @@ def divide(x: Any, y: Any) -> casadi.MX:
     1.5
     """
     return _binary(casadi.OP_DIV, _mx(x), _mx(y))
+
+
+def column(x: casadi.MX) -> casadi.MX:
+    """``casadi.vec(x)``: a column is its own (CasADi returns it, after the dispatch).
+
+    >>> import casadi
+    >>> from judo.interesso.transcription._mx import column
+    >>> x = casadi.MX.sym("x", 3)
+    >>> column(x) is x, column(casadi.MX.sym("y", 2, 2)).shape
+    (True, (4, 1))
+    """
+    return x if x.size2() == 1 else casadi.vec(x)

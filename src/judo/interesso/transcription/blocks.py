@@ -10,6 +10,7 @@ import casadi
 import numpy as np
 
 from judo.interesso.methods.discretisation import Discretisation, PhaseLimits
+from judo.interesso.transcription._mx import column
 from judo.interesso.transcription.linear import Factors, product_factors
 from judo.interesso.transcription.mapping import PhaseMap, _Bounds
 from judo.interesso.transcription.node_inputs import NodeCall
@@ -92,7 +93,8 @@ class NLPBlocks:
         self.count += symbol.numel()
         label = Label((name,)) if label is None else label
         self.columns.append(RowBlock(block.start, block.stop, *label))
-        return casadi.reshape(symbol, shape[0], shape[1]), block
+        # A column is its own reshape (CasADi's returns it, after 20 to 40 us of dispatch).
+        return symbol if shape[1] == 1 else casadi.reshape(symbol, shape[0], shape[1]), block
 
     def _limits(self, states: list[int], controls: list[int], path: list[int]) -> PhaseLimits:
         """The bounds of a phase's states, controls and path constraints, as arrays."""
@@ -134,9 +136,9 @@ class NLPBlocks:
         # The rows are expression + linear; a linear part's Jacobian is taken once, as a
         # constant (see NLP.linear).
         if linear is not None:
-            self.linear[len(self.constraints)] = casadi.vec(linear)
+            self.linear[len(self.constraints)] = column(linear)
             self.linear_factors[len(self.constraints)] = product_factors(linear)
-        self.constraints.append(casadi.vec(expression))
+        self.constraints.append(column(expression))
         self.constraint_bounds.add(lower, upper)
         rows = slice(self.rows, self.rows + expression.numel())
         self.rows += expression.numel()

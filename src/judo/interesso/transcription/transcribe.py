@@ -241,8 +241,8 @@ class _Builder(PhaseRows):
             boundary=False,
             pins=node_pins(grid) if self._moves_knots(grid) else None,
         )
-        X = casadi.mtimes(casadi.diag(casadi.DM(x_scale)), Zx) if states else Zx
-        U = casadi.mtimes(casadi.diag(casadi.DM(u_scale)), Zu) if controls else Zu
+        X = casadi.mtimes(_diagonal(x_scale), Zx) if states else Zx
+        U = casadi.mtimes(_diagonal(u_scale), Zu) if controls else Zu
         return _NodeValues(Zx, X, U, x_slice, u_slice, x_scale, u_scale, state_names, control_names)
 
     def _dynamics_context(
@@ -455,7 +455,8 @@ def _mapped(
     Uc = U if U.size1() else casadi.MX(0, nodes)
     # One stacked argument and one stacked result (PhaseFunctions.mapped): cheaper to
     # differentiate than the four arguments and three results.
-    inputs = casadi.vertcat(Xc, Uc, T, casadi.repmat(statics, 1, nodes))
+    columns = [Xc, Uc, T, casadi.repmat(statics, 1, nodes)] if statics.numel() else [Xc, Uc, T]
+    inputs = casadi.vertcat(*columns)
     stacked = functions.mapped(nodes)(inputs)
     record[1].append(NodeCall(inputs, stacked, functions.packed_function(), record[0]))
     sizes = [functions.function.numel_out(k) for k in range(3)]
@@ -467,6 +468,11 @@ def _mapped(
         # defects' B and the quadrature weights scale with it (see Grid.defects).
         dynamics = scaled_columns(dynamics, ratio)
     return dynamics, path, integrands
+
+
+def _diagonal(values: np.ndarray) -> casadi.DM:
+    """``casadi.diag(casadi.DM(values))``, its zeros structural too, without diag's dispatch."""
+    return casadi.DM(casadi.Sparsity.diag(values.size), values.tolist())
 
 
 def _columns(index: np.ndarray) -> slice | list[int]:
