@@ -97,3 +97,36 @@ def test_function_names_are_those_the_pattern_casadi_accepts_allows() -> None:
         candidate = f"{prefix}_{name}"
         expected = candidate if pattern.fullmatch(candidate) else f"{prefix}_3"
         assert function_name(prefix, name, 3) == expected
+
+
+def _serialized(expression, symbols) -> str:
+    return casadi.Function("f", list(symbols), [expression]).serialize()
+
+
+@pytest.mark.parametrize("function", sorted(FUNCTIONS))
+def test_a_function_compiles_to_the_node_casadis_own_function_makes(function) -> None:
+    # The compiler builds the node without SWIG's overload dispatch (SX.unary, SX.binary):
+    # the same node as CasADi's function of the registry's name, to the byte.
+    from judo.interface.calls import BinaryFunction
+
+    sx, sy = casadi.SX.sym("x"), casadi.SX.sym("y")
+    leaves = {id(X): sx, id(Y): sy}
+    spec = FUNCTIONS[function]
+    if spec.arity == 1:
+        expression, arguments = Unary(function, X * Y), (sx * sy,)
+    else:
+        expression, arguments = BinaryFunction(function, X, Y), (sx, sy)
+    own = getattr(casadi, spec.casadi, None) or getattr(casadi.SX, spec.casadi)
+    ours = to_casadi(expression, leaves.get, {})
+    assert _serialized(ours, (sx, sy)) == _serialized(own(*arguments), (sx, sy))
+
+
+@pytest.mark.parametrize("operator", ["+", "-", "*", "/", "**"])
+def test_an_operator_compiles_to_the_node_casadis_operator_makes(operator) -> None:
+    sx, sy = casadi.SX.sym("x"), casadi.SX.sym("y")
+    leaves = {id(X): sx, id(Y): sy}
+    own = {"+": sx + sy, "-": sx - sy, "*": sx * sy, "/": sx / sy, "**": sx**sy}[operator]
+    ours = to_casadi(Binary(operator, X, Y), leaves.get, {})
+    assert _serialized(ours, (sx, sy)) == _serialized(own, (sx, sy))
+    cubed = to_casadi(Binary("**", X, Constant(3.0)), leaves.get, {})
+    assert _serialized(cubed, (sx,)) == _serialized(casadi.constpow(sx, 3), (sx,))

@@ -173,3 +173,29 @@ def test_a_scalar_of_a_structural_zero_is_called_plainly() -> None:
     x = casadi.MX.sym("x", 2)
     zero = casadi.Function("zero", [x], [casadi.MX(1, 1)])
     assert _scalar_of(zero, [np.ones(2)]) == 0.0
+
+
+def test_the_arithmetic_helpers_build_the_operators_nodes() -> None:
+    # MX.binary without SWIG's overload dispatch: the same nodes as x + y, x - y, x * y, x / y
+    # with MX, float and DM operands, to the byte.
+    import casadi
+
+    from judo.interesso.transcription._mx import column, divide, minus, plus, times
+
+    x, y = casadi.MX.sym("x", 2, 3), casadi.MX.sym("y")
+    d = casadi.DM([[1.0], [2.0]])
+
+    def same(ours, theirs) -> bool:
+        made = (casadi.Function("f", [x, y], [e]).serialize() for e in (ours, theirs))
+        return next(made) == next(made)
+
+    assert same(plus(x, y), x + y) and same(minus(y, 2.0), y - 2.0)
+    assert same(times(2.0, x), 2.0 * x) and same(divide(x, d), x / d)
+    assert same(column(x), casadi.vec(x)) and column(y) is y
+
+
+def test_the_objective_of_free_integrals_is_made_when_first_read() -> None:
+    nlp, inverse = transcribe(model(), [Mesh.uniform(4, 3)])
+    assert inverse._objective is None and inverse._objective_maker is not None
+    made = inverse.objective_of_integrals
+    assert made is not None and inverse.objective_of_integrals is made  # made once

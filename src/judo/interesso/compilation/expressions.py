@@ -55,15 +55,37 @@ _FUNCTIONS = {name: _casadi(function.casadi) for name, function in FUNCTIONS.ite
 
 _OPERATORS = {symbol: _casadi(operator.casadi) for symbol, operator in OPERATORS.items()}
 
-# The arithmetic operators' own nodes: CasADi's plus(x, y) is SX.binary(OP_ADD, x, y) once
-# SWIG has picked the overload, which costs 20 us of the 24 a call.
+# The operators' and functions' own nodes: CasADi's plus(x, y) is SX.binary(OP_ADD, x, y), and
+# its sin(x) SX.unary(OP_SIN, x), once SWIG has picked the overload, which costs 20 us of the
+# 24 a call; built directly, the same nodes.
 _ARITHMETIC = {"+": casadi.OP_ADD, "-": casadi.OP_SUB, "*": casadi.OP_MUL, "/": casadi.OP_DIV}
+_OPS = {
+    name: getattr(casadi, "OP_" + name.upper())
+    for name in (
+        *("sin", "cos", "tan", "exp", "log", "sqrt", "sinh", "cosh", "tanh", "asin", "acos"),
+        *("atan", "sign", "erf", "fabs", "expm1", "log1p", "atan2", "hypot", "fmin", "fmax"),
+    )
+}
+_FUNCTION_OPS = {
+    name: _OPS[function.casadi] for name, function in FUNCTIONS.items() if function.casadi in _OPS
+}
+
+
+def _function(node: Unary | BinaryFunction, values: tuple[casadi.SX, ...]) -> casadi.SX:
+    operation = _FUNCTION_OPS.get(node.function)
+    if operation is None or not all(isinstance(value, casadi.SX) for value in values):
+        return _FUNCTIONS[node.function](*values)
+    if len(values) == 1:
+        return casadi.SX.unary(operation, values[0])
+    return casadi.SX.binary(operation, *values)
 
 
 def _binary(node: Binary, values: tuple[casadi.SX, ...]) -> casadi.SX:
     exponent = node.right
     # An integer exponent compiles to repeated products (exact derivatives at base <= 0).
     if node.operator == "**" and isinstance(exponent, Constant) and exponent.value.is_integer():
+        if isinstance(values[0], casadi.SX):
+            return casadi.SX.binary(casadi.OP_CONSTPOW, values[0], casadi.SX(int(exponent.value)))
         return casadi.constpow(values[0], int(exponent.value))
     operation = _ARITHMETIC.get(node.operator)
     if operation is not None and all(isinstance(value, casadi.SX) for value in values):
@@ -79,9 +101,9 @@ def _refused(node: Expression, _: tuple[()]) -> casadi.SX:
 _HANDLERS: dict[type, Handler] = {
     Constant: lambda node, _: casadi.SX(node.value),
     NamedRef: lambda node, values: values[0],
-    Unary: lambda node, values: _FUNCTIONS[node.function](*values),
+    Unary: _function,
     Binary: _binary,
-    BinaryFunction: lambda node, values: _FUNCTIONS[node.function](*values),
+    BinaryFunction: _function,
     IfElse: lambda node, values: _if_else(node, *values),
     Lookup: lambda node, values: _lookup(node, list(values)),
     Derivative: _refused,
