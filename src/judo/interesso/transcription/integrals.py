@@ -50,7 +50,8 @@ def integral_functions(
 
     def values() -> tuple[casadi.MX, casadi.MX]:
         if not made:
-            made.append(boundary.function(*arguments, free))
+            objective, constraints = boundary.function(*arguments, free)
+            made.append((objective, constraints))
         return made[0]
 
     inverse.make_objective_of_integrals(
