@@ -29,6 +29,9 @@ def test_ctrl_c_during_a_solve_returns_interrupted_with_the_last_iterate(monkeyp
         return enter(watch)
 
     monkeypatch.setattr(nlp._InterruptWatch, "__enter__", enter_then_interrupt)
+    # The handler before the solve: Python's own, or SIG_IGN where this process was started in
+    # the background by a shell without job control (SIGINT ignored, and kept so by Python).
+    handler = signal.getsignal(signal.SIGINT)
     dop, v = load("space_shuttle").build(Optimizer(intervals=400, tolerance=None))
     try:
         dop.optimize()
@@ -44,8 +47,8 @@ def test_ctrl_c_during_a_solve_returns_interrupted_with_the_last_iterate(monkeyp
     assert np.isfinite(final_time) and final_time > 0
     h = dyn_value(dop, v["h"])(np.linspace(0.0, final_time, 5))
     assert np.all(np.isfinite(h))
-    # Python's own handler is back, and the same model solves on a coarse mesh.
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    # The handler before the solve is back, and the same model solves on a coarse mesh.
+    assert signal.getsignal(signal.SIGINT) is handler
     dop.optimizer = Optimizer()
     dop.optimize()
     assert dop.termination_status() is TerminationStatus.LOCALLY_SOLVED
