@@ -11,6 +11,8 @@ from judo import TerminationStatus
 from judo.interesso import Optimizer
 from judo.interesso.mesh import Mesh
 from judo.interesso.refinement.policies import floored
+from judo.problems import problem
+from judo.problems._runner import optimizer_options
 from judo.problems.stiff import heat_bounded_boundary
 from tests.examples.test_seed_examples import load
 
@@ -85,3 +87,21 @@ def test_the_shuttles_last_mesh_is_solved_below_the_nlp_solvers_floor() -> None:
     assert len(summary.refinement) == 3, str(summary)
     assert summary.accuracy is not None and summary.accuracy.max_error < 5e-7, str(summary)
     assert abs(dop.objective_value() - SHUTTLE_CROSSRANGE) < 1e-6 * SHUTTLE_CROSSRANGE
+
+
+# The min-fuel double integrator's optimum in closed form, 3 - sqrt(5): a bang-off-bang control
+# switching at (3 - sqrt(5)) / 2 and its mirror (judo/problems/nonsmooth.py).
+MIN_FUEL = 3.0 - math.sqrt(5.0)
+
+
+def test_a_stall_far_over_the_tolerance_refines_the_mesh_and_meets_it() -> None:
+    # Lobatto(3) on 10 intervals: the error stalled at 6.7e-2, and two tighter tols (1e-10,
+    # 1e-12) left it there, taking two refinements; the loop ended OTHER_LIMIT at 1.1e-2.
+    case = problem("min_fuel_double_integrator")
+    dop = case.build(Optimizer(**optimizer_options(case, "lobatto", 3, 10, None, None)))
+    dop.optimize()
+    summary = dop.summary()
+    assert dop.termination_status() is TerminationStatus.LOCALLY_SOLVED, str(summary)
+    assert summary.accuracy is not None and summary.accuracy.met, str(summary)
+    assert not any("tightened" in note for note in summary.notes), str(summary)
+    assert abs(dop.objective_value() - MIN_FUEL) < 1e-6 * MIN_FUEL

@@ -190,6 +190,10 @@ class Met:
         return None
 
 
+# A stalled error over this many tolerances is the mesh's, not the NLP solver's (Stall).
+STALL_REACH = 1e3
+
+
 def stalled(record: Sequence[Entry]) -> bool:
     """Whether the error failed to fall by 10% in each of the last two refinements.
 
@@ -211,7 +215,12 @@ class Stall:
     larger. Solved again on the same mesh with a tighter tol, or, where it cannot be
     tightened, stop; unless the tightest tol left the error where it was on that mesh: then
     the error is the mesh's, and the mesh is refined again where it is (once; a stall on the
-    refined mesh stops), rather than the loop settling for an earlier mesh's answer.
+    refined mesh stops), rather than the loop settling for an earlier mesh's answer. A stall more
+    than :data:`STALL_REACH` tolerances over is not the NLP solver's (its floor is a few
+    tolerances): the mesh is refined again where its error is, without a tighter tol. On the
+    min-fuel double integrator by Lobatto(3) on 10 intervals the error stalled at 6.7e-2, two
+    tightenings (1e-10, 1e-12) left it there and took two of the refinements, and the loop
+    ended OTHER_LIMIT at 1.1e-2; refined instead, it met the tolerance in 29 iterations.
 
     The same floor shows earlier, interval by interval (:func:`floored`): most of the
     intervals over the tolerance were refined by the last refinement and their error did not
@@ -234,6 +243,13 @@ class Stall:
         if not stalled(record):
             return self._at_floor(solved, state, loop, record)
         tighter = loop.solver.tightened(state.tolerance)
+        value = float(state.tolerance.value)  # type: ignore[arg-type]
+        if tighter is not None and record[-1].step.max_error > STALL_REACH * value:
+            note = (
+                f"mesh refinement stalled at error {record[-1].step.max_error:.1e}, more "
+                f"than {STALL_REACH:g} tolerances: the mesh is refined again where its error is"
+            )
+            return Decision(state, notes=(note,), proceed=True)
         if tighter is None and _tightening_failed(record):
             note = (
                 f"a tighter {loop.solver.tolerance_name} left the error at "
