@@ -4,6 +4,8 @@ integrals' values, made when first read (see :func:`integral_functions`)."""
 
 from __future__ import annotations
 
+import functools
+
 import casadi
 
 from judo.interesso.compilation.compile import BoundaryFunctions
@@ -46,13 +48,12 @@ def integral_functions(
     """
     free = casadi.MX.sym("I", len(inverse.integrals))
     variables = list(variables)
-    made: list[tuple[casadi.MX, casadi.MX]] = []
 
+    @functools.cache
     def values() -> tuple[casadi.MX, casadi.MX]:
-        if not made:
-            objective, constraints = boundary.function(*arguments, free)
-            made.append((objective, constraints))
-        return made[0]
+        """The objective and the boundary constraints with the integrals free (made once)."""
+        objective, constraints = boundary.function(*arguments, free)
+        return objective, constraints
 
     inverse.make_objective_of_integrals(
         lambda: casadi.Function("objective_of_integrals", [*variables, free], [values()[0]])
